@@ -1,0 +1,37 @@
+#pragma once
+/// Small helpers shared by the vdt subcommands: exit codes, strict number
+/// parsing of positional arguments, and JSON number formatting.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <functional>
+#include <string>
+
+namespace vdt::cli {
+
+/// Exit codes of every subcommand.
+enum ExitCode : int {
+  kExitOk = 0,           ///< success
+  kExitFailed = 1,       ///< the check ran and something failed (e.g. verification)
+  kExitBadInput = 2,     ///< bad arguments or a bad input file
+  kExitUnreachable = 3,  ///< a pose the robot cannot take
+};
+
+/// The action a subcommand runs after parsing; returns the exit code.
+using Action = std::function<int()>;
+
+/// Registers a subcommand's action; main() runs the one that was chosen.
+void set_action(CLI::App* command, Action action);
+/// The action of the chosen subcommand, or null.
+Action chosen_action(const CLI::App& app);
+
+/// Parses `text` as a finite number; throws vdt::InputError naming `what`.
+double parse_number(const std::string& text, const std::string& what);
+
+/// Rounds to 1e-6 so printed values do not show float noise (592.0, not 591.9999999999999).
+double tidy(double value);
+
+/// Prints one JSON value on stdout followed by a newline.
+void print_json(const nlohmann::ordered_json& value);
+
+}  // namespace vdt::cli

@@ -1,0 +1,11 @@
+#pragma once
+/// Registration of the vdt subcommands. Each add_* function adds one
+/// subcommand (with its --help) to the application and sets its action.
+
+#include <CLI/CLI.hpp>
+
+namespace vdt::cli {
+
+void add_kinematics_commands(CLI::App& app);  // fk, ik
+
+}  // namespace vdt::cli

@@ -1,0 +1,45 @@
+// vdt: direct teaching to a virtual robot arm. A thin command-line client of
+// the vdt libraries; each subcommand lives in its own cmd_*.cpp.
+
+#include <exception>
+#include <iostream>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/core/error.hpp"
+
+#ifndef VDT_VERSION
+#define VDT_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace vdt::cli;
+  CLI::App app{"vdt: teach a virtual Mitsubishi RV-M1 by grasping it, verify the taught "
+               "program, export it for the real robot.\nLengths in mm, angles in degrees."};
+  app.set_version_flag("--version", std::string("vdt ") + VDT_VERSION);
+  app.require_subcommand(1);
+  add_kinematics_commands(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  try {
+    const Action action = chosen_action(app);
+    return action ? action() : kExitBadInput;
+  } catch (const vdt::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}

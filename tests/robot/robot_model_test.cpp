@@ -1,0 +1,98 @@
+#include "vdt/robot/robot_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+
+namespace vdt {
+namespace {
+
+const std::string kPath = std::string(VDT_SOURCE_DATA_DIR) + "/robots/rv-m1.json";
+
+TEST(RobotModel, LoadsTheNineComponentsByName) {
+  const RobotModel m = load_robot_model("rv-m1");
+  ASSERT_EQ(m.components.size(), 9u);
+  const char* names[] = {"base",    "waist", "body", "upper_arm",   "forearm",
+                         "wrist",   "hand",  "finger_left", "finger_right"};
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.components[i].name, names[i]);
+  EXPECT_EQ(m.name, "rv-m1");
+  EXPECT_EQ(m.hand_index, 6);
+  EXPECT_EQ(m.finger_index[0], 7);
+  EXPECT_EQ(m.finger_index[1], 8);
+  EXPECT_EQ(m.content_hash.rfind("fnv1a64:", 0), 0u);
+}
+
+TEST(RobotModel, DimensionsAndRangesFromTheReference) {
+  const RobotModel m = load_robot_model(kPath);
+  EXPECT_NEAR(m.dims.shoulder_height, 0.300, 1e-12);
+  EXPECT_NEAR(m.dims.upper_arm, 0.250, 1e-12);
+  EXPECT_NEAR(m.dims.forearm, 0.160, 1e-12);
+  EXPECT_NEAR(m.dims.wrist_to_flange, 0.072, 1e-12);
+  EXPECT_NEAR(m.dims.tool_length, 0.110, 1e-12);
+  EXPECT_NEAR(m.dims.wrist_to_tcp(), 0.182, 1e-12);
+  EXPECT_NEAR(m.max_opening, 0.060, 1e-12);
+  const double lo[] = {-150, -30, -110, -90, -180}, hi[] = {150, 100, 0, 90, 180};
+  for (int j = 0; j < kNumJoints; ++j) {
+    EXPECT_NEAR(m.lower[j], deg_to_rad(lo[j]), 1e-12);
+    EXPECT_NEAR(m.upper[j], deg_to_rad(hi[j]), 1e-12);
+  }
+}
+
+TEST(RobotModel, ToolLengthOverrideMovesTheFingers) {
+  const RobotModel a = load_robot_model("rv-m1");
+  const RobotModel b = load_robot_model("rv-m1", 0.150);
+  EXPECT_NEAR(b.dims.tool_length, 0.150, 1e-12);
+  EXPECT_NEAR(b.components[7].X_PL0.translation().x() - a.components[7].X_PL0.translation().x(),
+              0.040, 1e-12);
+}
+
+// Loads the shipped file, applies `edit` to its JSON and returns the error message.
+std::string error_after(const std::function<void(Json&)>& edit) {
+  Json j = load_json_file(kPath);
+  edit(j);
+  try {
+    parse_robot_model(j.dump(2), "edited.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobotModel, BadFilesAreRefusedWithFieldAndValue) {
+  EXPECT_EQ(error_after([](Json& j) { j["components"][3]["geometry"][0]["size"][1] = -5; }),
+            "edited.json: components[3].geometry[0].size: box sizes must be positive, got -5.000000");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][2]["colour"] = 1; }),
+            "edited.json: components[2].colour: unknown field");
+  EXPECT_EQ(error_after([](Json& j) { j["units"]["length"] = "inch"; }),
+            "edited.json: units.length: unsupported unit \"inch\", expected \"mm\"");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][4]["parent"] = "elbow"; }),
+            "edited.json: components[4].parent: unknown parent \"elbow\" (parents must come "
+            "before children)");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][4]["joint"]["range"] = {10, -10}; }),
+            "edited.json: components[4].joint.range: lower limit 10.000000 must be below upper "
+            "-10.000000");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][4]["joint"]["name"] = "J2"; }),
+            "edited.json: components[4].joint.name: joint J2 appears twice");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][5]["origin"]["xyz"] = {160, 0, 5}; }),
+            "edited.json: components: not the RV-M1 kinematic structure: J4 must lie straight "
+            "out along the arm from J3, offset (0, 160, 5) mm");
+  EXPECT_EQ(error_after([](Json& j) { j["components"][1]["joint"]["axis"] = {0, 1, 0}; }),
+            "edited.json: components: not the RV-M1 kinematic structure: J1 must turn about +Z");
+  EXPECT_EQ(error_after([](Json& j) { j["gripper"]["max_opening"] = "wide"; }),
+            "edited.json: gripper.max_opening: expected a number, got \"wide\"");
+  EXPECT_EQ(error_after([](Json& j) { j["format"] = "urdf"; }),
+            "edited.json: format: expected \"vdt-robot\"");
+}
+
+TEST(RobotModel, MissingFileNamesThePath) {
+  try {
+    load_robot_model("no-such-robot");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robots/no-such-robot.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vdt
