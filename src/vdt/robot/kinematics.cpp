@@ -18,9 +18,17 @@ constexpr double kPlaneTol = 1e-6;
 
 Vector3d azimuth_dir(double azimuth) { return {std::cos(azimuth), std::sin(azimuth), 0.0}; }
 
+// Wraps an angle [rad] that lies within one turn of (-pi, pi] back into it;
+// cheaper than wrap_angle on the IK's hot path.
+inline double wrap_near(double a) {
+  if (a > kPi) return a - 2 * kPi;
+  if (a <= -kPi) return a + 2 * kPi;
+  return a;
+}
+
 // Solves the arm in its vertical plane (paper section 3.1, Fig. 5) for a TCP at
 // signed radial distance r_T from the J1 axis along the arm's azimuth and
-// height z_T, with the given pitch and roll.
+// height z_T, with the given pitch (and its cosine and sine) and roll.
 //
 // Departure from the paper: eqs. (1)-(3) and (6)-(8) are kept in substance
 // (wrist centre = TCP minus L3 along the approach; law of cosines for the
@@ -30,32 +38,35 @@ Vector3d azimuth_dir(double azimuth) { return {std::cos(azimuth), std::sin(azimu
 // J2 is measured from the horizontal with atan2, so it stays valid for targets
 // below the shoulder and behind the J1 axis, where eq. (7)'s acos loses the sign.
 IkResult solve_arm(const ArmDimensions& d, const Joints& lower, const Joints& upper, double j1,
-                   double r_T, double z_T, double pitch, double roll) {
+                   double r_T, double z_T, double pitch, double cos_pitch, double sin_pitch,
+                   double roll) {
   IkResult res;
   const double L1 = d.upper_arm, L2 = d.forearm, L3 = d.wrist_to_tcp();
   // Wrist centre in the arm plane, relative to the shoulder (eqs. 1-3).
-  const double r_w = r_T - L3 * std::cos(pitch);
-  const double h_w = z_T - L3 * std::sin(pitch) - d.shoulder_height;
-  const double D = std::hypot(r_w, h_w);  // eq. (4)
+  const double r_w = r_T - L3 * cos_pitch;
+  const double h_w = z_T - L3 * sin_pitch - d.shoulder_height;
+  const double D2 = r_w * r_w + h_w * h_w;  // eq. (4), squared
   const double max_reach = L1 + L2, min_reach = std::abs(L1 - L2);
   res.q[0] = wrap_angle(j1);
   res.q[4] = wrap_angle(roll);
-  if (D > max_reach * (1 + 1e-12) || D < min_reach * (1 - 1e-12)) {
+  if (D2 > max_reach * max_reach * (1 + 1e-12) || D2 < min_reach * min_reach * (1 - 1e-12)) {
     res.failure = IkFailure::OutOfReach;
-    res.value = D;
+    res.value = std::sqrt(D2);
     res.limit_low = min_reach;
     res.limit_high = max_reach;
     return res;
   }
   // Elbow by the law of cosines (eq. 8); J3 <= 0 is the elbow-up branch, the
   // only one inside J3's range.
-  const double c3 = std::clamp((D * D - L1 * L1 - L2 * L2) / (2 * L1 * L2), -1.0, 1.0);
+  const double c3 = std::clamp((D2 - L1 * L1 - L2 * L2) / (2 * L1 * L2), -1.0, 1.0);
+  const double s3 = -std::sqrt(1 - c3 * c3);
   const double j3 = -std::acos(c3);
-  const double j2 = wrap_angle(std::atan2(h_w, r_w) -
-                               std::atan2(L2 * std::sin(j3), L1 + L2 * std::cos(j3)));
+  // J2 = atan2(h_w, r_w) - atan2(L2 s3, L1 + L2 c3), as one atan2 of the difference.
+  const double x2 = L1 + L2 * c3, y2 = L2 * s3;
+  const double j2 = std::atan2(h_w * x2 - r_w * y2, r_w * x2 + h_w * y2);
   res.q[1] = j2;
   res.q[2] = j3;
-  res.q[3] = wrap_angle(pitch - j2 - j3);
+  res.q[3] = wrap_near(wrap_near(pitch - j2) - j3);
   for (int j = 0; j < kNumJoints; ++j) {
     if (res.q[j] < lower[j] - 1e-12 || res.q[j] > upper[j] + 1e-12) {
       res.failure = IkFailure::JointLimit;
@@ -130,7 +141,15 @@ std::string IkResult::message(const RobotModel& model) const {
 }
 
 Matrix3d tool_rotation(double j1, double pitch, double roll) {
-  return rot_z(kHalfPi + j1) * rot_y(-pitch) * rot_x(roll);
+  // Rz(90 deg + J1) * Ry(-pitch) * Rx(roll), multiplied out.
+  const double ca = -std::sin(j1), sa = std::cos(j1);  // cos, sin of 90 deg + J1
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  const double cr = std::cos(roll), sr = std::sin(roll);
+  Matrix3d R;
+  R << ca * cp, -ca * sp * sr - sa * cr, -ca * sp * cr + sa * sr,  //
+      sa * cp, -sa * sp * sr + ca * cr, -sa * sp * cr - ca * sr,   //
+      sp, cp * sr, cp * cr;
+  return R;
 }
 
 Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
@@ -175,10 +194,16 @@ IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& cu
   // Facing the target's azimuth (r_T = rho), or reaching over the base (r_T = -rho);
   // on the J1 axis the azimuth is undefined and the current J1 is kept.
   const double j1 = rho > kOnAxis ? std::atan2(p.y(), p.x()) - kHalfPi : current[0];
+  const double cp = std::cos(target.pitch), sp = std::sin(target.pitch);
   const IkResult facing = solve_arm(model.dims, model.lower, model.upper, j1, rho, p.z(),
-                                    target.pitch, target.roll);
+                                    target.pitch, cp, sp, target.roll);
+  // Reaching over needs the wrist centre within reach on the far side; skip
+  // the solve when it is plainly not (the common case).
+  const double r_w_over = -rho - model.dims.wrist_to_tcp() * cp;
+  const double reach = model.dims.upper_arm + model.dims.forearm;
+  if (std::abs(r_w_over) > reach * (1 + 1e-9)) return facing;
   const IkResult over = solve_arm(model.dims, model.lower, model.upper, j1 + kPi, -rho, p.z(),
-                                  target.pitch, target.roll);
+                                  target.pitch, cp, sp, target.roll);
   return pick(facing, over, current);
 }
 
@@ -213,7 +238,7 @@ IkResult solve_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints&
     const double pitch = std::atan2(M(2, 0), M(0, 0));
     const double roll = std::atan2(-M(1, 2), M(1, 1));
     res = solve_arm(model.dims, model.lower, model.upper, az - kHalfPi, u.dot(p), p.z(), pitch,
-                    roll);
+                    M(0, 0), M(2, 0), roll);
   }
   return pick(candidates[0], candidates[1], current);
 }

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds vdt into build/ (or $VDT_BUILD_DIR). Extra arguments go to CMake.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${VDT_BUILD_DIR:-build}"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="${VDT_BUILD_TYPE:-Release}" "$@" >/dev/null
+cmake --build "$build_dir" -j "$(nproc)"
