@@ -1,0 +1,349 @@
+#include "vdt/render/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "vdt/core/pose.hpp"
+#include "vdt/core/units.hpp"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb_image.h>
+#pragma GCC diagnostic pop
+
+namespace vdt::render {
+namespace {
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+const Rgba kRed{0.85f, 0.1f, 0.08f, 1.0f};
+const Rgba kBlue{0.1f, 0.2f, 0.9f, 1.0f};
+
+// One headless context and renderer for the whole suite.
+class RendererTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    context_ = new HeadlessContext();
+    renderer_ = new Renderer();
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete context_;
+    renderer_ = nullptr;
+    context_ = nullptr;
+  }
+
+  // A grey table with a red 0.2 m cube standing on it at the origin.
+  static DrawList box_on_table(bool with_box = true) {
+    DrawList list;
+    list.table = TablePlane{};
+    if (with_box) {
+      list.add_box(make_pose(Eigen::Vector3d(0.0, 0.0, 0.1)), Eigen::Vector3d::Constant(0.2),
+                   kRed);
+    }
+    return list;
+  }
+  // Looking from the front-left and above (-Y side) at the cube.
+  static Camera camera() {
+    Camera camera;
+    camera.eye = Eigen::Vector3d(-0.2, -1.0, 0.7);
+    camera.target = Eigen::Vector3d(0.0, 0.0, 0.1);
+    return camera;
+  }
+  // Pixel of the W point p_WQ, which must be in view.
+  static const std::uint8_t* pixel_at(const Image& image, const Eigen::Vector3d& p_WQ) {
+    const auto pixel = camera().project_to_pixel(p_WQ, image.width, image.height);
+    EXPECT_TRUE(pixel.has_value());
+    const int x = std::clamp(static_cast<int>(pixel->x()), 0, image.width - 1);
+    const int y = std::clamp(static_cast<int>(pixel->y()), 0, image.height - 1);
+    return image.pixel(x, y);
+  }
+  static int luminance(const std::uint8_t* p) { return (299 * p[0] + 587 * p[1] + 114 * p[2]) / 1000; }
+
+  static HeadlessContext* context_;
+  static Renderer* renderer_;
+};
+HeadlessContext* RendererTest::context_ = nullptr;
+Renderer* RendererTest::renderer_ = nullptr;
+
+TEST_F(RendererTest, ContextIsSoftwareOrGpuOpenGl33) {
+  EXPECT_FALSE(context_->description().empty());
+  EXPECT_GE(epoxy_gl_version(), 33);
+  std::printf("headless context: %s, platform %s\n", context_->description().c_str(),
+              context_->platform().c_str());
+}
+
+TEST_F(RendererTest, RedBoxOnGreyTable) {
+  const Image image = renderer_->render_to_image(box_on_table(), camera(), kWidth, kHeight);
+  ASSERT_EQ(image.width, kWidth);
+  ASSERT_EQ(image.height, kHeight);
+  ASSERT_EQ(image.rgba.size(), static_cast<std::size_t>(kWidth * kHeight * 4));
+
+  // The box's centre and the middle of its top face are red.
+  for (const Eigen::Vector3d& p_WQ : {Eigen::Vector3d(0.0, 0.0, 0.1), Eigen::Vector3d(0.0, 0.0, 0.2)}) {
+    const std::uint8_t* p = pixel_at(image, p_WQ);
+    EXPECT_GT(p[0], 100) << "at " << p_WQ.transpose();
+    EXPECT_GT(p[0], 2 * p[1]);
+    EXPECT_GT(p[0], 2 * p[2]);
+    EXPECT_EQ(p[3], 255);
+  }
+  // The top corners are the background, exactly the clear colour.
+  const Rgba& background = renderer_->options().background;
+  for (const int x : {0, kWidth - 1}) {
+    const std::uint8_t* p = image.pixel(x, 0);
+    EXPECT_NEAR(p[0], background.r * 255.0f, 1.0);
+    EXPECT_NEAR(p[1], background.g * 255.0f, 1.0);
+    EXPECT_NEAR(p[2], background.b * 255.0f, 1.0);
+  }
+  // The bottom corners are the grey table: grey and not the background.
+  for (const int x : {0, kWidth - 1}) {
+    const std::uint8_t* p = image.pixel(x, kHeight - 1);
+    EXPECT_LT(std::abs(p[0] - p[2]), 30);
+    EXPECT_NE(p[2], static_cast<int>(background.b * 255.0f + 0.5f));
+  }
+  // Not blank, not uniform: many distinct colours.
+  std::set<std::uint32_t> colours;
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    colours.insert(image.rgba[i] | image.rgba[i + 1] << 8 | image.rgba[i + 2] << 16);
+  }
+  EXPECT_GT(colours.size(), 100u);
+}
+
+TEST_F(RendererTest, BoxShadowDarkensTheTable) {
+  // A point on the table where the light, passing near the middle of the
+  // top face, lands; it lies in front of the box as seen by the camera.
+  const Eigen::Vector3d light_W = renderer_->options().light_direction_W.normalized();
+  const Eigen::Vector3d p_WTop(0.03, -0.08, 0.2);
+  const Eigen::Vector3d p_WShadow = p_WTop + (-p_WTop.z() / light_W.z()) * light_W;
+  ASSERT_LT(p_WShadow.y(), -0.11);  // not under the box
+
+  const Image with_box = renderer_->render_to_image(box_on_table(true), camera(), kWidth, kHeight);
+  const Image without = renderer_->render_to_image(box_on_table(false), camera(), kWidth, kHeight);
+  const int shadowed = luminance(pixel_at(with_box, p_WShadow));
+  const int lit = luminance(pixel_at(without, p_WShadow));
+  EXPECT_LT(shadowed, 0.75 * lit) << "shadowed " << shadowed << " lit " << lit;
+  // Far from the box the table is the same with or without it.
+  const Eigen::Vector3d p_WAway(-0.5, -0.3, 0.0);
+  EXPECT_NEAR(luminance(pixel_at(with_box, p_WAway)), luminance(pixel_at(without, p_WAway)), 2);
+
+  // With the shadow map off the same spot is lit.
+  RenderOptions options;
+  options.shadow_map_size = 0;
+  Renderer unshadowed(options);
+  const Image no_shadow = unshadowed.render_to_image(box_on_table(true), camera(), kWidth, kHeight);
+  EXPECT_NEAR(luminance(pixel_at(no_shadow, p_WShadow)), lit, 3);
+}
+
+TEST_F(RendererTest, TranslucentItemsDoNotHideOpaqueOnesBehind) {
+  // A translucent blue box between the camera and the red one.
+  DrawList list = box_on_table();
+  const Eigen::Vector3d p_WNear = 0.6 * camera().eye + 0.4 * Eigen::Vector3d(0.0, 0.0, 0.1);
+  list.add_box(make_pose(p_WNear), Eigen::Vector3d::Constant(0.1), Rgba{0.1f, 0.2f, 0.9f, 0.35f});
+  const Image image = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  const std::uint8_t* p = pixel_at(image, Eigen::Vector3d(0.0, 0.0, 0.1));
+  EXPECT_GT(p[0], p[2]) << "red shows through: " << int(p[0]) << " " << int(p[1]) << " "
+                        << int(p[2]);
+  EXPECT_GT(p[0], 70);
+  // ...but is tinted by it.
+  const Image plain = renderer_->render_to_image(box_on_table(), camera(), kWidth, kHeight);
+  const std::uint8_t* q = pixel_at(plain, Eigen::Vector3d(0.0, 0.0, 0.1));
+  EXPECT_GT(p[2], q[2]);
+
+  // Listing the translucent box first gives the same picture.
+  DrawList reordered;
+  reordered.table = list.table;
+  reordered.solids = {list.solids[1], list.solids[0]};
+  const Image again = renderer_->render_to_image(reordered, camera(), kWidth, kHeight);
+  EXPECT_EQ(again.rgba, image.rgba);
+
+  // An opaque box in front does hide the red one.
+  list.solids[1].color.a = 1.0f;
+  const Image hidden = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  const std::uint8_t* h = pixel_at(hidden, Eigen::Vector3d(0.0, 0.0, 0.1));
+  EXPECT_GT(h[2], h[0]);
+}
+
+TEST_F(RendererTest, SameListGivesIdenticalBytes) {
+  DrawList list = box_on_table();
+  list.add_cylinder(make_pose(Eigen::Vector3d(0.3, 0.1, 0.15), rot_x(0.3)), 0.05, 0.3, kBlue);
+  list.add_sphere(Eigen::Vector3d(-0.3, 0.2, 0.1), 0.1, Rgba{0.2f, 0.8f, 0.2f, 1.0f});
+  list.add_box(make_pose(Eigen::Vector3d(0.0, 0.3, 0.1)), Eigen::Vector3d(0.3, 0.2, 0.2),
+               Rgba{1.0f, 1.0f, 0.0f, 0.3f});
+  list.add_line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 0.5), 3.0f, kBlue);
+  const Image first = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  // Something else in between must not leak into the next frame.
+  renderer_->render_to_image(box_on_table(false), camera(), 100, 80);
+  const Image second = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  EXPECT_EQ(first.rgba, second.rgba);
+}
+
+TEST_F(RendererTest, LinesAreDrawnWithTheirWidth) {
+  DrawList list;
+  // A green line across the view behind the box, 8 px wide.
+  const Eigen::Vector3d a(-2.0, 0.5, 0.3);
+  const Eigen::Vector3d b(2.0, 0.5, 0.3);
+  list.add_line(a, b, 8.0f, Rgba{0.0f, 1.0f, 0.0f, 1.0f});
+  const Image image = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  const auto mid = camera().project_to_pixel(0.5 * (a + b), kWidth, kHeight);
+  ASSERT_TRUE(mid && mid->y() > 5 && mid->y() < kHeight - 5);
+  const int x = static_cast<int>(mid->x());
+  const int y = static_cast<int>(mid->y());
+  EXPECT_EQ(image.pixel(x, y)[1], 255);
+  EXPECT_LT(image.pixel(x, y)[0], 5);
+  // 3 px off the centre line is still inside, 7 px off is outside.
+  EXPECT_GT(image.pixel(x, y - 3)[1], 250);
+  EXPECT_LT(image.pixel(x, y - 7)[1], 230);
+}
+
+TEST_F(RendererTest, HighlightDrawsAnOutline) {
+  DrawList list = box_on_table();
+  const Image plain = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  list.solids[0].highlight = true;
+  const Image outlined = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+  // Count pixels of the highlight colour (orange-yellow).
+  const auto count = [](const Image& image) {
+    int n = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+      n += image.rgba[i] > 230 && image.rgba[i + 1] > 160 && image.rgba[i + 2] < 60;
+    }
+    return n;
+  };
+  EXPECT_EQ(count(plain), 0);
+  EXPECT_GT(count(outlined), 200);
+  // The inside of the box is unchanged.
+  EXPECT_EQ(pixel_at(outlined, Eigen::Vector3d(0, 0, 0.1))[0],
+            pixel_at(plain, Eigen::Vector3d(0, 0, 0.1))[0]);
+}
+
+TEST_F(RendererTest, RendersIntoTheCurrentFramebufferLikeIntoAnImage) {
+  // Without MSAA the offscreen image and a caller's framebuffer get the same pixels.
+  RenderOptions options;
+  options.msaa_samples = 1;
+  Renderer renderer(options);
+  const DrawList list = box_on_table();
+  const Image image = renderer.render_to_image(list, camera(), kWidth, kHeight);
+
+  GLuint framebuffer = 0;
+  GLuint color = 0;
+  GLuint depth = 0;
+  glGenFramebuffers(1, &framebuffer);
+  glGenRenderbuffers(1, &color);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kWidth, kHeight);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kWidth, kHeight);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
+  glViewport(0, 0, 7, 5);
+  renderer.render(list, camera(), kWidth, kHeight);
+
+  // The renderer leaves the caller's framebuffer and viewport bound.
+  GLint bound = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  EXPECT_EQ(static_cast<GLuint>(bound), framebuffer);
+  GLint viewport[4] = {};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  EXPECT_EQ(viewport[2], 7);
+  EXPECT_EQ(viewport[3], 5);
+
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(kWidth * kHeight * 4));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, kWidth, kHeight, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteRenderbuffers(1, &color);
+  glDeleteRenderbuffers(1, &depth);
+  EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+  // glReadPixels gives the bottom row first.
+  int differing_rows = 0;
+  for (int y = 0; y < kHeight; ++y) {
+    differing_rows += !std::equal(image.pixel(0, y), image.pixel(0, y) + kWidth * 4,
+                                  pixels.data() + static_cast<std::size_t>(kHeight - 1 - y) * kWidth * 4);
+  }
+  EXPECT_EQ(differing_rows, 0);
+}
+
+TEST_F(RendererTest, RefusesBadSizesAndCameras) {
+  const DrawList list = box_on_table();
+  EXPECT_THROW(renderer_->render_to_image(list, camera(), 0, 10), std::invalid_argument);
+  EXPECT_THROW(renderer_->render_to_image(list, camera(), 10, -1), std::invalid_argument);
+  Camera bad = camera();
+  bad.target = bad.eye;
+  EXPECT_THROW(renderer_->render_to_image(list, bad, 10, 10), std::invalid_argument);
+  // Still usable afterwards.
+  EXPECT_EQ(renderer_->render_to_image(list, camera(), 16, 16).rgba.size(), 16u * 16u * 4u);
+}
+
+TEST_F(RendererTest, PngRoundTripKeepsThePixels) {
+  // A richer scene, also left in the working directory for a look by eye.
+  DrawList list = box_on_table();
+  list.add_cylinder(make_pose(Eigen::Vector3d(0.3, 0.15, 0.15)), 0.06, 0.3, kBlue);
+  list.add_sphere(Eigen::Vector3d(-0.3, 0.2, 0.1), 0.1, Rgba{0.2f, 0.75f, 0.25f, 1.0f});
+  list.add_box(make_pose(Eigen::Vector3d(0.0, 0.35, 0.1)), Eigen::Vector3d(0.3, 0.2, 0.2),
+               Rgba{1.0f, 0.9f, 0.1f, 0.3f});
+  list.add_line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 0.0, 0.0), 3.0f, Rgba{1, 0, 0, 1});
+  list.add_line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.3, 0.0), 3.0f, Rgba{0, 1, 0, 1});
+  list.add_line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 0.3), 3.0f, Rgba{0, 0, 1, 1});
+  list.solids[1].highlight = true;
+  Camera view = camera_preset(CameraView::kIso, list.bounds(), 640.0 / 480.0);
+  const Image image = renderer_->render_to_image(list, view, 640, 480);
+  const std::string path = "render_sample.png";
+  write_png(path, image);
+
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::unique_ptr<stbi_uc, void (*)(void*)> loaded(
+      stbi_load(path.c_str(), &width, &height, &channels, 4), stbi_image_free);
+  ASSERT_NE(loaded, nullptr) << stbi_failure_reason();
+  EXPECT_EQ(width, image.width);
+  EXPECT_EQ(height, image.height);
+  EXPECT_TRUE(std::equal(image.rgba.begin(), image.rgba.end(), loaded.get()));
+}
+
+TEST_F(RendererTest, WritePngNamesThePathOnFailure) {
+  const Image image = renderer_->render_to_image(box_on_table(), camera(), 8, 8);
+  const std::string path = "/nonexistent-dir-for-vdt/picture.png";
+  try {
+    write_png(path, image);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(write_png("empty.png", Image{}), std::runtime_error);
+}
+
+TEST(HeadlessContext, TwoContextsCoexist) {
+  HeadlessContext first;
+  {
+    HeadlessContext second;
+    Renderer renderer;
+    EXPECT_EQ(renderer.render_to_image(DrawList{}, Camera{}, 4, 4).rgba.size(), 64u);
+  }
+  // Destroying the second must leave the first (and the shared display) usable.
+  first.make_current();
+  Renderer renderer;
+  const Image image = renderer.render_to_image(DrawList{}, Camera{}, 4, 4);
+  EXPECT_EQ(image.pixel(0, 0)[0],
+            static_cast<std::uint8_t>(renderer.options().background.r * 255.0f + 0.5f));
+}
+
+}  // namespace
+}  // namespace vdt::render
