@@ -23,8 +23,7 @@ const std::string kGoodLine =
     R"({"t": 0.5, "palm": {"position": [1, 2, 3], "quaternion": [1, 0, 0, 0]}, "flex": [0, 0, 0, 0, 0]})";
 
 std::string data_path(const std::string& file) {
-  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "data" / "hand" / file)
-      .string();
+  return (std::filesystem::path(VDT_TEST_DATA_DIR) / "hand" / file).string();
 }
 
 std::vector<HandSample> read_all(const std::string& text, bool skip = false,
