@@ -1,0 +1,377 @@
+#include "vdt/world/collision.hpp"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "vdt/core/units.hpp"
+
+namespace vdt {
+
+namespace {
+
+/// Sides of the polygon that stands in for a round hole.
+constexpr int kHoleSides = 32;
+
+CollisionShape make_box(const Vector3d& size, const Isometry3d& X_BG) {
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Box;
+  s.geometry = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
+  s.X_BG = X_BG;
+  s.half_G = 0.5 * size;
+  return s;
+}
+
+CollisionShape make_cylinder(double radius, double length, const Isometry3d& X_BG) {
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Cylinder;
+  s.geometry = std::make_shared<fcl::Cylinderd>(radius, length);
+  s.X_BG = X_BG;
+  s.half_G = Vector3d(radius, radius, 0.5 * length);
+  return s;
+}
+
+// A prism over the convex polygon `xy` (counter-clockwise) from z0 to z1.
+CollisionShape make_prism(const std::vector<Eigen::Vector2d>& xy, double z0, double z1) {
+  const int m = static_cast<int>(xy.size());
+  auto vertices = std::make_shared<std::vector<Vector3d>>();
+  for (const auto& p : xy) vertices->emplace_back(p.x(), p.y(), z1);
+  for (const auto& p : xy) vertices->emplace_back(p.x(), p.y(), z0);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->push_back(m);  // top, counter-clockwise seen from above
+  for (int i = 0; i < m; ++i) faces->push_back(i);
+  faces->push_back(m);  // bottom, reversed
+  for (int i = m - 1; i >= 0; --i) faces->push_back(m + i);
+  for (int i = 0; i < m; ++i) {  // sides
+    const int j = (i + 1) % m;
+    faces->insert(faces->end(), {4, i, m + i, m + j, j});
+  }
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Convex;
+  s.geometry = std::make_shared<fcl::Convexd>(vertices, m + 2, faces);
+  Eigen::AlignedBox3d box;
+  for (const auto& v : *vertices) box.extend(v);
+  s.center_G = box.center();
+  s.half_G = 0.5 * box.sizes();
+  s.vertices_G = *vertices;
+  return s;
+}
+
+// Where the ray from the centre at angle `theta` leaves the rectangle |x| <= hx, |y| <= hy.
+Eigen::Vector2d ray_to_rectangle(double theta, double hx, double hy) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double tx = std::abs(c) > 1e-15 ? hx / std::abs(c) : 1e300;
+  const double ty = std::abs(s) > 1e-15 ? hy / std::abs(s) : 1e300;
+  const double t = std::min(tx, ty);
+  return {t * c, t * s};
+}
+
+std::vector<CollisionShape> block_with_hole_shapes(const SceneObject& o) {
+  std::vector<CollisionShape> shapes;
+  const double hx = 0.5 * o.size.x(), hy = 0.5 * o.size.y(), h = o.size.z();
+  const double z0 = h - o.hole_depth;
+  // The floor under the hole.
+  shapes.push_back(make_box(Vector3d(o.size.x(), o.size.y(), z0), make_pose(Vector3d(0, 0, 0.5 * z0))));
+  // Wedges around a polygon whose edges touch the hole's circle from outside,
+  // so the modelled hole is nowhere narrower than the round one.
+  const double r_vertex = o.hole_radius / std::cos(kPi / kHoleSides);
+  const double corner_angles[4] = {std::atan2(hy, hx), std::atan2(hy, -hx),
+                                   std::atan2(-hy, -hx) + 2 * kPi, std::atan2(-hy, hx) + 2 * kPi};
+  for (int k = 0; k < kHoleSides; ++k) {
+    const double t0 = 2 * kPi * k / kHoleSides, t1 = 2 * kPi * (k + 1) / kHoleSides;
+    std::vector<Eigen::Vector2d> poly;
+    poly.emplace_back(r_vertex * std::cos(t0), r_vertex * std::sin(t0));
+    poly.push_back(ray_to_rectangle(t0, hx, hy));
+    for (double a : corner_angles) {
+      const double a_norm = a >= 2 * kPi ? a - 2 * kPi : a;
+      if (a_norm > t0 + 1e-12 && a_norm < t1 - 1e-12)
+        poly.emplace_back(hx * (std::cos(a_norm) > 0 ? 1 : -1), hy * (std::sin(a_norm) > 0 ? 1 : -1));
+    }
+    poly.push_back(ray_to_rectangle(t1, hx, hy));
+    poly.emplace_back(r_vertex * std::cos(t1), r_vertex * std::sin(t1));
+    shapes.push_back(make_prism(poly, z0, h));
+  }
+  return shapes;
+}
+
+// World box of a shape posed at X_WG.
+AlignedBox3d world_box(const CollisionShape& s, const Isometry3d& X_WG) {
+  const Vector3d c = X_WG * s.center_G;
+  const Vector3d e = X_WG.linear().cwiseAbs() * s.half_G;
+  return AlignedBox3d(c - e, c + e);
+}
+
+// Lowest world z of a shape posed at X_WG.
+double lowest_z(const CollisionShape& s, const Isometry3d& X_WG) {
+  const Matrix3d& R = X_WG.linear();
+  const double cz = X_WG.translation().z();
+  switch (s.kind) {
+    case CollisionShape::Kind::Box:
+      return cz - (std::abs(R(2, 0)) * s.half_G.x() + std::abs(R(2, 1)) * s.half_G.y() +
+                   std::abs(R(2, 2)) * s.half_G.z());
+    case CollisionShape::Kind::Cylinder: {
+      const double az = std::abs(R(2, 2));
+      return cz - (az * s.half_G.z() + s.half_G.x() * std::sqrt(std::max(0.0, 1 - az * az)));
+    }
+    case CollisionShape::Kind::Convex: {
+      double z = 1e300;
+      for (const auto& v : s.vertices_G) z = std::min(z, (X_WG * v).z());
+      return z;
+    }
+  }
+  return cz;
+}
+
+}  // namespace
+
+std::vector<CollisionShape> object_shapes(const SceneObject& o) {
+  switch (o.shape) {
+    case ObjectShape::Box:
+      return {make_box(o.size, make_pose(Vector3d(0, 0, 0.5 * o.size.z())))};
+    case ObjectShape::Cylinder:
+      return {make_cylinder(o.radius, o.length, make_pose(Vector3d(0, 0, 0.5 * o.length)))};
+    case ObjectShape::BlockWithHole:
+      return block_with_hole_shapes(o);
+  }
+  return {};
+}
+
+std::vector<CollisionShape> component_shapes(const Component& c) {
+  std::vector<CollisionShape> shapes;
+  for (const Geometry& g : c.geometry) {
+    if (g.shape == Geometry::Shape::Box)
+      shapes.push_back(make_box(g.size, g.X_LG));
+    else
+      shapes.push_back(make_cylinder(g.radius, g.length, g.X_LG));
+  }
+  return shapes;
+}
+
+CollisionWorld::CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects) {
+  for (const Component& c : robot.components) bodies_.push_back({c.name, component_shapes(c), {}, {}, {}});
+  num_robot_ = static_cast<int>(bodies_.size());
+  for (const SceneObject& o : objects) bodies_.push_back({o.name, object_shapes(o), {}, {}, {}});
+  for (Body& b : bodies_) b.shape_aabbs.resize(b.shapes.size());
+  for (int i = 0; i < num_bodies(); ++i) set_pose(i, Isometry3d::Identity());
+  for (size_t i = 0; i < objects.size(); ++i) set_pose(object_body(static_cast<int>(i)), objects[i].X_WO);
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+const std::string& CollisionWorld::name(int body) const {
+  return body == kTable ? table_name_ : bodies_[body].name;
+}
+
+void CollisionWorld::set_pose(int body, const Isometry3d& X_WB) {
+  Body& b = bodies_[body];
+  b.X_WB = X_WB;
+  b.aabb.setEmpty();
+  for (size_t k = 0; k < b.shapes.size(); ++k) {
+    b.shape_aabbs[k] = world_box(b.shapes[k], X_WB * b.shapes[k].X_BG);
+    b.aabb.extend(b.shape_aabbs[k]);
+  }
+}
+
+void CollisionWorld::set_robot(const RobotFrames& frames) {
+  for (int i = 0; i < num_robot_; ++i) set_pose(i, frames.X_WL[i]);
+}
+
+double CollisionWorld::table_clearance(int body) const {
+  const Body& b = bodies_[body];
+  if (b.shapes.empty()) return 1e300;
+  double z = 1e300;
+  for (const CollisionShape& s : b.shapes) z = std::min(z, lowest_z(s, b.X_WB * s.X_BG));
+  return z;
+}
+
+bool CollisionWorld::collide(int a, int b) const {
+  if (a == kTable) std::swap(a, b);
+  if (b == kTable) return bodies_[a].aabb.min().z() < 0 && table_clearance(a) < 0;
+  const Body& A = bodies_[a];
+  const Body& B = bodies_[b];
+  if (!A.aabb.intersects(B.aabb)) return false;
+  fcl::CollisionRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  for (size_t i = 0; i < A.shapes.size(); ++i) {
+    if (!A.shape_aabbs[i].intersects(B.aabb)) continue;
+    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
+    for (size_t j = 0; j < B.shapes.size(); ++j) {
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      fcl::CollisionResultd result;
+      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
+                   B.X_WB * B.shapes[j].X_BG, request, result);
+      if (result.isCollision()) return true;
+    }
+  }
+  return false;
+}
+
+double CollisionWorld::penetration(int a, int b) const {
+  if (b == kTable) return std::max(0.0, -table_clearance(a));
+  if (a == kTable) return std::max(0.0, -table_clearance(b));
+  const Body& A = bodies_[a];
+  const Body& B = bodies_[b];
+  if (!A.aabb.intersects(B.aabb)) return 0;
+  fcl::CollisionRequestd request(1, true);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  double depth = 0;
+  for (size_t i = 0; i < A.shapes.size(); ++i) {
+    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
+    for (size_t j = 0; j < B.shapes.size(); ++j) {
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      fcl::CollisionResultd result;
+      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
+                   B.X_WB * B.shapes[j].X_BG, request, result);
+      if (result.isCollision() && result.numContacts() > 0)
+        depth = std::max(depth, result.getContact(0).penetration_depth);
+      else if (result.isCollision())
+        depth = std::max(depth, 1e-9);
+    }
+  }
+  return depth;
+}
+
+double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) const {
+  if (a == kTable) std::swap(a, b), std::swap(p_a, p_b);
+  if (b == kTable) {
+    // Lowest point of a, and its foot on the table.
+    const Body& A = bodies_[a];
+    double best = 1e300;
+    Vector3d lowest = Vector3d::Zero();
+    for (const CollisionShape& s : A.shapes) {
+      const Isometry3d X_WG = A.X_WB * s.X_BG;
+      const double z = lowest_z(s, X_WG);
+      if (z < best) {
+        best = z;
+        lowest = X_WG.translation();
+        lowest.z() = z;
+      }
+    }
+    if (p_a) *p_a = lowest;
+    if (p_b) *p_b = Vector3d(lowest.x(), lowest.y(), 0);
+    return std::max(0.0, best);
+  }
+  const Body& A = bodies_[a];
+  const Body& B = bodies_[b];
+  fcl::DistanceRequestd request(true);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  request.distance_tolerance = 1e-9;
+  double best = 1e300;
+  for (size_t i = 0; i < A.shapes.size(); ++i) {
+    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
+    for (size_t j = 0; j < B.shapes.size(); ++j) {
+      // Boxes farther apart than the best distance so far cannot be nearer.
+      const AlignedBox3d& ba = A.shape_aabbs[i];
+      const AlignedBox3d& bb = B.shape_aabbs[j];
+      const Vector3d gap = (ba.min() - bb.max()).cwiseMax(bb.min() - ba.max()).cwiseMax(0.0);
+      if (gap.norm() >= best) continue;
+      fcl::DistanceResultd result;
+      fcl::distance(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
+                    B.X_WB * B.shapes[j].X_BG, request, result);
+      const double d = std::max(0.0, result.min_distance);
+      if (d < best) {
+        best = d;
+        if (p_a) *p_a = result.nearest_points[0];
+        if (p_b) *p_b = result.nearest_points[1];
+      }
+      if (best == 0) return 0;
+    }
+  }
+  return best;
+}
+
+RobotCollisionRules::RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world)
+    : against_table_(world.num_robot_bodies(), false), held_against_(world.num_robot_bodies(), false) {
+  // Components carried by J2 or later can reach the table; those below stand on it.
+  const int n = world.num_robot_bodies();
+  for (int i = 0; i < n; ++i) {
+    bool moves = false;
+    for (int k = i; k >= 0; k = robot.components[k].parent)
+      if (robot.components[k].joint == JointType::Revolute && robot.components[k].joint_index >= 1)
+        moves = true;
+    against_table_[i] = moves;
+    held_against_[i] = i != robot.hand_index && i != robot.finger_index[0] &&
+                       i != robot.finger_index[1];
+  }
+}
+
+template <typename Visit>
+void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held, Visit&& visit) const {
+  const int n_robot = world.num_robot_bodies();
+  const int n_objects = world.num_bodies() - n_robot;
+  const int held_body = held >= 0 ? world.object_body(held) : -2;
+  for (int i = 0; i < n_robot; ++i) {
+    if (against_table_[i] && !visit(i, kTable)) return;
+    for (int o = 0; o < n_objects; ++o) {
+      const int ob = world.object_body(o);
+      if (ob == held_body) {
+        if (held_against_[i] && !visit(ob, i)) return;
+        continue;
+      }
+      if (!visit(i, ob)) return;
+    }
+  }
+  if (held_body >= 0) {
+    if (!visit(held_body, kTable)) return;
+    for (int o = 0; o < n_objects; ++o) {
+      const int ob = world.object_body(o);
+      if (ob != held_body && !visit(held_body, ob)) return;
+    }
+  }
+}
+
+std::optional<ContactPair> RobotCollisionRules::first_collision(const CollisionWorld& world,
+                                                                 int held) const {
+  std::optional<ContactPair> hit;
+  for_each_pair(world, held, [&](int a, int b) {
+    if (world.collide(a, b)) {
+      hit = ContactPair{a, b};
+      return false;
+    }
+    return true;
+  });
+  return hit;
+}
+
+std::vector<std::pair<ContactPair, double>> RobotCollisionRules::all_collisions(
+    const CollisionWorld& world, int held) const {
+  std::vector<std::pair<ContactPair, double>> out;
+  for_each_pair(world, held, [&](int a, int b) {
+    if (world.collide(a, b)) out.push_back({ContactPair{a, b}, world.penetration(a, b)});
+    return true;
+  });
+  return out;
+}
+
+double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, double horizon,
+                                         ContactPair* pair, Vector3d* p_moving,
+                                         Vector3d* p_other) const {
+  double best = 1e300;
+  for_each_pair(world, held, [&](int a, int b) {
+    if (b == kTable) {
+      if (world.aabb(a).min().z() > std::min(horizon, best)) return true;
+    } else {
+      const AlignedBox3d& ba = world.aabb(a);
+      const AlignedBox3d& bb = world.aabb(b);
+      const Vector3d gap = (ba.min() - bb.max()).cwiseMax(bb.min() - ba.max()).cwiseMax(0.0);
+      if (gap.norm() > std::min(horizon, best)) return true;
+    }
+    Vector3d pa, pb;
+    const double d = world.distance(a, b, &pa, &pb);
+    if (d < best) {
+      best = d;
+      if (pair) *pair = {a, b};
+      if (p_moving) *p_moving = pa;
+      if (p_other) *p_other = pb;
+    }
+    return best > 0;
+  });
+  return best;
+}
+
+}  // namespace vdt

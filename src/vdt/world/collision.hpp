@@ -1,0 +1,133 @@
+#pragma once
+/// Collision and distance queries between the robot's components, the scene's
+/// objects and the table (the plane z = 0), on FCL. Each body is a set of
+/// convex shapes; a world-axis-aligned box per body and per shape culls pairs
+/// before FCL's narrow phase. Bodies are posed by the caller; queries are
+/// const and allocate nothing.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vdt/robot/kinematics.hpp"
+#include "vdt/world/scene.hpp"
+
+namespace fcl {
+template <typename S>
+class CollisionGeometry;
+}
+
+namespace vdt {
+
+using Eigen::AlignedBox3d;
+
+/// Index meaning "the table" where a body index is expected.
+inline constexpr int kTable = -1;
+
+/// A convex shape of a body.
+struct CollisionShape {
+  std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+  Isometry3d X_BG = Isometry3d::Identity();  ///< pose in the body frame
+  Vector3d center_G = Vector3d::Zero();      ///< centre of its local bounding box, in G [m]
+  Vector3d half_G = Vector3d::Zero();        ///< half extents of its local bounding box [m]
+  std::vector<Vector3d> vertices_G;          ///< convex pieces: their vertices (for the table)
+  enum class Kind { Box, Cylinder, Convex } kind = Kind::Box;
+};
+
+/// Convex shapes of a scene object in its frame O (a block with a hole becomes
+/// wedge prisms around a polygon circumscribing the hole, plus a floor).
+std::vector<CollisionShape> object_shapes(const SceneObject& object);
+
+/// Shapes of a robot component in its frame L.
+std::vector<CollisionShape> component_shapes(const Component& component);
+
+/// The robot and the objects as collision bodies.
+class CollisionWorld {
+ public:
+  /// Bodies 0 .. robot.components.size()-1 are the robot's components, then
+  /// one body per object, in the scene's order.
+  CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects);
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  int num_robot_bodies() const { return num_robot_; }
+  int object_body(int object) const { return num_robot_ + object; }
+  /// Name of a body, for reports ("hand", "object2", "table").
+  const std::string& name(int body) const;
+
+  /// Poses a body (X_WB [m]) and updates its bounding boxes.
+  void set_pose(int body, const Isometry3d& X_WB);
+  /// Poses every robot component from forward kinematics.
+  void set_robot(const RobotFrames& frames);
+  const Isometry3d& pose(int body) const { return bodies_[body].X_WB; }
+  /// World-axis-aligned bounding box of a body.
+  const AlignedBox3d& aabb(int body) const { return bodies_[body].aabb; }
+
+  /// Whether two bodies (or a body and kTable) overlap.
+  bool collide(int a, int b) const;
+  /// Penetration depth [m] of two overlapping bodies (largest over their
+  /// shape pairs); 0 when apart.
+  double penetration(int a, int b) const;
+  /// Distance [m] between two bodies, with the nearest points in W; 0 when they
+  /// overlap. b may be kTable.
+  double distance(int a, int b, Vector3d* p_a = nullptr, Vector3d* p_b = nullptr) const;
+  /// Height [m] of a body's lowest point above the table (negative below it).
+  double table_clearance(int body) const;
+
+ private:
+  struct Body {
+    std::string name;
+    std::vector<CollisionShape> shapes;
+    Isometry3d X_WB = Isometry3d::Identity();
+    AlignedBox3d aabb;
+    std::vector<AlignedBox3d> shape_aabbs;
+  };
+  std::vector<Body> bodies_;
+  int num_robot_ = 0;
+  std::string table_name_ = "table";
+};
+
+/// A pair of bodies in contact (b may be kTable).
+struct ContactPair {
+  int a = 0;
+  int b = 0;
+};
+
+/// Rules for what the moving robot must not touch: its components (except the
+/// ones fixed to the table) against the objects and the table, and a held
+/// object against everything but the hand and fingers. Self-collision of the
+/// arm is not checked (the joint ranges keep the RV-M1's links apart).
+class RobotCollisionRules {
+ public:
+  RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world);
+
+  /// The first pair that penetrates, with `held` (object index or -1) moving
+  /// with the hand. The world must be posed.
+  std::optional<ContactPair> first_collision(const CollisionWorld& world, int held) const;
+  /// Every penetrating pair and its depth [m].
+  std::vector<std::pair<ContactPair, double>> all_collisions(const CollisionWorld& world,
+                                                             int held) const;
+  /// Smallest distance [m] between the moving set and the rest, with the pair;
+  /// only pairs whose boxes lie within `horizon` [m] are measured.
+  double min_distance(const CollisionWorld& world, int held, double horizon,
+                      ContactPair* pair = nullptr, Vector3d* p_moving = nullptr,
+                      Vector3d* p_other = nullptr) const;
+
+  /// Whether robot component `component` is checked against the table.
+  bool checks_table(int component) const { return against_table_[component]; }
+  /// Whether a held object is checked against robot component `component`.
+  bool held_checks(int component) const { return held_against_[component]; }
+
+ private:
+  template <typename Visit>
+  void for_each_pair(const CollisionWorld& world, int held, Visit&& visit) const;
+
+  std::vector<bool> against_table_;
+  std::vector<bool> held_against_;
+};
+
+}  // namespace vdt

@@ -1,0 +1,94 @@
+#include "vdt/world/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vdt/core/units.hpp"
+
+namespace vdt {
+namespace {
+
+// The example of issue 3, with object2 added so its goal resolves.
+const char* kScene = R"({"format": "vdt-scene", "version": 1,
+ "units": {"length": "mm", "angle": "deg"},
+ "robot": {"model": "rv-m1", "tool_length": 110, "joints": [0, 0, 0, 0, 0]},
+ "objects": [
+   {"name": "object1", "shape": "box", "size": [30, 30, 30],
+    "position": [300, 200, 0], "rpy": [0, 0, 0], "movable": true},
+   {"name": "object2", "shape": "box", "size": [20, 20, 20],
+    "position": [300, 300, 0], "movable": true, "color": [0.9, 0.2, 0.2]},
+   {"name": "shaft", "shape": "cylinder", "radius": 14, "length": 30,
+    "position": [-120, 280, 0], "movable": true},
+   {"name": "block", "shape": "block_with_hole", "size": [80, 80, 120],
+    "hole_radius": 14.5, "hole_depth": 100, "position": [0, 300, 0],
+    "movable": false}
+ ],
+ "goals": [{"type": "on_top_of", "object": "object2", "support": "object1",
+            "tolerance": 2}]
+})";
+
+TEST(Scene, ParsesTheIssueExample) {
+  const Scene s = parse_scene(Json::parse(kScene), "example.json");
+  ASSERT_EQ(s.objects.size(), 4u);
+  EXPECT_EQ(s.objects[0].shape, ObjectShape::Box);
+  EXPECT_TRUE(s.objects[0].size.isApprox(Vector3d(0.03, 0.03, 0.03)));
+  EXPECT_TRUE(s.objects[0].X_WO.translation().isApprox(Vector3d(0.3, 0.2, 0)));
+  EXPECT_EQ(s.objects[2].shape, ObjectShape::Cylinder);
+  EXPECT_DOUBLE_EQ(s.objects[2].radius, 0.014);
+  EXPECT_EQ(s.objects[3].shape, ObjectShape::BlockWithHole);
+  EXPECT_DOUBLE_EQ(s.objects[3].hole_depth, 0.1);
+  EXPECT_FALSE(s.objects[3].movable);
+  EXPECT_DOUBLE_EQ(s.tool_length, 0.110);
+  ASSERT_EQ(s.goals.size(), 1u);
+  EXPECT_EQ(s.goals[0].type, GoalType::OnTopOf);
+  EXPECT_DOUBLE_EQ(s.goals[0].tolerance, 0.002);
+  EXPECT_EQ(s.find("shaft"), 2);
+}
+
+std::string error_after(const std::function<void(Json&)>& edit) {
+  Json j = Json::parse(kScene);
+  edit(j);
+  try {
+    parse_scene(j, "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, MalformedScenesNameFileFieldAndValue) {
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["size"][2] = -1; }),
+            "s.json: objects[0].size: sizes must be positive, got -1");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][1]["name"] = "object1"; }),
+            "s.json: objects[1].name: duplicate object name \"object1\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["mass"] = 1; }),
+            "s.json: objects[0].mass: unknown field");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["position"] = {1, "x", 2}; }),
+            "s.json: objects[0].position[1]: expected a number, got \"x\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["radius"] = "wide"; }),
+            "s.json: objects[2].radius: expected a number, got \"wide\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["shape"] = "sphere"; }),
+            "s.json: objects[2].shape: unknown value \"sphere\", expected one of \"box\", "
+            "\"cylinder\", \"block_with_hole\"");
+  EXPECT_EQ(error_after([](Json& j) { j["goals"][0]["support"] = "table"; }),
+            "s.json: goals[0].support: unknown object \"table\"");
+  EXPECT_EQ(error_after([](Json& j) { j["units"]["length"] = "m"; }),
+            "s.json: units.length: unsupported unit \"m\", expected \"mm\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][3]["hole_radius"] = 45; }),
+            "s.json: objects[3].hole_radius: the hole must fit inside the block's top face");
+  EXPECT_EQ(error_after([](Json& j) { j["robot"]["joints"] = {0, 0, 0}; }),
+            "s.json: robot.joints: expected 5 numbers, got 3");
+  EXPECT_EQ(error_after([](Json& j) { j.erase("objects"); }),
+            "s.json: objects: missing required field");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["aux_lines"] = "some"; }),
+            "s.json: objects[0].aux_lines: unknown value \"some\", expected one of \"auto\", \"none\"");
+}
+
+TEST(Scene, NonFiniteNumbersAreRefused) {
+  // JSON has no NaN literal; nlohmann can still hold one when built in code.
+  Json j = Json::parse(kScene);
+  j["objects"][0]["position"][0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(parse_scene(j, "s.json"), InputError);
+}
+
+}  // namespace
+}  // namespace vdt
