@@ -129,7 +129,11 @@ TEST_F(Collision, RobotRulesFindTheTouchingLinkAndIgnoreTheBase) {
   // Hand pointing down onto the box: the fingers hit it.
   const IkResult ik = solve_ik(robot, Pose5{Vector3d(0, 0.38, 0.02), -kPi / 2, 0}, Joints{});
   ASSERT_TRUE(ik.ok());
+  // Open 60 mm the fingers straddle the 30 mm box; closed to 20 mm they hit it.
   forward_kinematics(robot, ik.q, 0.06, frames);
+  w.set_robot(frames);
+  EXPECT_FALSE(rules.first_collision(w, -1).has_value());
+  forward_kinematics(robot, ik.q, 0.02, frames);
   w.set_robot(frames);
   const auto hit = rules.first_collision(w, -1);
   ASSERT_TRUE(hit.has_value());
