@@ -8,7 +8,7 @@ function(vdt_add_test module)
     VDT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     VDT_SOURCE_DATA_DIR="${VDT_SOURCE_DATA_DIR}"
     VDT_CLI_PATH="$<TARGET_FILE:vdt>")
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(module IN ITEMS core robot hand world render teach program experiment cli gui)

@@ -44,6 +44,10 @@ TEST(JsonReader, SyntaxErrorsGiveALineNumber) {
   EXPECT_EQ(msg.rfind("bad.json:3: invalid JSON", 0), 0u) << msg;
 }
 
+TEST(JsonReader, HugeNumbersAreAnInputError) {
+  EXPECT_THROW(parse_json(R"({"a": 1e999})", {"big.json"}), InputError);
+}
+
 TEST(JsonReader, NonObjectIsRefused) {
   const Json j = Json::array();
   EXPECT_THROW(JsonReader(j, {"x"}), InputError);

@@ -47,6 +47,11 @@ Json parse_json(const std::string& text, const InputLocation& where) {
     // nlohmann prefixes "[json.exception.parse_error.101] parse error at line ..: "
     if (auto pos = msg.find("parse error"); pos != std::string::npos) msg = msg.substr(pos);
     throw InputError(at, "invalid JSON: " + msg);
+  } catch (const Json::exception& e) {
+    // e.g. a number too large for a double (1e999)
+    std::string msg = e.what();
+    if (auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
+    throw InputError(where, "invalid JSON: " + msg);
   }
 }
 
