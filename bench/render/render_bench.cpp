@@ -22,7 +22,7 @@ constexpr int kHeight = 720;
 constexpr double kBudgetFps = 60.0;
 
 // An arm-like chain of links and joints, a rack of parts, a translucent grasp
-// zone, axes and a table: 61 primitives.
+// zone, axes and a table: 60 primitives.
 DrawList make_scene() {
   DrawList list;
   list.table = vdt::render::TablePlane{};
@@ -55,6 +55,10 @@ DrawList make_scene() {
     list.add_cylinder(vdt::make_pose({0.35 + 0.03 * (i % 3), 0.1 + 0.04 * (i / 3), 0.03}), 0.008,
                       0.06, Rgba{0.6f, 0.6f, 0.62f, 1});
   }
+  // Three balls waiting on a tray.
+  for (int i = 0; i < 3; ++i) {
+    list.add_sphere({-0.35 + 0.06 * i, 0.15, 0.03}, 0.03, Rgba{0.85f, 0.2f, 0.2f, 1});
+  }
   // A translucent grasp zone, a highlighted part, three axes and a path.
   list.add_box(vdt::make_pose({0.0, 0.45, 0.05}), {0.12, 0.12, 0.1}, Rgba{0.2f, 0.9f, 0.3f, 0.25f});
   list.solids[10].highlight = true;
@@ -78,11 +82,13 @@ void BM_RenderFrame(benchmark::State& state) {
   vdt::render::HeadlessContext context;
   vdt::render::RenderOptions options;
   options.msaa_samples = static_cast<int>(state.range(0));
+  options.shadow_map_size = static_cast<int>(state.range(1));
   vdt::render::Renderer renderer(options);
   const DrawList list = make_scene();
   const Camera camera =
       vdt::render::camera_preset(CameraView::kIso, list.bounds(), double(kWidth) / kHeight);
   state.SetLabel(context.description());
+  renderer.render_to_image(list, camera, kWidth, kHeight);  // first-frame set-up
   for (auto _ : state) {
     const vdt::render::Image image = renderer.render_to_image(list, camera, kWidth, kHeight);
     benchmark::DoNotOptimize(image.rgba.data());
@@ -90,6 +96,14 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["primitives"] = static_cast<double>(list.solids.size() + list.lines.size() + 1);
   report(state);
 }
-BENCHMARK(BM_RenderFrame)->ArgName("msaa")->Arg(4)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Default options (4x MSAA, 2048^2 shadow map), then without MSAA, then
+// without MSAA and shadows, to show what each costs.
+BENCHMARK(BM_RenderFrame)
+    ->ArgNames({"msaa", "shadow"})
+    ->Args({4, 2048})
+    ->Args({1, 2048})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

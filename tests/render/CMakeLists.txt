@@ -1,10 +1,5 @@
 vdt_add_test(render vdt::render)
 
-# vdt_add_test globs ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp, which from
-# this directory is tests/render/render/; name the files here explicitly (a
-# file listed twice is built once).
-file(GLOB render_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-target_sources(test_render PRIVATE ${render_test_sources})
 # stb_image.h reads PNGs back; epoxy lets a test bind its own framebuffer.
 pkg_check_modules(VDT_TEST_EPOXY REQUIRED IMPORTED_TARGET epoxy)
 target_include_directories(test_render SYSTEM PRIVATE ${VDT_STB_INCLUDE_DIR})

@@ -330,6 +330,14 @@ TEST_F(RendererTest, WritePngNamesThePathOnFailure) {
   EXPECT_THROW(write_png("empty.png", Image{}), std::runtime_error);
 }
 
+TEST(HeadlessContext, RendererNeedsACurrentContextAndALight) {
+  EXPECT_THROW(Renderer{}, std::runtime_error);
+  HeadlessContext context;
+  RenderOptions options;
+  options.light_direction_W.setZero();
+  EXPECT_THROW(Renderer{options}, std::invalid_argument);
+}
+
 TEST(HeadlessContext, TwoContextsCoexist) {
   HeadlessContext first;
   {

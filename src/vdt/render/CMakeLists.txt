@@ -10,6 +10,7 @@ add_library(vdt_render
   renderer.cpp
   shaders.cpp
   headless_context.cpp
+  current_context.cpp
   png.cpp)
 add_library(vdt::render ALIAS vdt_render)
 target_include_directories(vdt_render PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -8,10 +8,8 @@
 
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "vdt/render/renderer.hpp"
 
@@ -66,33 +64,10 @@ bool has_extension(const char* extensions, const char* name) {
   return false;
 }
 
-// EGL displays are per process: eglTerminate on one would end the contexts of
-// every other HeadlessContext on it, so the displays are reference-counted.
-std::mutex display_mutex;
-std::vector<std::pair<EGLDisplay, int>> display_users;
-
-void retain_display(EGLDisplay display) {
-  const std::lock_guard lock(display_mutex);
-  for (auto& [known, users] : display_users) {
-    if (known == display) {
-      ++users;
-      return;
-    }
-  }
-  display_users.emplace_back(display, 1);
-}
-
-void release_display(EGLDisplay display) {
-  const std::lock_guard lock(display_mutex);
-  for (auto it = display_users.begin(); it != display_users.end(); ++it) {
-    if (it->first == display && --it->second == 0) {
-      display_users.erase(it);
-      eglTerminate(display);
-      return;
-    }
-  }
-}
-
+// EGL displays are per process and shared by all contexts on them:
+// eglTerminate would end every other HeadlessContext's context and unload the
+// driver (whose next start costs an LLVM set-up). So a display, once
+// initialised, stays so until the process ends; only contexts are destroyed.
 // One attempt at a display: returns it initialised, or EGL_NO_DISPLAY with
 // `failure` describing why.
 EGLDisplay try_initialize(EGLDisplay display, const std::string& call, std::string& failure) {
@@ -152,9 +127,8 @@ HeadlessContext::HeadlessContext() : state_(std::make_unique<State>()) {
     throw std::runtime_error("EGL: no display could be initialised: " + failure);
   }
   state_->display = display;
-  retain_display(display);
 
-  // From here on, failures release the display again.
+  // From here on, failures destroy the context again.
   try {
     if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) {
       throw_egl_error("eglBindAPI(EGL_OPENGL_API)");
@@ -193,7 +167,6 @@ HeadlessContext::HeadlessContext() : state_(std::make_unique<State>()) {
     if (state_->context != EGL_NO_CONTEXT) {
       eglDestroyContext(display, state_->context);
     }
-    release_display(display);
     throw;
   }
 }
@@ -204,7 +177,6 @@ HeadlessContext::~HeadlessContext() {
     eglMakeCurrent(state_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
   eglDestroyContext(state_->display, state_->context);
-  release_display(state_->display);
 }
 
 void HeadlessContext::make_current() {

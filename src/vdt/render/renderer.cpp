@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "vdt/core/units.hpp"
+#include "vdt/render/current_context.hpp"
 #include "vdt/render/shaders.hpp"
 
 namespace vdt::render {
@@ -383,9 +384,12 @@ struct Renderer::Gpu {
   }
 };
 
-Renderer::Renderer(RenderOptions options) : options_(std::move(options)), gpu_(std::make_unique<Gpu>()) {
+Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   // A current context of at least OpenGL 3.3 is needed.
-  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  const char* version = nullptr;
+  if (internal::has_current_gl_context()) {
+    version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  }
   if (version == nullptr) {
     throw std::runtime_error("Renderer: no current OpenGL context");
   }
@@ -393,6 +397,14 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)), gpu_(s
     throw std::runtime_error(std::string("Renderer: needs desktop OpenGL 3.3, context is ") +
                              version);
   }
+  if (!options_.light_direction_W.allFinite() || !(options_.light_direction_W.norm() > 0.0)) {
+    std::ostringstream message;
+    message << "Renderer: light_direction_W must be finite and non-zero, got ("
+            << options_.light_direction_W.transpose() << ")";
+    throw std::invalid_argument(message.str());
+  }
+  // GL objects exist (and are deleted by ~Gpu) only past the checks above.
+  gpu_ = std::make_unique<Gpu>();
   Gpu& gpu = *gpu_;
 
   // Programs.

@@ -47,7 +47,8 @@ class HeadlessContext {
   /// naming the EGL call and error code, e.g.
   /// "EGL: eglInitialize failed (EGL_NOT_INITIALIZED)".
   HeadlessContext();
-  /// Releases and destroys the context.
+  /// Releases and destroys the context. The EGL display, shared by all
+  /// contexts of the process, stays initialised until the process ends.
   ~HeadlessContext();
   HeadlessContext(const HeadlessContext&) = delete;
   HeadlessContext& operator=(const HeadlessContext&) = delete;
@@ -55,7 +56,9 @@ class HeadlessContext {
   /// Makes this context current on the calling thread. Throws
   /// std::runtime_error on failure.
   void make_current();
-  /// "GL_RENDERER / GL_VERSION", e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 4.5 (Core Profile) ...".
+  /// "GL_RENDERER / GL_VERSION" of the current context (this one unless
+  /// another was made current since), e.g. "llvmpipe (LLVM 15.0.6, 256 bits) /
+  /// 4.5 (Core Profile) Mesa 22.3.6".
   std::string description() const;
   /// Which EGL platform was used: "surfaceless", "device" or "default".
   const std::string& platform() const;
@@ -89,6 +92,7 @@ struct RenderOptions {
 class Renderer {
  public:
   /// Builds shaders, meshes and buffers in the current GL context. Throws
+  /// std::invalid_argument for a zero or non-finite light direction, and
   /// std::runtime_error when there is no current context, the context is
   /// older than OpenGL 3.3, or a shader fails to build.
   explicit Renderer(RenderOptions options = {});
@@ -99,8 +103,9 @@ class Renderer {
 
   /// Draws into the framebuffer bound for drawing when called (0 is the
   /// window), covering the viewport (0, 0, width, height) [pixels]; clears it
-  /// first. Restores the bound framebuffer and viewport afterwards. Throws
-  /// std::invalid_argument for a bad camera or size.
+  /// first. Restores the bound framebuffers and viewport afterwards. Throws
+  /// std::invalid_argument for a bad camera or size. A HeadlessContext has no
+  /// window framebuffer: use render_to_image there.
   void render(const DrawList& list, const Camera& camera, int width, int height);
 
   /// Draws into an own offscreen framebuffer (multisampled as set in the

@@ -46,17 +46,17 @@ out vec4 o_color;
 
 vec3 to_linear(vec3 c) { return pow(c, vec3(2.2)); }
 
-// Fraction of the key light reaching p: 3x3 taps of 2x2 hardware PCF.
+// Fraction of the key light reaching p: 4 taps of 2x2 hardware PCF at
+// +-1 texel, a tent filter over 4 x 4 texels.
 float key_visibility(vec3 p_W, vec3 n_W) {
   vec4 q = u_light_matrix * vec4(p_W + n_W * u_normal_offset, 1.0);
   vec3 uvz = q.xyz * 0.5 + 0.5;
-  float sum = 0.0;
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      sum += textureLod(u_shadow_map, vec3(uvz.xy + vec2(dx, dy) * u_shadow_texel, uvz.z), 0.0);
-    }
-  }
-  return sum / 9.0;
+  vec2 d = u_shadow_texel;
+  float sum = textureLod(u_shadow_map, vec3(uvz.xy + vec2(-d.x, -d.y), uvz.z), 0.0) +
+              textureLod(u_shadow_map, vec3(uvz.xy + vec2(d.x, -d.y), uvz.z), 0.0) +
+              textureLod(u_shadow_map, vec3(uvz.xy + vec2(-d.x, d.y), uvz.z), 0.0) +
+              textureLod(u_shadow_map, vec3(uvz.xy + vec2(d.x, d.y), uvz.z), 0.0);
+  return 0.25 * sum;
 }
 
 void main() {
