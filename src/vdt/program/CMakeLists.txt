@@ -1,0 +1,14 @@
+# vdt_program: taught programs -- file format, journal, refinement, MOVEMASTER
+# export and import (verification joins later). One source per line so the
+# list is easy to extend.
+set(vdt_program_sources
+  program_json.cpp
+  program_io.cpp
+  journal.cpp
+  refine.cpp
+  export.cpp
+  import.cpp
+)
+add_library(vdt_program ${vdt_program_sources})
+add_library(vdt::program ALIAS vdt_program)
+target_link_libraries(vdt_program PUBLIC vdt::robot)

@@ -1,0 +1,259 @@
+#include "vdt/program/export.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "vdt/core/error.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/program/program_json.hpp"
+
+namespace vdt {
+
+namespace {
+
+/// MS: one intermediate point per started kStraightStep of travel [m], within [1, kMaxStraightPoints].
+constexpr double kStraightStep = 0.010;
+constexpr int kMaxStraightPoints = 99;
+/// Decimals of the CSV and JSON exports (mm, deg, s).
+constexpr int kTableDecimals = 6;
+/// Opening [m] at or below which the fingers count as closed.
+constexpr double kClosedOpening = 1e-6;
+
+/// A value in the drive unit's form: rounded to 0.1, at most one decimal, no "-0".
+std::string unit_number(double value) {
+  const long tenths = std::lround(value * 10.0);
+  if (tenths == 0) return "0";
+  const long magnitude = std::labs(tenths);
+  std::string s = (tenths < 0 ? "-" : "") + std::to_string(magnitude / 10);
+  if (magnitude % 10 != 0) s += "." + std::to_string(magnitude % 10);
+  return s;
+}
+
+double round_tenth(double value) { return std::lround(value * 10.0) / 10.0; }
+
+/// A number with fixed decimals, no "-0".
+std::string fixed(double value, int decimals = kTableDecimals) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, internal::round_decimals(value, decimals),
+                                 std::chars_format::fixed, decimals);
+  return std::string(buf, res.ptr);
+}
+
+const char* motion_name(Motion m) { return m == Motion::Straight ? "straight" : "joint"; }
+const char* action_name(GripperAction a) { return a == GripperAction::Open ? "open" : "close"; }
+
+/// Whether the hand is closed as the arm arrives at each waypoint: the state
+/// after the last event at an earlier waypoint. Before the first event it is
+/// the opposite of that event's action; with no events at all it is closed
+/// when the first waypoint holds something or its fingers are shut.
+std::vector<char> hand_closed_on_arrival(const Program& p) {
+  std::vector<char> closed(p.waypoints.size(), 0);
+  bool state;
+  if (!p.events.empty())
+    state = p.events.front().action == GripperAction::Open;
+  else
+    state = !p.waypoints.empty() &&
+            (!p.waypoints.front().held.empty() || p.waypoints.front().opening <= kClosedOpening);
+  size_t k = 0;
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    while (k < p.events.size() && p.events[k].waypoint < static_cast<int>(i))
+      state = p.events[k++].action == GripperAction::Close;
+    closed[i] = state;
+  }
+  return closed;
+}
+
+/// The drive-unit pose of a waypoint, in mm and degrees rounded to 0.1.
+struct UnitPose {
+  double v[5];  ///< x, y, z [mm], pitch, roll [deg]
+};
+
+UnitPose unit_pose(const Waypoint& w) {
+  return {{round_tenth(m_to_mm(w.pose.p_WT.x())), round_tenth(m_to_mm(w.pose.p_WT.y())),
+           round_tenth(m_to_mm(w.pose.p_WT.z())), round_tenth(rad_to_deg(w.pose.pitch)),
+           round_tenth(rad_to_deg(w.pose.roll))}};
+}
+
+ExportResult export_movemaster(const Program& p, const RobotModel& model, const ExportOptions& o) {
+  ExportResult r;
+  const int n = static_cast<int>(p.waypoints.size());
+  if (n > kMaxDrivePositions)
+    throw InputError({"", 0, "waypoints"},
+                     "the program has " + std::to_string(n) + " waypoints but the drive unit holds at most " +
+                         std::to_string(kMaxDrivePositions) +
+                         " positions; refine it with a coarser tolerance first, e.g. "
+                         "vdt refine PROGRAM -o OUT --tolerance-mm 2 --tolerance-deg 2");
+  const double tool_mm = m_to_mm(p.tool_length);
+  if (std::abs(tool_mm - round_tenth(tool_mm)) > 1e-6)
+    throw InputError({"", 0, "robot.tool_length"},
+                     "tool length " + fixed(tool_mm) +
+                         " mm is not a multiple of 0.1 mm, which TL cannot express");
+  const std::string eol = o.crlf ? "\r\n" : "\n";
+
+  // Header: nest, tool length, speed.
+  std::string& t = r.text;
+  t += "NT" + eol;
+  t += "TL " + unit_number(tool_mm) + eol;
+  t += "SP " + std::to_string(o.speed) + eol;
+
+  // One PD per waypoint, each checked reachable after rounding.
+  std::vector<UnitPose> poses(n);
+  for (int i = 0; i < n; ++i) {
+    poses[i] = unit_pose(p.waypoints[i]);
+    const UnitPose& u = poses[i];
+    Pose5 target;
+    target.p_WT = Vector3d(mm_to_m(u.v[0]), mm_to_m(u.v[1]), mm_to_m(u.v[2]));
+    target.pitch = deg_to_rad(u.v[3]);
+    target.roll = deg_to_rad(u.v[4]);
+    const IkResult ik = solve_ik(model, target, p.waypoints[i].q);
+    if (!ik.ok()) {
+      ExportResult fail;
+      fail.failed_waypoint = i;
+      fail.failure = "waypoint " + std::to_string(i) + " (position " + std::to_string(i + 1) +
+                     ") rounded to 0.1 mm / 0.1 deg is out of reach: " + ik.message(model);
+      return fail;
+    }
+    t += "PD " + std::to_string(i + 1);
+    for (double v : u.v) t += ", " + unit_number(v);
+    t += eol;
+  }
+
+  // Motions in order, with the gripper events after the waypoint they belong to.
+  const std::vector<char> closed = hand_closed_on_arrival(p);
+  size_t k = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string flag = closed[i] ? ", C" : ", O";
+    if (i > 0 && p.waypoints[i].motion == Motion::Straight) {
+      const Vector3d a(poses[i - 1].v[0], poses[i - 1].v[1], poses[i - 1].v[2]);
+      const Vector3d b(poses[i].v[0], poses[i].v[1], poses[i].v[2]);
+      const double travel = mm_to_m((b - a).norm());
+      const int points = std::clamp(static_cast<int>(std::ceil(travel / kStraightStep - 1e-9)), 1,
+                                    kMaxStraightPoints);
+      t += "MS " + std::to_string(i + 1) + ", " + std::to_string(points) + flag + eol;
+    } else {
+      t += "MO " + std::to_string(i + 1) + flag + eol;
+    }
+    for (; k < p.events.size() && p.events[k].waypoint == i; ++k)
+      t += (p.events[k].action == GripperAction::Close ? "GC" : "GO") + eol;
+  }
+
+  // Metadata beside it: where each position came from.
+  nlohmann::ordered_json meta;
+  meta["format"] = "vdt-movemaster-meta";
+  meta["version"] = 1;
+  meta["source"] = p.source;
+  meta["robot"] = {{"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length_mm", round_tenth(tool_mm)}};
+  meta["points"] = n;
+  meta["speed"] = o.speed;
+  meta["line_ending"] = o.crlf ? "CRLF" : "LF";
+  nlohmann::ordered_json positions = nlohmann::ordered_json::array();
+  for (int i = 0; i < n; ++i) positions.push_back({{"position", i + 1}, {"waypoint", i}});
+  meta["positions"] = std::move(positions);
+  r.meta = internal::layout_document(meta);
+  return r;
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+ExportResult export_csv(const Program& p) {
+  ExportResult r;
+  std::string& t = r.text;
+  t += "index,t_s,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,x_mm,y_mm,z_mm,pitch_deg,roll_deg,"
+       "opening_mm,held,motion,event\n";
+  size_t k = 0;
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    const Waypoint& w = p.waypoints[i];
+    t += std::to_string(i) + "," + fixed(w.t);
+    for (double q : w.q) t += "," + fixed(rad_to_deg(q));
+    for (int c = 0; c < 3; ++c) t += "," + fixed(m_to_mm(w.pose.p_WT[c]));
+    t += "," + fixed(rad_to_deg(w.pose.pitch)) + "," + fixed(rad_to_deg(w.pose.roll));
+    t += "," + fixed(m_to_mm(w.opening)) + "," + csv_field(w.held) + "," + motion_name(w.motion);
+    // Events at this waypoint: "close" or "close:object", several joined by ';'.
+    std::string events;
+    for (; k < p.events.size() && p.events[k].waypoint == static_cast<int>(i); ++k) {
+      if (!events.empty()) events += ";";
+      events += action_name(p.events[k].action);
+      if (!p.events[k].object.empty()) events += ":" + p.events[k].object;
+    }
+    t += "," + csv_field(events) + "\n";
+  }
+  return r;
+}
+
+ExportResult export_json(const Program& p) {
+  using nlohmann::ordered_json;
+  const auto num = [](double v) { return internal::round_decimals(v, kTableDecimals); };
+  const auto name = [](const std::string& s) { return s.empty() ? ordered_json() : ordered_json(s); };
+  ordered_json j;
+  j["format"] = "vdt-export";
+  j["version"] = 1;
+  j["units"] = {{"length", "mm"}, {"angle", "deg"}, {"time", "s"}};
+  j["robot"] = {{"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length", num(m_to_mm(p.tool_length))}};
+  j["source"] = p.source;
+  ordered_json waypoints = ordered_json::array();
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    const Waypoint& w = p.waypoints[i];
+    ordered_json joints = ordered_json::array();
+    for (double q : w.q) joints.push_back(num(rad_to_deg(q)));
+    waypoints.push_back({{"index", i},
+                         {"t", num(w.t)},
+                         {"joints", joints},
+                         {"x", num(m_to_mm(w.pose.p_WT.x()))},
+                         {"y", num(m_to_mm(w.pose.p_WT.y()))},
+                         {"z", num(m_to_mm(w.pose.p_WT.z()))},
+                         {"pitch", num(rad_to_deg(w.pose.pitch))},
+                         {"roll", num(rad_to_deg(w.pose.roll))},
+                         {"opening", num(m_to_mm(w.opening))},
+                         {"held", name(w.held)},
+                         {"motion", motion_name(w.motion)}});
+  }
+  j["waypoints"] = std::move(waypoints);
+  ordered_json events = ordered_json::array();
+  for (const GripperEvent& e : p.events)
+    events.push_back({{"t", num(e.t)},
+                      {"waypoint", e.waypoint},
+                      {"action", action_name(e.action)},
+                      {"object", name(e.object)}});
+  j["events"] = std::move(events);
+  ExportResult r;
+  r.text = internal::layout_document(j);
+  return r;
+}
+
+}  // namespace
+
+ExportResult export_program(const Program& program, const RobotModel& model,
+                            const ExportOptions& options) {
+  assert(std::abs(model.dims.tool_length - program.tool_length) < 1e-9 &&
+         "export_program: the model must carry the program's tool length");
+  if (options.speed < 0 || options.speed > 9)
+    throw InputError({"", 0, "speed"}, "speed " + std::to_string(options.speed) + " outside 0..9");
+  switch (options.format) {
+    case ExportFormat::Movemaster: return export_movemaster(program, model, options);
+    case ExportFormat::Csv: return export_csv(program);
+    case ExportFormat::Json: return export_json(program);
+  }
+  return {};
+}
+
+ExportFormat parse_export_format(const std::string& name, const std::string& field) {
+  if (name == "movemaster") return ExportFormat::Movemaster;
+  if (name == "csv") return ExportFormat::Csv;
+  if (name == "json") return ExportFormat::Json;
+  throw InputError({"", 0, field},
+                   "unknown format \"" + name + "\", expected movemaster, csv or json");
+}
+
+}  // namespace vdt

@@ -1,0 +1,127 @@
+#include "vdt/program/program_io.hpp"
+
+#include "vdt/core/atomic_file.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/program/program_json.hpp"
+
+namespace vdt {
+
+using internal::round_decimals;
+
+namespace {
+
+constexpr const char* kFormat = "vdt-program";
+
+nlohmann::ordered_json to_ordered(const nlohmann::json& value) {
+  return nlohmann::ordered_json::parse(value.dump());
+}
+
+// Checks the order of times and the event indices of a program read from `file`.
+void check_sequence(const Program& p, const std::string& file) {
+  for (size_t i = 1; i < p.waypoints.size(); ++i) {
+    if (p.waypoints[i].t < p.waypoints[i - 1].t)
+      throw InputError({file, 0, "waypoints[" + std::to_string(i) + "].t"},
+                       "time " + std::to_string(p.waypoints[i].t) +
+                           " s is before the previous waypoint's " +
+                           std::to_string(p.waypoints[i - 1].t) + " s (times must not decrease)");
+  }
+  for (size_t k = 0; k < p.events.size(); ++k) {
+    const GripperEvent& e = p.events[k];
+    const std::string field = "events[" + std::to_string(k) + "]";
+    if (e.waypoint < 0 || e.waypoint >= static_cast<int>(p.waypoints.size()))
+      throw InputError({file, 0, field + ".waypoint"},
+                       "waypoint index " + std::to_string(e.waypoint) + " outside [0, " +
+                           std::to_string(static_cast<int>(p.waypoints.size()) - 1) + "]");
+    if (k > 0 && e.t < p.events[k - 1].t)
+      throw InputError({file, 0, field + ".t"},
+                       "time " + std::to_string(e.t) + " s is before the previous event's " +
+                           std::to_string(p.events[k - 1].t) + " s (times must not decrease)");
+    if (k > 0 && e.waypoint < p.events[k - 1].waypoint)
+      throw InputError({file, 0, field + ".waypoint"},
+                       "waypoint " + std::to_string(e.waypoint) + " is before the previous event's " +
+                           std::to_string(p.events[k - 1].waypoint) + " (events must be in order)");
+  }
+}
+
+}  // namespace
+
+nlohmann::ordered_json program_to_json(const Program& p) {
+  using nlohmann::ordered_json;
+  ordered_json j;
+  j["format"] = kFormat;
+  j["version"] = kProgramFormatVersion;
+  j["units"] = {{"length", "mm"}, {"angle", "deg"}, {"time", "s"}};
+  j["robot"] = {{"name", p.robot_name},
+                {"hash", p.robot_hash},
+                {"tool_length", round_decimals(m_to_mm(p.tool_length), internal::kLengthDecimals)}};
+  j["source"] = p.source;
+  j["scene"] = to_ordered(p.scene);
+  // Waypoints and events: the same text the journal writes, parsed back so the
+  // two forms cannot drift apart.
+  ordered_json waypoints = ordered_json::array();
+  std::string buf;
+  for (const Waypoint& w : p.waypoints) {
+    buf.clear();
+    internal::append_waypoint_json(buf, w);
+    waypoints.push_back(ordered_json::parse(buf));
+  }
+  j["waypoints"] = std::move(waypoints);
+  ordered_json events = ordered_json::array();
+  for (const GripperEvent& e : p.events) {
+    buf.clear();
+    internal::append_event_json(buf, e);
+    events.push_back(ordered_json::parse(buf));
+  }
+  j["events"] = std::move(events);
+  return j;
+}
+
+Program program_from_json(const nlohmann::json& json, const std::string& file_name) {
+  const JsonReader r(json, {file_name});
+  // Header.
+  const std::string format = r.string("format");
+  if (format != kFormat) r.fail("format", "expected \"vdt-program\", got \"" + format + "\"");
+  const int version = r.integer("version");
+  if (version != kProgramFormatVersion)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected " +
+                          std::to_string(kProgramFormatVersion));
+  internal::check_program_units(r);
+  Program p;
+  internal::parse_robot_header(r, p);
+  p.source = r.string("source");
+  internal::parse_scene(r, p);
+
+  // Waypoints, each checked against the forward kinematics.
+  const RobotModel model = internal::load_program_robot(p, {file_name});
+  const Json& waypoints = r.raw("waypoints");
+  if (!waypoints.is_array()) r.fail("waypoints", "expected an array, got " + describe_json(waypoints));
+  p.waypoints.reserve(waypoints.size());
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const InputLocation at = element_location({file_name}, "waypoints", i);
+    p.waypoints.push_back(internal::parse_waypoint(waypoints[i], at));
+    internal::check_waypoint_tcp(p.waypoints.back(), model, at);
+  }
+  const Json& events = r.raw("events");
+  if (!events.is_array()) r.fail("events", "expected an array, got " + describe_json(events));
+  for (size_t k = 0; k < events.size(); ++k)
+    p.events.push_back(internal::parse_event(events[k], element_location({file_name}, "events", k)));
+  r.finish();
+  check_sequence(p, file_name);
+  return p;
+}
+
+void save_program(const std::string& path, const Program& program) {
+  const nlohmann::ordered_json j = program_to_json(program);
+  write_file_atomically(path, internal::layout_document(j));
+}
+
+Program load_program(const std::string& path) {
+  return program_from_json(load_json_file(path), path);
+}
+
+RobotModel load_program_robot(const Program& program) {
+  return internal::load_program_robot(program, {});
+}
+
+}  // namespace vdt

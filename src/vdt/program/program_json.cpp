@@ -1,0 +1,246 @@
+#include "vdt/program/program_json.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "vdt/core/units.hpp"
+
+namespace vdt::internal {
+
+namespace {
+
+const char* motion_name(Motion m) { return m == Motion::Straight ? "straight" : "joint"; }
+
+std::string format_mm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", m_to_mm(m));
+  return buf;
+}
+
+std::string format_deg(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", rad_to_deg(rad));
+  return buf;
+}
+
+// A held / object name: a string, or null for none. An empty string is
+// refused so that there is one way to write "none".
+std::string optional_name(const JsonReader& r, const std::string& key) {
+  const Json& v = r.raw(key);
+  if (v.is_null()) return {};
+  if (!v.is_string()) r.fail(key, "expected a name or null, got " + describe_json(v));
+  std::string s = v.get<std::string>();
+  if (s.empty()) r.fail(key, "empty name: write null for none");
+  return s;
+}
+
+}  // namespace
+
+double round_decimals(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(value * scale) / scale + 0.0;  // + 0.0 turns -0 into 0
+}
+
+void append_number(std::string& out, double value, int decimals) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, round_decimals(value, decimals));
+  out.append(buf, res.ptr);
+}
+
+void append_json_string(std::string& out, std::string_view text) {
+  static const char* kHex = "0123456789abcdef";
+  out.push_back('"');
+  for (const char c : text) {
+    switch (c) {
+      case '"': out.append("\\\""); break;
+      case '\\': out.append("\\\\"); break;
+      case '\n': out.append("\\n"); break;
+      case '\r': out.append("\\r"); break;
+      case '\t': out.append("\\t"); break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out.append("\\u00");
+          out.push_back(kHex[(c >> 4) & 0xf]);
+          out.push_back(kHex[c & 0xf]);
+        } else {
+          out.push_back(c);
+        }
+    }
+  }
+  out.push_back('"');
+}
+
+void append_waypoint_json(std::string& out, const Waypoint& w) {
+  out.append("{\"t\":");
+  append_number(out, w.t, kTimeDecimals);
+  out.append(",\"joints\":[");
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (j) out.push_back(',');
+    append_number(out, rad_to_deg(w.q[j]), kAngleDecimals);
+  }
+  out.append("],\"tcp\":{\"position\":[");
+  for (int k = 0; k < 3; ++k) {
+    if (k) out.push_back(',');
+    append_number(out, m_to_mm(w.pose.p_WT[k]), kLengthDecimals);
+  }
+  out.append("],\"pitch\":");
+  append_number(out, rad_to_deg(w.pose.pitch), kAngleDecimals);
+  out.append(",\"roll\":");
+  append_number(out, rad_to_deg(w.pose.roll), kAngleDecimals);
+  out.append("},\"opening\":");
+  append_number(out, m_to_mm(w.opening), kLengthDecimals);
+  out.append(",\"held\":");
+  if (w.held.empty())
+    out.append("null");
+  else
+    append_json_string(out, w.held);
+  out.append(",\"motion\":\"");
+  out.append(motion_name(w.motion));
+  out.append("\"}");
+}
+
+void append_event_json(std::string& out, const GripperEvent& e) {
+  out.append("{\"t\":");
+  append_number(out, e.t, kTimeDecimals);
+  out.append(",\"waypoint\":");
+  out.append(std::to_string(e.waypoint));
+  out.append(e.action == GripperAction::Close ? ",\"action\":\"close\"" : ",\"action\":\"open\"");
+  out.append(",\"object\":");
+  if (e.object.empty())
+    out.append("null");
+  else
+    append_json_string(out, e.object);
+  out.push_back('}');
+}
+
+Waypoint parse_waypoint(const Json& value, const InputLocation& where) {
+  const JsonReader r(value, where);
+  Waypoint w;
+  w.t = r.number("t");
+  const auto joints = r.numbers("joints", kNumJoints);
+  for (int j = 0; j < kNumJoints; ++j) w.q[j] = deg_to_rad(joints[j]);
+  const JsonReader tcp = r.object("tcp");
+  w.pose.p_WT = tcp.vec3("position") / kMmPerM;
+  w.pose.pitch = deg_to_rad(tcp.number("pitch"));
+  w.pose.roll = deg_to_rad(tcp.number("roll"));
+  tcp.finish();
+  w.opening = mm_to_m(r.number("opening"));
+  if (w.opening < 0) r.fail("opening", "negative opening " + describe_json(r.raw("opening")) + " mm");
+  w.held = optional_name(r, "held");
+  w.motion = r.choice("motion", {"joint", "straight"}) == "straight" ? Motion::Straight
+                                                                     : Motion::Joint;
+  r.finish();
+  return w;
+}
+
+GripperEvent parse_event(const Json& value, const InputLocation& where) {
+  const JsonReader r(value, where);
+  GripperEvent e;
+  e.t = r.number("t");
+  e.waypoint = r.integer("waypoint");
+  e.action = r.choice("action", {"close", "open"}) == "open" ? GripperAction::Open
+                                                             : GripperAction::Close;
+  e.object = optional_name(r, "object");
+  r.finish();
+  return e;
+}
+
+void check_waypoint_tcp(const Waypoint& w, const RobotModel& model, const InputLocation& where) {
+  const Pose5 fk = tool_pose5(model, w.q);
+  InputLocation at = where;
+  const std::string base = where.field.empty() ? "" : where.field + ".";
+  // Position: within kTcpTolerance of the FK of the joints.
+  const double dist = (fk.p_WT - w.pose.p_WT).norm();
+  if (!(dist <= kTcpTolerance)) {
+    at.field = base + "tcp.position";
+    throw InputError(at, "[" + format_mm(w.pose.p_WT.x()) + ", " + format_mm(w.pose.p_WT.y()) +
+                             ", " + format_mm(w.pose.p_WT.z()) + "] mm is " + format_mm(dist) +
+                             " mm from the forward kinematics of its joints [" +
+                             format_mm(fk.p_WT.x()) + ", " + format_mm(fk.p_WT.y()) + ", " +
+                             format_mm(fk.p_WT.z()) + "] (allowed 0.01 mm)");
+  }
+  // Pitch and roll: J2 + J3 + J4 and J5, compared modulo a turn.
+  const struct {
+    const char* name;
+    double file, fk;
+    const char* formula;
+  } angles[] = {{"pitch", w.pose.pitch, fk.pitch, "J2+J3+J4"}, {"roll", w.pose.roll, fk.roll, "J5"}};
+  for (const auto& a : angles) {
+    if (!(std::abs(wrap_angle(a.file - a.fk)) <= kTcpAngleTolerance)) {
+      at.field = base + "tcp." + a.name;
+      throw InputError(at, format_deg(a.file) + " deg differs from " + a.formula + " = " +
+                               format_deg(a.fk) + " deg of its joints");
+    }
+  }
+}
+
+std::string layout_document(const nlohmann::ordered_json& j) {
+  std::string out = "{\n";
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!first) out.append(",\n");
+    first = false;
+    out.append("  ");
+    out.append(nlohmann::ordered_json(it.key()).dump());
+    out.append(": ");
+    if (it.value().is_array() && !it.value().empty()) {
+      // One element per line.
+      out.append("[\n");
+      for (size_t i = 0; i < it.value().size(); ++i) {
+        out.append("    ");
+        out.append(it.value()[i].dump());
+        out.append(i + 1 < it.value().size() ? ",\n" : "\n");
+      }
+      out.append("  ]");
+    } else {
+      out.append(it.value().dump());
+    }
+  }
+  out.append("\n}\n");
+  return out;
+}
+
+std::string units_json() { return R"({"length":"mm","angle":"deg","time":"s"})"; }
+
+void check_program_units(const JsonReader& header) {
+  const JsonReader units = header.object("units");
+  const struct {
+    const char* key;
+    const char* unit;
+  } expected[] = {{"length", "mm"}, {"angle", "deg"}, {"time", "s"}};
+  for (const auto& e : expected) {
+    const std::string u = units.string(e.key);
+    if (u != e.unit)
+      units.fail(e.key, "unsupported unit \"" + u + "\", expected \"" + e.unit + "\"");
+  }
+  units.finish();
+}
+
+void parse_robot_header(const JsonReader& header, Program& program) {
+  const JsonReader robot = header.object("robot");
+  program.robot_name = robot.string("name");
+  if (program.robot_name.empty()) robot.fail("name", "empty robot name");
+  program.robot_hash = robot.string("hash");
+  program.tool_length = mm_to_m(robot.positive("tool_length"));
+  robot.finish();
+}
+
+void parse_scene(const JsonReader& header, Program& program) {
+  const Json& scene = header.raw("scene");
+  if (!scene.is_null() && !scene.is_object())
+    header.fail("scene", "expected the embedded scene object or null, got " + describe_json(scene));
+  program.scene = scene;
+}
+
+RobotModel load_program_robot(const Program& program, const InputLocation& where) {
+  try {
+    return load_robot_model(program.robot_name, program.tool_length);
+  } catch (const InputError& e) {
+    InputLocation at = where;
+    at.field = "robot.name";
+    throw InputError(at, "cannot load robot description \"" + program.robot_name + "\": " + e.what());
+  }
+}
+
+}  // namespace vdt::internal

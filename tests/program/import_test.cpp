@@ -1,0 +1,162 @@
+#include "vdt/program/import.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_programs.hpp"
+#include "vdt/core/error.hpp"
+#include "vdt/program/export.hpp"
+#include "vdt/program/program_io.hpp"
+
+namespace vdt {
+namespace {
+
+using test::pick_and_place;
+using test::temp_path;
+
+class Import : public ::testing::Test {
+ protected:
+  RobotModel model = load_robot_model("rv-m1");
+
+  std::string import_error(const std::string& text) {
+    try {
+      import_movemaster(text, "prog.txt");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+};
+
+TEST_F(Import, ExportImportExportGivesTheSameText) {
+  const Program p = pick_and_place(model);
+  const ExportResult first = export_program(p, model, {});
+  ASSERT_TRUE(first.ok()) << first.failure;
+  const Program imported = import_movemaster(first.text, "first.txt");
+  ASSERT_EQ(imported.waypoints.size(), p.waypoints.size());
+  ASSERT_EQ(imported.events.size(), p.events.size());
+  for (size_t k = 0; k < p.events.size(); ++k) {
+    EXPECT_EQ(imported.events[k].waypoint, p.events[k].waypoint);
+    EXPECT_EQ(imported.events[k].action, p.events[k].action);
+    EXPECT_TRUE(imported.events[k].object.empty());
+  }
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    EXPECT_LT((imported.waypoints[i].pose.p_WT - p.waypoints[i].pose.p_WT).norm(), 0.0001);
+    if (i > 0) {
+      EXPECT_EQ(imported.waypoints[i].motion, p.waypoints[i].motion);
+    }
+  }
+  const ExportResult second = export_program(imported, load_program_robot(imported), {});
+  ASSERT_TRUE(second.ok()) << second.failure;
+  EXPECT_EQ(second.text, first.text);
+  // And the imported program is a valid program file.
+  const std::string path = temp_path("imported.json");
+  save_program(path, imported);
+  EXPECT_NO_THROW(load_program(path));
+}
+
+TEST_F(Import, SimulatesTheDriveUnit) {
+  const std::string text =
+      "NT\n"
+      "TL 100\n"
+      "SP 3, H\n"
+      "GP 10, 5, 3\n"
+      "PD 1, 0, 320, 180, -90, 0\n"
+      "PD 2,0,320,120,-90,0\n"
+      "MO 1, O\n"
+      "MS 2, 10, O\n"
+      "GC\n"
+      "MJ 10, 0, 0, 0, 0\n"
+      "HE 3\n"
+      "DW 0, 0, 50.5\n"
+      "MP 100, 350, 250, -80, 15.5\n"
+      "MO 3\n"
+      "GO\n"
+      "OG\n";
+  const Program p = import_movemaster(text, "unit.txt");
+  EXPECT_NEAR(p.tool_length, 0.100, 1e-12);
+  ASSERT_EQ(p.waypoints.size(), 7u);
+  EXPECT_EQ(p.waypoints[0].motion, Motion::Joint);
+  EXPECT_EQ(p.waypoints[1].motion, Motion::Straight);
+  EXPECT_NEAR(p.waypoints[1].pose.p_WT.z(), 0.120, 1e-12);
+  // MJ turned J1 by 10 deg.
+  EXPECT_NEAR(p.waypoints[2].q[0] - p.waypoints[1].q[0], deg_to_rad(10), 1e-12);
+  // DW rose 50.5 mm.
+  EXPECT_NEAR(p.waypoints[3].pose.p_WT.z() - p.waypoints[2].pose.p_WT.z(), 0.0505, 1e-9);
+  EXPECT_NEAR(p.waypoints[4].pose.roll, deg_to_rad(15.5), 1e-12);
+  // MO 3 returns to the pose stored by HE 3.
+  EXPECT_LT((p.waypoints[5].pose.p_WT - p.waypoints[2].pose.p_WT).norm(), 1e-9);
+  // OG: the origin, joints all zero.
+  for (double q : p.waypoints[6].q) EXPECT_EQ(q, 0);
+  ASSERT_EQ(p.events.size(), 2u);
+  EXPECT_EQ(p.events[0].waypoint, 1);
+  EXPECT_EQ(p.events[0].action, GripperAction::Close);
+  EXPECT_EQ(p.events[1].waypoint, 5);
+  EXPECT_EQ(p.events[1].action, GripperAction::Open);
+  // The hand's opening follows GC / GO; times never decrease.
+  EXPECT_EQ(p.waypoints[1].opening, model.max_opening);
+  EXPECT_EQ(p.waypoints[2].opening, 0);
+  for (size_t i = 1; i < p.waypoints.size(); ++i) EXPECT_GT(p.waypoints[i].t, p.waypoints[i - 1].t);
+  EXPECT_GE(p.events[0].t, p.waypoints[1].t);
+  EXPECT_LE(p.events[0].t, p.waypoints[2].t);
+}
+
+TEST_F(Import, LineEndingsAndOptions) {
+  const std::string lf = "NT\nPD 1, 0, 320, 180, -90, 0\nMO 1\n";
+  const std::string crlf = "NT\r\nPD 1, 0, 320, 180, -90, 0\r\nMO 1\r\n";
+  const std::string cr = "NT\rPD 1, 0, 320, 180, -90, 0\rMO 1\r";
+  for (const std::string& t : {lf, crlf, cr}) EXPECT_EQ(import_movemaster(t, "x").waypoints.size(), 1u);
+  // The error's line number counts CR LF as one line end.
+  EXPECT_NE(import_error("NT\r\n\r\nMO 2\r\n").find("prog.txt:3:"), std::string::npos);
+  ImportOptions o;
+  o.tool_length = 0.15;
+  o.scene = {{"format", "vdt-scene"}};
+  o.source = "test";
+  const Program p = import_movemaster(lf, "x", o);
+  EXPECT_NEAR(p.tool_length, 0.15, 1e-12);
+  EXPECT_EQ(p.scene["format"], "vdt-scene");
+  EXPECT_EQ(p.source, "test");
+  EXPECT_EQ(p.robot_hash, model.content_hash);
+  // A TL in the file overrides the option.
+  EXPECT_NEAR(import_movemaster("TL 120\n" + lf, "x", o).tool_length, 0.12, 1e-12);
+}
+
+TEST_F(Import, MalformedLinesNameTheLine) {
+  struct Case {
+    std::string text, expected;
+  };
+  const std::string pd = "PD 1, 0, 320, 180, -90, 0\n";
+  const Case cases[] = {
+      {"NT\nXY 1\n", "prog.txt:2: unknown or unsupported command \"XY\""},
+      {"NT\nMC 1, 2\n", "prog.txt:2: unknown or unsupported command \"MC\""},
+      {pd + "mo 1\n", "prog.txt:2: command \"mo\" must be upper case (MO)"},
+      {"NT\nMO 5\n", "prog.txt:2: position 5 is not defined"},
+      {"PD 1, 0, 900, 200, -90, 0\nMO 1\n", "prog.txt:2: position 1 (0.0, 900.0, 200.0, -90.0, 0.0) is out of reach"},
+      {"PD 1, 0, 400.25, 200, -90, 0\n", "prog.txt:1: y: \"400.25\" is not a number with at most one decimal"},
+      {"PD 1, 0, 4e2, 200, -90, 0\n", "prog.txt:1: y: \"4e2\""},
+      {"PD 1, 0, 400, 200, -90\n", "prog.txt:1: PD takes 6 arguments, got 5"},
+      {"PD 630, 0, 400, 200, -90, 0\n", "prog.txt:1: position number 630 outside 1..629"},
+      {"PD 1, 0, , 200, -90, 0\n", "prog.txt:1: empty argument 3 of PD"},
+      {"MO1\n", "prog.txt:1: expected a space after the command \"MO\""},
+      {pd + "MO 1, X\n", "prog.txt:2: hand flag \"X\" must be O or C"},
+      {pd + "MS 1, 0\n", "prog.txt:2: number of intermediate points 0 outside 1..99"},
+      {pd + "MO 1\nTL 120\n", "prog.txt:3: TL 120.0 changes the tool length"},
+      {"TL -5\n", "prog.txt:1: tool length -5.0 mm must be positive"},
+      {"SP 10\n", "prog.txt:1: speed 10 outside 0..9"},
+      {"SP 5, M\n", "prog.txt:1: acceleration \"M\" must be H or L"},
+      {"GP 16, 5, 3\n", "prog.txt:1: starting grip force 16 outside 0..15"},
+      {"NT 1\n", "prog.txt:1: NT takes 0 arguments, got 1"},
+      {"NT\nMJ 0, 0, 20, 0, 0\n", "prog.txt:2: MJ takes J3 to 20.0 deg, outside [-110.0, 0.0]"},
+      {"12, 3\n", "prog.txt:1: expected a command"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = import_error(c.text);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nexpected: " << c.expected;
+  }
+}
+
+TEST_F(Import, MissingFile) {
+  EXPECT_THROW(import_movemaster_file(temp_path("nope.txt")), InputError);
+}
+
+}  // namespace
+}  // namespace vdt

@@ -1,0 +1,161 @@
+#include "vdt/program/program_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "test_programs.hpp"
+#include "vdt/core/json_reader.hpp"
+
+namespace vdt {
+namespace {
+
+using test::pick_and_place;
+using test::read_text;
+using test::temp_path;
+using test::write_text;
+
+class ProgramIo : public ::testing::Test {
+ protected:
+  RobotModel model = load_robot_model("rv-m1");
+
+  // Loads `text` from a file called prog.json and returns the error message.
+  std::string load_error(const std::string& text) {
+    const std::string path = temp_path("prog.json");
+    write_text(path, text);
+    try {
+      load_program(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+
+  // The pick-and-place program's JSON text with `from` replaced by `to` once.
+  std::string mutated(const std::string& from, const std::string& to) {
+    std::string text = program_to_json(pick_and_place(model)).dump();
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << from;
+    if (pos != std::string::npos) text.replace(pos, from.size(), to);
+    return text;
+  }
+};
+
+TEST_F(ProgramIo, SaveLoadSaveIsByteIdentical) {
+  const Program p = pick_and_place(model);
+  const std::string a = temp_path("a.json"), b = temp_path("b.json");
+  save_program(a, p);
+  const Program loaded = load_program(a);
+  save_program(b, loaded);
+  EXPECT_EQ(read_text(a), read_text(b));
+
+  // Every field survives.
+  ASSERT_EQ(loaded.waypoints.size(), p.waypoints.size());
+  EXPECT_EQ(loaded.robot_name, p.robot_name);
+  EXPECT_EQ(loaded.robot_hash, p.robot_hash);
+  EXPECT_DOUBLE_EQ(loaded.tool_length, p.tool_length);
+  EXPECT_EQ(loaded.source, p.source);
+  EXPECT_EQ(loaded.scene, p.scene);
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    const Waypoint &w0 = p.waypoints[i], &w1 = loaded.waypoints[i];
+    for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(w0.q[j], w1.q[j], 1e-12);
+    EXPECT_NEAR((w0.pose.p_WT - w1.pose.p_WT).norm(), 0, 1e-12);
+    EXPECT_NEAR(w0.t, w1.t, 1e-9);
+    EXPECT_NEAR(w0.opening, w1.opening, 1e-12);
+    EXPECT_EQ(w0.held, w1.held);
+    EXPECT_EQ(w0.motion, w1.motion);
+  }
+  ASSERT_EQ(loaded.events.size(), 2u);
+  EXPECT_EQ(loaded.events[1].waypoint, 4);
+  EXPECT_EQ(loaded.events[1].action, GripperAction::Open);
+  EXPECT_EQ(loaded.events[0].object, "cube");
+}
+
+// Random joints with full double precision: they come back to 1e-12 rad and
+// the second save matches the first byte for byte.
+TEST_F(ProgramIo, RandomJointsRoundTrip) {
+  std::mt19937_64 rng(11);
+  Program p = pick_and_place(model);
+  p.waypoints.clear();
+  p.events.clear();
+  for (int i = 0; i < 500; ++i) {
+    Joints q;
+    for (int j = 0; j < kNumJoints; ++j)
+      q[j] = std::uniform_real_distribution<double>(model.lower[j], model.upper[j])(rng);
+    p.waypoints.push_back(test::make_waypoint(model, 0.001 * i, q, 12.3456789, "", Motion::Joint));
+  }
+  const std::string a = temp_path("r1.json"), b = temp_path("r2.json");
+  save_program(a, p);
+  const Program loaded = load_program(a);
+  save_program(b, loaded);
+  EXPECT_EQ(read_text(a), read_text(b));
+  for (size_t i = 0; i < p.waypoints.size(); ++i)
+    for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(p.waypoints[i].q[j], loaded.waypoints[i].q[j], 1e-12);
+}
+
+TEST_F(ProgramIo, SameProgramSameBytes) {
+  const std::string a = temp_path("d1.json"), b = temp_path("d2.json");
+  save_program(a, pick_and_place(model));
+  save_program(b, pick_and_place(model));
+  EXPECT_EQ(read_text(a), read_text(b));
+}
+
+TEST_F(ProgramIo, GoldenProgramFile) {
+  const std::string out = temp_path("golden_program.json");
+  save_program(out, pick_and_place(model));
+  const std::string golden = test::data_path("program.golden");
+  if (std::getenv("VDT_UPDATE_GOLDEN")) write_text(golden, read_text(out));
+  EXPECT_EQ(read_text(out), read_text(golden)) << "regenerate with VDT_UPDATE_GOLDEN=1";
+}
+
+TEST_F(ProgramIo, FromJsonOfToJson) {
+  const Program p = pick_and_place(model);
+  const Program q = program_from_json(Json::parse(program_to_json(p).dump()), "mem");
+  EXPECT_EQ(program_to_json(p), program_to_json(q));
+}
+
+TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
+  struct Case {
+    std::string text;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {mutated("\"source\"", "\"extra\":1,\"source\""), "prog.json: extra: unknown field"},
+      {mutated("\"vdt-program\"", "\"vdt-scene\""), "prog.json: format: expected \"vdt-program\""},
+      {mutated("\"version\":1", "\"version\":2"), "prog.json: version: unsupported version 2"},
+      {mutated("\"length\":\"mm\"", "\"length\":\"m\""), "prog.json: units.length: unsupported unit"},
+      {mutated("\"time\":\"s\"", "\"time\":\"ms\""), "prog.json: units.time"},
+      {mutated("\"tool_length\":110.0", "\"tool_length\":-1"), "prog.json: robot.tool_length: expected a positive"},
+      {mutated("\"name\":\"rv-m1\"", "\"name\":\"no-such-robot\""), "prog.json: robot.name: cannot load"},
+      {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,\"x\",0.0]"),
+       "prog.json: waypoints[0].joints[3]: expected a number"},
+      {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,1e999,0.0]"),
+       "prog.json: invalid JSON: number overflow"},
+      {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-50.0]"),
+       "prog.json: waypoints[0].joints: expected 5 numbers"},
+      {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-49.0,0.0]"),
+       "prog.json: waypoints[0].tcp.position:"},
+      {mutated("\"pitch\":-90", "\"pitch\":-89.0"), "prog.json: waypoints[0].tcp.pitch:"},
+      {mutated("\"t\":1,", "\"t\":-1,"), "prog.json: waypoints[1].t: time -1"},
+      {mutated("\"motion\":\"joint\"", "\"motion\":\"fly\""), "prog.json: waypoints[0].motion: unknown value \"fly\""},
+      {mutated("\"held\":null", "\"held\":\"\""), "prog.json: waypoints[0].held: empty name"},
+      {mutated("\"opening\":30", "\"opening\":true"), "prog.json: waypoints[0].opening: expected a number"},
+      {mutated("\"tcp\":{", "\"tcp\":{\"yaw\":0,"), "prog.json: waypoints[0].tcp.yaw: unknown field"},
+      {mutated("\"waypoint\":4", "\"waypoint\":7"), "prog.json: events[1].waypoint: waypoint index 7 outside [0, 6]"},
+      {mutated("\"action\":\"close\"", "\"action\":\"squeeze\""), "prog.json: events[0].action"},
+      {mutated("\"scene\":{", "\"scene\":[{"), "invalid JSON"},
+      {"{\"format\": \"vdt-program\",\n \"version\": 1,\n oops}", "prog.json:3: invalid JSON"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = load_error(c.text);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nexpected: " << c.expected;
+  }
+}
+
+TEST_F(ProgramIo, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_program(temp_path("does-not-exist.json")), InputError);
+}
+
+}  // namespace
+}  // namespace vdt
