@@ -7,5 +7,6 @@
 namespace vdt::cli {
 
 void add_kinematics_commands(CLI::App& app);  // fk, ik
+void add_program_commands(CLI::App& app);     // export, import, refine
 
 }  // namespace vdt::cli

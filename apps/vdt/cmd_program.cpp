@@ -1,0 +1,174 @@
+// vdt export / vdt import / vdt refine: taught programs to and from the drive
+// unit's language, and their refinement.
+
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/core/atomic_file.hpp"
+#include "vdt/core/error.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/program/export.hpp"
+#include "vdt/program/import.hpp"
+#include "vdt/program/program_io.hpp"
+#include "vdt/program/refine.hpp"
+
+namespace vdt::cli {
+
+namespace {
+
+struct ExportArgs {
+  std::string program, output, format = "movemaster";
+  int speed = 5;
+  bool crlf = false;
+};
+
+struct ImportArgs {
+  std::string input, output, scene, robot = "rv-m1";
+  double tool_length_mm = -1;
+};
+
+struct RefineArgs {
+  std::string program, output;
+  double tolerance_mm = 1, tolerance_deg = 1;
+};
+
+// Runs `body`, giving library errors that name no file the file `path`.
+template <typename F>
+auto in_file(const std::string& path, F&& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    throw InputError({path, e.where().line, e.where().field}, e.reason());
+  }
+}
+
+// Reads a scene file as JSON; it must be an object with "format": "vdt-scene".
+nlohmann::json load_scene(const std::string& path) {
+  Json scene = load_json_file(path);
+  if (!scene.is_object()) throw InputError({path}, "expected a scene object");
+  const auto it = scene.find("format");
+  if (it == scene.end() || *it != "vdt-scene")
+    throw InputError({path, 0, "format"}, "expected \"vdt-scene\", got " +
+                                              (it == scene.end() ? std::string("nothing") : describe_json(*it)));
+  return scene;
+}
+
+}  // namespace
+
+void add_program_commands(CLI::App& app) {
+  // vdt export PROGRAM --format F -o OUT
+  auto ex = std::make_shared<ExportArgs>();
+  CLI::App* exp = app.add_subcommand(
+      "export",
+      "Export a program for the drive unit or other tools.\n"
+      "movemaster: NT, TL [mm], SP, one PD n, x, y, z [mm], pitch, roll [deg] (0.1 resolution)\n"
+      "per waypoint, then MO n / MS n, k (straight moves; k = one point per 10 mm, 1..99) with\n"
+      ",O / ,C for the hand, and GC / GO at the gripper events; metadata in OUT.meta.json.\n"
+      "At most 629 positions. Lines end in LF unless --crlf (a serial sender sends CR).\n"
+      "csv: one row per waypoint (mm, deg, s). json: waypoints and events (mm, deg, s).\n"
+      "Exits 2 on bad input, 3 when a rounded pose is out of reach.");
+  exp->add_option("program", ex->program, "Program file (vdt-program JSON)")->required();
+  exp->add_option("--format", ex->format, "movemaster, csv or json")
+      ->check(CLI::IsMember({"movemaster", "csv", "json"}))
+      ->capture_default_str();
+  exp->add_option("-o,--output", ex->output, "Output file")->required();
+  exp->add_option("--speed", ex->speed, "movemaster: SP speed 0..9 (9 fastest)")
+      ->check(CLI::Range(0, 9))
+      ->capture_default_str();
+  exp->add_flag("--crlf", ex->crlf, "movemaster: end lines with CR LF instead of LF");
+  set_action(exp, [ex]() {
+    const Program program = load_program(ex->program);
+    const RobotModel model = in_file(ex->program, [&] { return load_program_robot(program); });
+    ExportOptions options;
+    options.format = parse_export_format(ex->format);
+    options.speed = ex->speed;
+    options.crlf = ex->crlf;
+    const ExportResult res =
+        in_file(ex->program, [&] { return export_program(program, model, options); });
+    if (!res.ok()) {
+      std::cerr << "error: " << ex->program << ": " << res.failure << "\n";
+      return kExitUnreachable;
+    }
+    write_file_atomically(ex->output, res.text);
+    nlohmann::ordered_json report = {{"output", ex->output},
+                                     {"format", ex->format},
+                                     {"points", program.waypoints.size()},
+                                     {"events", program.events.size()}};
+    if (!res.meta.empty()) {
+      write_file_atomically(ex->output + ".meta.json", res.meta);
+      report["meta"] = ex->output + ".meta.json";
+    }
+    print_json(report);
+    return kExitOk;
+  });
+
+  // vdt import PROG.txt -o PROGRAM.json
+  auto im = std::make_shared<ImportArgs>();
+  CLI::App* imp = app.add_subcommand(
+      "import",
+      "Import a drive-unit program (NT, OG, TL, SP, PD, MO, MS, MP, MJ, DW, HE, GO, GC, GP;\n"
+      "one command per line, upper case, mm and deg with at most one decimal) by simulating\n"
+      "the unit; each motion becomes a waypoint, GC / GO gripper events. Writes a vdt-program.\n"
+      "Exits 2 naming the line on an unknown command, a malformed line, an undefined position\n"
+      "or a pose out of reach.");
+  imp->add_option("input", im->input, "Drive-unit program text")->required();
+  imp->add_option("-o,--output", im->output, "Program file to write (vdt-program JSON)")->required();
+  imp->add_option("--scene", im->scene, "Scene file (vdt-scene JSON) to embed");
+  imp->add_option("--tool-length", im->tool_length_mm,
+                  "Tool length [mm] until the file's first TL (default: the robot description's)")
+      ->check(CLI::PositiveNumber);
+  imp->add_option("--robot", im->robot, "Robot description: a name or a path")->capture_default_str();
+  set_action(imp, [im]() {
+    ImportOptions options;
+    options.robot = im->robot;
+    options.tool_length = im->tool_length_mm > 0 ? mm_to_m(im->tool_length_mm) : -1;
+    if (!im->scene.empty()) options.scene = load_scene(im->scene);
+    options.source = "vdt import " + im->input;
+    const Program program = import_movemaster_file(im->input, options);
+    save_program(im->output, program);
+    print_json({{"output", im->output},
+                {"points", program.waypoints.size()},
+                {"events", program.events.size()}});
+    return kExitOk;
+  });
+
+  // vdt refine PROGRAM -o OUT
+  auto rf = std::make_shared<RefineArgs>();
+  CLI::App* ref = app.add_subcommand(
+      "refine",
+      "Remove waypoints the path does not need (Ramer-Douglas-Peucker over TCP position and\n"
+      "orientation); gripper events, changes of held object / opening / motion, the first and\n"
+      "the last are kept, and so is a point whose shortcut would leave the joint ranges.\n"
+      "Prints {\"points_before\", \"points_after\", \"max_deviation_mm\", \"max_deviation_deg\"}.");
+  ref->add_option("program", rf->program, "Program file (vdt-program JSON)")->required();
+  ref->add_option("-o,--output", rf->output, "Refined program file to write")->required();
+  ref->add_option("--tolerance-mm", rf->tolerance_mm, "Largest TCP deviation from the path [mm]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  ref->add_option("--tolerance-deg", rf->tolerance_deg,
+                  "Largest orientation deviation from the path [deg]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  set_action(ref, [rf]() {
+    const Program program = load_program(rf->program);
+    const RobotModel model = in_file(rf->program, [&] { return load_program_robot(program); });
+    RefineOptions options;
+    options.tolerance_m = mm_to_m(rf->tolerance_mm);
+    options.tolerance_rad = deg_to_rad(rf->tolerance_deg);
+    RefineResult res = refine_program(program, options, joint_range_check(model));
+    res.program.source += "; vdt refine --tolerance-mm " + std::to_string(rf->tolerance_mm) +
+                          " --tolerance-deg " + std::to_string(rf->tolerance_deg);
+    save_program(rf->output, res.program);
+    print_json({{"points_before", res.points_before},
+                {"points_after", res.points_after},
+                {"max_deviation_mm", tidy(m_to_mm(res.max_deviation_m))},
+                {"max_deviation_deg", tidy(rad_to_deg(res.max_deviation_rad))}});
+    return kExitOk;
+  });
+}
+
+}  // namespace vdt::cli
