@@ -8,5 +8,6 @@ namespace vdt::cli {
 
 void add_kinematics_commands(CLI::App& app);  // fk, ik
 void add_program_commands(CLI::App& app);     // export, import, refine
+void add_teach_commands(CLI::App& app);       // teach
 
 }  // namespace vdt::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("vdt ") + VDT_VERSION);
   app.require_subcommand(1);
   add_kinematics_commands(app);
+  add_teach_commands(app);
   add_program_commands(app);
 
   try {

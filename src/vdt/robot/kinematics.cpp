@@ -174,7 +174,13 @@ Pose5 tool_pose5(const RobotModel& model, const Joints& q) {
 
 void forward_kinematics(const RobotModel& model, const Joints& q, double opening,
                         RobotFrames& frames) {
-  const double half_opening = 0.5 * std::clamp(opening, 0.0, model.max_opening);
+  const double half = 0.5 * opening;
+  forward_kinematics(model, q, std::array<double, 2>{half, half}, frames);
+}
+
+void forward_kinematics(const RobotModel& model, const Joints& q,
+                        const std::array<double, 2>& finger_travel, RobotFrames& frames) {
+  const double half_max = 0.5 * model.max_opening;
   for (size_t i = 0; i < model.components.size(); ++i) {
     const Component& c = model.components[i];
     Isometry3d X_PL = c.X_PL0;
@@ -182,7 +188,9 @@ void forward_kinematics(const RobotModel& model, const Joints& q, double opening
     if (c.joint == JointType::Revolute)
       X_PL.rotate(Eigen::AngleAxisd(q[c.joint_index], c.axis));
     else if (c.joint == JointType::Finger)
-      X_PL.translate(half_opening * c.axis);
+      X_PL.translate(std::clamp(finger_travel[i == static_cast<size_t>(model.finger_index[0]) ? 0 : 1],
+                                0.0, half_max) *
+                     c.axis);
     frames.X_WL[i] = c.parent < 0 ? X_PL : frames.X_WL[c.parent] * X_PL;
   }
   frames.X_WT = frames.X_WL[model.hand_index] * model.X_FT();

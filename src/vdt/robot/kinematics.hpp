@@ -32,6 +32,11 @@ struct RobotFrames {
 void forward_kinematics(const RobotModel& model, const Joints& q, double opening,
                         RobotFrames& frames);
 
+/// The same with each finger's travel from the centre given apart [m]
+/// (finger_index order: left, right), each clamped to [0, max_opening / 2].
+void forward_kinematics(const RobotModel& model, const Joints& q,
+                        const std::array<double, 2>& finger_travel, RobotFrames& frames);
+
 /// Pose of the tool centre point T in W, closed form.
 Isometry3d tool_pose(const RobotModel& model, const Joints& q);
 

@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vdt/core/error.hpp"
+#include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
+#include <cstdio>
 
 namespace vdt {
 
@@ -236,6 +239,40 @@ double CollisionWorld::penetration(int a, int b) const {
   return depth;
 }
 
+bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* depth) const {
+  if (b == kTable) {
+    const double c = table_clearance(a);
+    if (c >= 0) return false;
+    *push_a = Vector3d::UnitZ();
+    *depth = -c;
+    return true;
+  }
+  const Body& A = bodies_[a];
+  const Body& B = bodies_[b];
+  if (!A.aabb.intersects(B.aabb)) return false;
+  fcl::CollisionRequestd request(1, true);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  bool hit = false;
+  *depth = 0;
+  for (size_t i = 0; i < A.shapes.size(); ++i) {
+    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
+    for (size_t j = 0; j < B.shapes.size(); ++j) {
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      fcl::CollisionResultd result;
+      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
+                   B.X_WB * B.shapes[j].X_BG, request, result);
+      if (!result.isCollision() || result.numContacts() == 0) continue;
+      const auto& c = result.getContact(0);
+      if (!hit || c.penetration_depth > *depth) {
+        hit = true;
+        *depth = c.penetration_depth;
+        *push_a = -c.normal.normalized();  // FCL's normal points from o1 (a) to o2 (b)
+      }
+    }
+  }
+  return hit;
+}
+
 double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) const {
   if (a == kTable) std::swap(a, b), std::swap(p_a, p_b);
   if (b == kTable) {
@@ -348,6 +385,26 @@ std::vector<std::pair<ContactPair, double>> RobotCollisionRules::all_collisions(
   return out;
 }
 
+bool RobotCollisionRules::deepest_penetration(const CollisionWorld& world, int held,
+                                              ContactPair* pair, Vector3d* push,
+                                              double* depth) const {
+  bool hit = false;
+  *depth = 0;
+  for_each_pair(world, held, [&](int a, int b) {
+    Vector3d n;
+    double d = 0;
+    // For a held object checked against a robot link, the link is the obstacle.
+    if (world.deepest_contact(a, b, &n, &d) && d > *depth) {
+      hit = true;
+      *depth = d;
+      *push = n;
+      *pair = {a, b};
+    }
+    return true;
+  });
+  return hit;
+}
+
 double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, double horizon,
                                          ContactPair* pair, Vector3d* p_moving,
                                          Vector3d* p_other) const {
@@ -372,6 +429,46 @@ double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, 
     return best > 0;
   });
   return best;
+}
+
+void check_scene_start(const RobotModel& robot, const Scene& scene) {
+  CollisionWorld world(robot, scene.objects);
+  RobotFrames frames;
+  frames.resize(robot);
+  forward_kinematics(robot, scene.initial_joints, robot.max_opening, frames);
+  world.set_robot(frames);
+  const auto fail = [&](size_t i, const std::string& what) {
+    throw InputError(element_location(InputLocation(scene.source), "objects", i),
+                     "\"" + scene.objects[i].name + "\" " + what);
+  };
+  char buf[160];
+  // Tolerance for objects set exactly on the table or on each other.
+  constexpr double kTouch = 1e-7;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const int bi = world.object_body(static_cast<int>(i));
+    const double clearance = world.table_clearance(bi);
+    if (clearance < -kTouch) {
+      std::snprintf(buf, sizeof buf, "reaches %.3f mm below the table (z = 0)", -m_to_mm(clearance));
+      fail(i, buf);
+    }
+    for (size_t j = 0; j < i; ++j) {
+      const int bj = world.object_body(static_cast<int>(j));
+      if (world.collide(bi, bj)) {
+        const double depth = world.penetration(bi, bj);
+        if (depth <= kTouch) continue;
+        std::snprintf(buf, sizeof buf, "overlaps \"%s\" by %.3f mm at the start",
+                      scene.objects[j].name.c_str(), m_to_mm(depth));
+        fail(i, buf);
+      }
+    }
+    for (int k = 0; k < world.num_robot_bodies(); ++k) {
+      if (world.collide(bi, k) && world.penetration(bi, k) > kTouch) {
+        std::snprintf(buf, sizeof buf, "overlaps the robot's %s at its initial joints",
+                      robot.components[k].name.c_str());
+        fail(i, buf);
+      }
+    }
+  }
 }
 
 }  // namespace vdt

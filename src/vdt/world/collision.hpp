@@ -72,6 +72,9 @@ class CollisionWorld {
   /// Penetration depth [m] of two overlapping bodies (largest over their
   /// shape pairs); 0 when apart.
   double penetration(int a, int b) const;
+  /// Deepest contact of two overlapping bodies: its depth [m] and the unit
+  /// normal in W along which to move `a` out of `b`. False when apart.
+  bool deepest_contact(int a, int b, Vector3d* push_a, double* depth) const;
   /// Distance [m] between two bodies, with the nearest points in W; 0 when they
   /// overlap. b may be kTable.
   double distance(int a, int b, Vector3d* p_a = nullptr, Vector3d* p_b = nullptr) const;
@@ -111,6 +114,10 @@ class RobotCollisionRules {
   /// Every penetrating pair and its depth [m].
   std::vector<std::pair<ContactPair, double>> all_collisions(const CollisionWorld& world,
                                                              int held) const;
+  /// The deepest penetration of the moving set: the pair, the unit direction
+  /// in W that moves the moving part out, and the depth [m]. False when free.
+  bool deepest_penetration(const CollisionWorld& world, int held, ContactPair* pair,
+                           Vector3d* push, double* depth) const;
   /// Smallest distance [m] between the moving set and the rest, with the pair;
   /// only pairs whose boxes lie within `horizon` [m] are measured.
   double min_distance(const CollisionWorld& world, int held, double horizon,
@@ -129,5 +136,11 @@ class RobotCollisionRules {
   std::vector<bool> against_table_;
   std::vector<bool> held_against_;
 };
+
+/// Refuses a scene whose objects overlap at the start: an object below the
+/// table, two objects penetrating each other, or an object inside the robot at
+/// its initial joints (fingers fully open). Touching is allowed. Throws
+/// InputError naming the scene file, the object's field and the overlap in mm.
+void check_scene_start(const RobotModel& robot, const Scene& scene);
 
 }  // namespace vdt
