@@ -1,0 +1,4 @@
+# End-to-end tests of the vdt command-line tool (run as a subprocess).
+vdt_add_test(cli vdt::teach)
+target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_dependencies(test_cli vdt)

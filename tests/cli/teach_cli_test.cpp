@@ -1,0 +1,167 @@
+// vdt teach from the command line: a recorded pick-and-place trace leaves the
+// object on its target, deterministically; bad trace lines exit 2 naming the
+// line; a killed session's journal is recovered.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "teach/trace_builder.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/world/scene.hpp"
+
+namespace vdt {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDown = -kPi / 2;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run_vdt(const std::string& args, const fs::path& dir) {
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
+}
+
+class TeachCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vdt_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    robot_ = load_robot_model("rv-m1");
+    // Start pointing down above object2.
+    const IkResult ik = solve_ik(robot_, Pose5{Vector3d(0.25, 0.25, 0.12), kDown, 0}, Joints{});
+    q0_ = ik.q;
+    Json joints = Json::array();
+    for (double q : q0_) joints.push_back(rad_to_deg(q));
+    const Json scene = {
+        {"format", "vdt-scene"},
+        {"version", 1},
+        {"units", {{"length", "mm"}, {"angle", "deg"}}},
+        {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
+        {"objects",
+         {{{"name", "object1"}, {"shape", "box"}, {"size", {30, 30, 30}}, {"position", {300, 200, 0}}},
+          {{"name", "object2"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {250, 250, 0}}}}},
+        {"goals", {{{"type", "on_top_of"}, {"object", "object2"}, {"support", "object1"}, {"tolerance", 1}}}}};
+    std::ofstream(dir_ / "scene.json") << scene.dump(2);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void write_trace(const test::TraceBuilder& trace, const std::string& name) {
+    std::ofstream f(dir_ / name);
+    hand::TraceWriter w(f);
+    w.write_header();
+    for (const auto& s : trace.samples()) w.write(s);
+  }
+
+  test::TraceBuilder pick_and_place() {
+    test::TraceBuilder trace(robot_, q0_);
+    trace.hold(0.05, 1.0)
+        .move_to(Vector3d(0.25, 0.25, 0.005), kDown, 0, 1.0, 1.0)
+        .key(true, 1.0)
+        .hold(1.2, 1.0)
+        .move_to(Vector3d(0.25, 0.25, 0.10), kDown, 0, 1.0, 1.0)
+        .move_to(Vector3d(0.30, 0.20, 0.10), kDown, 0, 1.0, 1.0)
+        .move_to(Vector3d(0.30, 0.20, 0.038), kDown, 0, 1.0, 1.0)
+        .key(false, 1.0)
+        .hold(1.0, 1.0)
+        .move_to(Vector3d(0.30, 0.20, 0.12), kDown, 0, 1.0, 1.0)
+        .hold(0.1, 0.0);
+    return trace;
+  }
+
+  fs::path dir_;
+  RobotModel robot_;
+  Joints q0_{};
+};
+
+TEST_F(TeachCli, PickAndPlaceLeavesTheObjectOnItsTargetDeterministically) {
+  write_trace(pick_and_place(), "trace.jsonl");
+  const std::string args = "teach --scene " + (dir_ / "scene.json").string() + " --input " +
+                           (dir_ / "trace.jsonl").string() + " --out ";
+  const CliRun a = run_vdt(args + (dir_ / "a.json").string(), dir_);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Json summary = Json::parse(a.out);
+  EXPECT_EQ(summary["grasps"], 1);
+  EXPECT_GT(summary["waypoints"].get<int>(), 500);
+  const auto p = summary["objects"]["object2"]["position"];
+  EXPECT_NEAR(p[0].get<double>(), 300, 1.0);
+  EXPECT_NEAR(p[1].get<double>(), 200, 1.0);
+  EXPECT_NEAR(p[2].get<double>(), 30, 0.01);
+  EXPECT_TRUE(summary["rejected"].contains("out_of_reach"));
+  // The journal is gone after a clean run; the program is there.
+  EXPECT_FALSE(fs::exists(dir_ / "a.json.journal"));
+  const CliRun b = run_vdt(args + (dir_ / "b.json").string(), dir_);
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_EQ(read_text_file((dir_ / "a.json").string()), read_text_file((dir_ / "b.json").string()));
+}
+
+TEST_F(TeachCli, AMalformedLineStopsWithItsLineNumberUnlessSkipped) {
+  write_trace(pick_and_place(), "trace.jsonl");
+  // Break line 5 (header is line 1).
+  std::ifstream in(dir_ / "trace.jsonl");
+  std::ofstream out(dir_ / "bad.jsonl");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) out << (n == 5 ? std::string("{\"t\": oops}") : line) << "\n";
+  out.close();
+  const std::string args = "teach --scene " + (dir_ / "scene.json").string() + " --input " +
+                           (dir_ / "bad.jsonl").string() + " --out " + (dir_ / "p.json").string();
+  const CliRun bad = run_vdt(args, dir_);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.jsonl:5"), std::string::npos) << bad.err;
+  const CliRun skipped = run_vdt(args + " --skip-bad-lines", dir_);
+  EXPECT_EQ(skipped.code, 0) << skipped.err;
+  EXPECT_NE(skipped.err.find("bad.jsonl:5"), std::string::npos);
+  EXPECT_EQ(Json::parse(skipped.out)["skipped_lines"], 1);
+}
+
+TEST_F(TeachCli, AKilledSessionIsRecoveredFromItsJournal) {
+  // A long session: the operator waves the bound arm about for ten minutes of trace.
+  test::TraceBuilder trace(robot_, q0_);
+  trace.hold(0.05, 1.0);
+  for (int i = 0; i < 300; ++i)
+    trace.move_to(Vector3d(0.25 + 0.02 * (i % 2), 0.25, 0.10), kDown, 0, 2.0, 1.0);
+  write_trace(trace, "long.jsonl");
+  const std::string journal = (dir_ / "long.json.journal").string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string in = (dir_ / "long.jsonl").string(), scene = (dir_ / "scene.json").string(),
+                      outp = (dir_ / "long.json").string();
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    execl(VDT_CLI_PATH, "vdt", "teach", "--scene", scene.c_str(), "--input", in.c_str(), "--out",
+          outp.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Let it record for a while, then kill it without warning.
+  for (int i = 0; i < 200 && (!fs::exists(journal) || fs::file_size(journal) < 200000); ++i) usleep(20000);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the session finished before it could be killed";
+  ASSERT_FALSE(fs::exists(dir_ / "long.json"));
+  const CliRun rec = run_vdt("teach --recover " + journal + " --out " + (dir_ / "rec.json").string(), dir_);
+  ASSERT_EQ(rec.code, 0) << rec.err;
+  const Json summary = Json::parse(rec.out);
+  EXPECT_GT(summary["waypoints"].get<int>(), 100);
+  EXPECT_NE(rec.err.find("recovered"), std::string::npos);
+  // The recovered program loads and its waypoints are the journal's.
+  const Json prog = load_json_file((dir_ / "rec.json").string());
+  EXPECT_EQ(prog["waypoints"].size(), summary["waypoints"].get<size_t>());
+}
+
+}  // namespace
+}  // namespace vdt
