@@ -36,7 +36,8 @@ class Session : public ::testing::Test {
  protected:
   std::unique_ptr<TeachSession> make(const Json& scene, TeachOptions options = {}) {
     Scene s = parse_scene(scene, "test-scene.json");
-    return std::make_unique<TeachSession>(load_scene_robot(s), std::move(s), options);
+    RobotModel robot = load_scene_robot(s);  // before s is moved from
+    return std::make_unique<TeachSession>(std::move(robot), std::move(s), options);
   }
   static void run(TeachSession& session, const TraceBuilder& trace) {
     for (const auto& sample : trace.samples()) session.step(sample);
