@@ -24,50 +24,6 @@ RejectReason reason_of(const IkResult& r) {
 
 }  // namespace
 
-ObjectPlacement placement(const Isometry3d& X_WO) {
-  return {X_WO.translation(), matrix_to_rpy(X_WO.linear())};
-}
-
-double settle_object(CollisionWorld& world, int object, double resolution) {
-  const int body = world.object_body(object);
-  const Isometry3d X0 = world.pose(body);
-  const double clearance = world.table_clearance(body);
-  if (clearance <= 0) return 0;
-  // Whether the object, dropped by d, is clear of the table and every other object.
-  const auto free_at = [&](double d) {
-    Isometry3d X = X0;
-    X.translation().z() -= d;
-    world.set_pose(body, X);
-    if (clearance - d < 0) return false;
-    for (int o = world.num_robot_bodies(); o < world.num_bodies(); ++o)
-      if (o != body && world.collide(body, o)) return false;
-    return true;
-  };
-  // March down in steps no longer than half the object's smallest extent, so
-  // it cannot jump through a thin part, then bisect the last step.
-  const Vector3d extent = world.aabb(body).sizes();
-  const double step = std::max(resolution, std::min(0.002, 0.5 * extent.minCoeff()));
-  double dropped = 0;
-  while (dropped < clearance) {
-    const double next = std::min(clearance, dropped + step);
-    if (free_at(next)) {
-      dropped = next;
-      continue;
-    }
-    double lo = dropped, hi = next;
-    while (hi - lo > resolution) {
-      const double mid = 0.5 * (lo + hi);
-      (free_at(mid) ? lo : hi) = mid;
-    }
-    dropped = lo;
-    break;
-  }
-  Isometry3d X = X0;
-  X.translation().z() -= dropped;
-  world.set_pose(body, X);
-  return dropped;
-}
-
 TeachSession::TeachSession(RobotModel robot, Scene scene, TeachOptions options)
     : robot_(std::move(robot)),
       scene_(std::move(scene)),
@@ -338,44 +294,17 @@ void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
   } else if (sample.grip_close && g.held < 0 && g.motion != GripperState::Motion::Closing) {
     g.motion = GripperState::Motion::Closing;
     g.touching = {false, false};
-    touched_object_ = {-1, -1};
+    g.touched_object = {-1, -1};
   }
 
   if (g.motion == GripperState::Motion::Closing) {
     // Each finger moves towards the other until it touches an object.
-    for (int f = 0; f < 2; ++f) {
-      if (g.touching[f] || g.travel[f] <= 0) continue;
-      const int finger_body = robot_.finger_index[f];
-      const auto hits = [&](double travel) {
-        std::array<double, 2> t = g.travel;
-        t[f] = travel;
-        forward_kinematics(robot_, state_.q, t, frames_);
-        world_->set_pose(finger_body, frames_.X_WL[finger_body]);
-        for (int o = 0; o < static_cast<int>(scene_.objects.size()); ++o)
-          if (world_->collide(finger_body, world_->object_body(o))) return o;
-        return -1;
-      };
-      const double next = std::max(0.0, g.travel[f] - 0.5 * options_.grip_speed * dt);
-      const int hit = hits(next);
-      if (hit < 0) {
-        g.travel[f] = next;
-        continue;
-      }
-      double lo = next, hi = g.travel[f];  // lo collides, hi is free
-      while (hi - lo > options_.contact_resolution) {
-        const double mid = 0.5 * (lo + hi);
-        (hits(mid) >= 0 ? lo : hi) = mid;
-      }
-      g.travel[f] = hi;
-      g.touching[f] = true;
-      touched_object_[f] = hit;
-    }
+    const bool done = close_fingers(robot_, *world_, state_.q, g, 0.5 * options_.grip_speed * dt,
+                                    options_.contact_resolution, frames_);
     apply(state_.q);
-    const bool done0 = g.touching[0] || g.travel[0] <= 0;
-    const bool done1 = g.touching[1] || g.travel[1] <= 0;
-    if (done0 && done1) {
+    if (done) {
       g.motion = GripperState::Motion::Idle;
-      attach_if_grasped();
+      if (attach_grasped(robot_, scene_, *world_, frames_.X_WT, g) >= 0) ++counters_.grasps;
       record_event(GripperAction::Close, g.held >= 0 ? scene_.objects[g.held].name : std::string());
     }
   } else if (g.motion == GripperState::Motion::Opening) {
@@ -383,26 +312,6 @@ void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
     if (g.travel[0] >= half_max && g.travel[1] >= half_max) g.motion = GripperState::Motion::Idle;
     apply(state_.q);
   }
-}
-
-void TeachSession::attach_if_grasped() {
-  GripperState& g = state_.gripper;
-  const int o = touched_object_[0];
-  if (o < 0 || o != touched_object_[1] || !scene_.objects[o].movable) return;
-  // The grasp zone: the box between the fingers (paper section 3.3), in T.
-  const Component& finger = robot_.components[robot_.finger_index[0]];
-  const double finger_length = finger.geometry.empty() ? 0.045 : finger.geometry.front().size.x();
-  const double finger_height = finger.geometry.empty() ? 0.020 : finger.geometry.front().size.z();
-  AlignedBox3d zone;
-  for (int c = 0; c < 8; ++c) {
-    const Vector3d corner_T((c & 1) ? -finger_length : 0.0, (c & 2) ? g.travel[0] : -g.travel[1],
-                            (c & 4) ? 0.5 * finger_height : -0.5 * finger_height);
-    zone.extend(frames_.X_WT * corner_T);
-  }
-  if (!zone.intersects(world_->aabb(world_->object_body(o)))) return;
-  g.held = o;
-  g.X_TO = frames_.X_WT.inverse() * object_pose(o);
-  ++counters_.grasps;
 }
 
 void TeachSession::release() {

@@ -17,6 +17,7 @@
 #include "vdt/hand/one_euro.hpp"
 #include "vdt/program/program.hpp"
 #include "vdt/teach/aux_lines.hpp"
+#include "vdt/teach/gripper.hpp"
 #include "vdt/world/collision.hpp"
 
 namespace vdt {
@@ -47,17 +48,6 @@ struct TeachCounters {
   int dropouts = 0;        ///< invalid sensor samples
   int bindings = 0;        ///< times the robot's hand was bound
   int aux_captures = 0;    ///< auxiliary-line captures
-};
-
-/// The gripper's state.
-struct GripperState {
-  std::array<double, 2> travel{0.03, 0.03};  ///< each finger's travel from the centre [m]
-  enum class Motion { Idle, Closing, Opening } motion = Motion::Idle;
-  std::array<bool, 2> touching{false, false};  ///< the finger stopped on an object
-  int held = -1;                               ///< object index attached, -1 = none
-  Isometry3d X_TO = Isometry3d::Identity();    ///< held object's pose in T
-
-  double opening() const { return travel[0] + travel[1]; }
 };
 
 /// Everything a viewer shows of a session; read-only for clients.
@@ -111,7 +101,6 @@ class TeachSession {
   bool configuration_free(const Joints& q);
   void apply(const Joints& q);
   void run_gripper(double dt, const hand::HandSample& sample);
-  void attach_if_grasped();
   void release();
   void settle(int object);
   void record_waypoint();
@@ -132,22 +121,8 @@ class TeachSession {
   TeachCounters counters_;
   Program program_;
   std::vector<Isometry3d> object_poses_;  // scratch for the aux constraint
-  std::array<int, 2> touched_object_{-1, -1};
   double last_valid_t_ = 0;
   bool started_ = false;
 };
-
-/// The pose of a scene object in the scene file's convention: position of the
-/// bottom-face centre [m] and roll-pitch-yaw [rad].
-struct ObjectPlacement {
-  Vector3d position;
-  Vector3d rpy;
-};
-ObjectPlacement placement(const Isometry3d& X_WO);
-
-/// The release settling rule shared by teaching and verification: moves
-/// object `object` straight down until it rests on what is below it (another
-/// object or the table), never into a penetration. Returns the drop [m].
-double settle_object(CollisionWorld& world, int object, double resolution = 1e-6);
 
 }  // namespace vdt
