@@ -160,8 +160,8 @@ void add_program_commands(CLI::App& app) {
     options.tolerance_m = mm_to_m(rf->tolerance_mm);
     options.tolerance_rad = deg_to_rad(rf->tolerance_deg);
     RefineResult res = refine_program(program, options, joint_range_check(model));
-    res.program.source += "; vdt refine --tolerance-mm " + std::to_string(rf->tolerance_mm) +
-                          " --tolerance-deg " + std::to_string(rf->tolerance_deg);
+    res.program.source += "; vdt refine --tolerance-mm " + nlohmann::json(rf->tolerance_mm).dump() +
+                          " --tolerance-deg " + nlohmann::json(rf->tolerance_deg).dump();
     save_program(rf->output, res.program);
     print_json({{"points_before", res.points_before},
                 {"points_after", res.points_after},

@@ -40,7 +40,11 @@ struct RefineResult {
 /// tolerance_m or its rotation from the slerp of the chord's end rotations, at
 /// the point's projection parameter, exceeds tolerance_rad. When all points of
 /// a chord are within tolerance but `check` refuses the shortcut, the farthest
-/// point is kept anyway. A null `check` accepts every shortcut. The result
+/// point is kept anyway. "Farthest" is the largest score
+/// max(d^2 / tolerance_m^2, sin^2(a/2) / sin^2(tolerance_rad/2)) for distance d
+/// and angle a: each term is 1 exactly at its tolerance, and the angle is
+/// carried as sin^2(a/2) so the scan needs no inverse trigonometry. A null
+/// `check` accepts every shortcut. The result
 /// refines to itself again (idempotent) when `check` depends only on the poses.
 RefineResult refine_program(const Program& program, const RefineOptions& options = {},
                             const ShortcutCheck& check = {});
