@@ -2,6 +2,10 @@
 # vdt_add_test(<module> <libs...>) builds tests/<module>/*_test.cpp into test_<module>.
 function(vdt_add_test module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  if(NOT sources)
+    message(STATUS "tests/${module}: no test files yet")
+    return()
+  endif()
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
@@ -11,7 +15,7 @@ function(vdt_add_test module)
   gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module IN ITEMS core robot hand world render teach program experiment cli gui)
+foreach(module IN ITEMS core robot hand world render program teach viz verify experiment cli gui)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

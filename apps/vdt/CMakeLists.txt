@@ -4,7 +4,16 @@ target_link_libraries(vdt PRIVATE vdt::robot CLI11::CLI11)
 # Programs: vdt export, import, refine.
 target_sources(vdt PRIVATE cmd_program.cpp)
 target_link_libraries(vdt PRIVATE vdt::program)
+# Verification: vdt verify.
+target_sources(vdt PRIVATE cmd_verify.cpp)
+target_link_libraries(vdt PRIVATE vdt::verify)
 # Teaching: vdt teach.
 target_sources(vdt PRIVATE cmd_teach.cpp)
 target_link_libraries(vdt PRIVATE vdt::teach)
+# The virtual operator: vdt operator.
+target_sources(vdt PRIVATE cmd_operator.cpp)
+target_link_libraries(vdt PRIVATE vdt::experiment)
+# Pictures: vdt render.
+target_sources(vdt PRIVATE cmd_render.cpp)
+target_link_libraries(vdt PRIVATE vdt::viz)
 target_compile_definitions(vdt PRIVATE VDT_VERSION="${PROJECT_VERSION}")

@@ -9,5 +9,8 @@ namespace vdt::cli {
 void add_kinematics_commands(CLI::App& app);  // fk, ik
 void add_program_commands(CLI::App& app);     // export, import, refine
 void add_teach_commands(CLI::App& app);       // teach
+void add_operator_commands(CLI::App& app);    // operator
+void add_render_commands(CLI::App& app);      // render
+void add_verify_commands(CLI::App& app);      // verify
 
 }  // namespace vdt::cli

@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   add_kinematics_commands(app);
   add_teach_commands(app);
+  add_operator_commands(app);
+  add_render_commands(app);
+  add_verify_commands(app);
   add_program_commands(app);
 
   try {

@@ -1,0 +1,73 @@
+// vdt verify: replay a taught program as the real robot would move and check
+// it (joint ranges, collisions, dropped or floating parts, the scene's goals).
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/core/atomic_file.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/program/program_io.hpp"
+#include "vdt/verify/verify.hpp"
+
+namespace vdt::cli {
+
+namespace {
+
+struct VerifyCliOptions {
+  std::string program, scene, report;
+  double max_step_mm = 1.0, max_joint_step_deg = 0.5, tolerance_mm = 0.01;
+};
+
+int run_verify(const VerifyCliOptions& o) {
+  const Program program = load_program(o.program);
+  // The scene: given, or the one embedded in the program.
+  const Scene scene = o.scene.empty() ? parse_scene(program.scene, o.program + " (embedded scene)")
+                                      : load_scene(o.scene);
+  const RobotModel robot = load_program_robot(program);
+  if (!program.robot_hash.empty() && program.robot_hash != robot.content_hash)
+    std::fprintf(stderr, "warning: %s was taught with robot description %s, %s is %s\n",
+                 o.program.c_str(), program.robot_hash.c_str(), robot.source_path.c_str(),
+                 robot.content_hash.c_str());
+  VerifyOptions options;
+  options.max_step = mm_to_m(o.max_step_mm);
+  options.max_joint_step = deg_to_rad(o.max_joint_step_deg);
+  options.penetration_tolerance = mm_to_m(o.tolerance_mm);
+  const VerifyReport report = verify_program(program, scene, robot, options);
+  const nlohmann::ordered_json json = report_to_json(report, scene);
+  print_json(json);
+  if (!o.report.empty()) write_file_atomically(o.report, json.dump(2) + "\n");
+  return report.ok() ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+void add_verify_commands(CLI::App& app) {
+  auto o = std::make_shared<VerifyCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "Verify a taught program by replay: the arm moves between its points as the real\n"
+      "robot does (joint interpolation, straight lines for MS segments) in steps of at most\n"
+      "1 mm of TCP travel and 0.5 deg of any joint; gripper events grasp and release by the\n"
+      "teaching rules. Checks joint ranges, collisions of links, fingers and held parts,\n"
+      "parts dropped or left floating, and the scene's goals. Prints a JSON report (mm, deg);\n"
+      "exits 0 when everything passes, 1 when anything fails, 2 on bad input.");
+  cmd->add_option("program", o->program, "Program file (vdt-program)")->required();
+  cmd->add_option("--scene", o->scene, "Scene to verify in (default: the one embedded in the program)");
+  cmd->add_option("--report", o->report, "Also write the report to this file");
+  cmd->add_option("--max-step-mm", o->max_step_mm, "Largest TCP travel between checks [mm]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-joint-step-deg", o->max_joint_step_deg, "Largest joint change between checks [deg]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance-mm", o->tolerance_mm,
+                  "Overlaps deeper than this are collisions; shallower ones are contact [mm]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  set_action(cmd, [o]() { return run_verify(*o); });
+}
+
+}  // namespace vdt::cli

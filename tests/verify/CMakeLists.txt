@@ -1,0 +1,2 @@
+vdt_add_test(verify vdt::verify)
+target_include_directories(test_verify PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,217 @@
+#include "vdt/verify/verify.hpp"
+
+#include <gtest/gtest.h>
+
+#include "teach/trace_builder.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/teach/session.hpp"
+
+namespace vdt {
+namespace {
+
+constexpr double kDown = -kPi / 2;
+
+class Verify : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    robot = load_robot_model("rv-m1");
+    q0 = ik(Vector3d(0.25, 0.25, 0.12));
+    Json joints = Json::array();
+    for (double q : q0) joints.push_back(rad_to_deg(q));
+    scene_json = {
+        {"format", "vdt-scene"},
+        {"version", 1},
+        {"units", {{"length", "mm"}, {"angle", "deg"}}},
+        {"robot", {{"model", "rv-m1"}, {"joints", joints}}},
+        {"objects",
+         {{{"name", "object1"}, {"shape", "box"}, {"size", {30, 30, 30}}, {"position", {300, 200, 0}}},
+          {{"name", "object2"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {250, 250, 0}}}}},
+        {"goals", {{{"type", "on_top_of"}, {"object", "object2"}, {"support", "object1"}, {"tolerance", 1}}}}};
+    scene = parse_scene(scene_json, "verify-scene.json");
+  }
+
+  Joints ik(const Vector3d& p, double pitch = kDown) const {
+    const IkResult r = solve_ik(robot, Pose5{p, pitch, 0}, Joints{});
+    EXPECT_TRUE(r.ok()) << r.message(robot);
+    return r.q;
+  }
+
+  // A hand-made program through the given tool positions (pointing down).
+  Program program_through(const std::vector<Vector3d>& points) const {
+    Program p;
+    p.robot_name = robot.name;
+    p.tool_length = robot.dims.tool_length;
+    p.scene = scene_json;
+    double t = 0;
+    for (const Vector3d& x : points) {
+      Waypoint w;
+      w.t = t += 1.0;
+      w.q = ik(x);
+      w.pose = tool_pose5(robot, w.q);
+      w.opening = robot.max_opening;
+      p.waypoints.push_back(w);
+    }
+    return p;
+  }
+
+  void event(Program& p, int waypoint, GripperAction action, const std::string& object) const {
+    p.events.push_back({p.waypoints[waypoint].t, waypoint, action, object});
+  }
+
+  RobotModel robot;
+  Joints q0{};
+  Json scene_json;
+  Scene scene;
+};
+
+TEST_F(Verify, AGoodPickAndPlacePasses) {
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.25, 0.25, 0.1},
+                               {0.30, 0.20, 0.1}, {0.30, 0.20, 0.036}, {0.30, 0.20, 0.12}});
+  event(p, 1, GripperAction::Close, "object2");
+  event(p, 4, GripperAction::Open, "object2");
+  const VerifyReport r = verify_program(p, scene, robot);
+  EXPECT_TRUE(r.ok()) << report_to_json(r, scene).dump(2);
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_TRUE(r.goals[0].met);
+  EXPECT_LT(r.goals[0].error, 1e-6);
+  EXPECT_NEAR(r.final_object_poses[1].translation().z(), 0.030, 2e-6);
+  // Steps of at most 1 mm: at least one check per millimetre of the tool's travel.
+  double travel = 0;
+  for (size_t i = 1; i < p.waypoints.size(); ++i)
+    travel += (p.waypoints[i].pose.p_WT - p.waypoints[i - 1].pose.p_WT).norm();
+  EXPECT_GE(r.configurations_checked, static_cast<long>(travel / 0.001));
+}
+
+TEST_F(Verify, ACollisionIsReportedWithPartsAndDepth) {
+  // Pick object2, then carry it low through object1.
+  // (3 mm above the table: joint interpolation sags a little below the chord.)
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.25, 0.25, 0.008},
+                               {0.30, 0.20, 0.008}});
+  event(p, 1, GripperAction::Close, "object2");
+  const VerifyReport r = verify_program(p, scene, robot);
+  ASSERT_FALSE(r.ok());
+  ASSERT_FALSE(r.problems.empty());
+  // The held part's collision (the fingers around it meet object1 too).
+  auto it = std::find_if(r.problems.begin(), r.problems.end(),
+                         [](const VerifyProblem& pr) { return pr.parts[0] == "object2"; });
+  ASSERT_NE(it, r.problems.end());
+  const VerifyProblem& c = *it;
+  EXPECT_EQ(c.kind, "collision");
+  EXPECT_EQ(c.waypoint, 3);
+  EXPECT_EQ(c.parts[0], "object2");
+  EXPECT_EQ(c.parts[1], "object1");
+  EXPECT_GT(c.value, 0.005);  // the deepest overlap along the way
+  EXPECT_NE(c.message.find("object2 penetrates object1"), std::string::npos);
+  // A lasting collision is one problem, not one per step.
+  int collisions = 0;
+  for (const auto& pr : r.problems)
+    collisions += pr.kind == "collision" && pr.parts[0] == "object2" && pr.parts[1] == "object1";
+  EXPECT_EQ(collisions, 1);
+}
+
+TEST_F(Verify, FingersIntoTheTableAreACollision) {
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.20, 0.30, 0.05}, {0.20, 0.30, -0.005}});
+  const VerifyReport r = verify_program(p, scene, robot);
+  ASSERT_FALSE(r.ok());
+  ASSERT_FALSE(r.problems.empty());
+  EXPECT_EQ(r.problems.front().parts[1], "table");
+  EXPECT_NEAR(r.problems.front().value, 0.005, 1e-4);
+}
+
+TEST_F(Verify, AJointPastItsRangeIsReported) {
+  Program p = program_through({{0.25, 0.25, 0.12}});
+  Waypoint w = p.waypoints[0];
+  w.t = 2;
+  w.q[3] = deg_to_rad(95);  // J4 past +90
+  w.pose = tool_pose5(robot, w.q);
+  p.waypoints.push_back(w);
+  const VerifyReport r = verify_program(p, scene, robot);
+  bool found = false;
+  for (const auto& pr : r.problems)
+    if (pr.kind == "joint_limit") {
+      found = true;
+      EXPECT_EQ(pr.parts[0], "J4");
+      EXPECT_NEAR(pr.value, 0, deg_to_rad(0.6));  // caught within one 0.5 deg step
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(Verify, AReleaseHighAboveItsSupportIsADrop) {
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.30, 0.20, 0.1}});
+  event(p, 1, GripperAction::Close, "object2");
+  event(p, 2, GripperAction::Open, "object2");
+  const VerifyReport r = verify_program(p, scene, robot);
+  ASSERT_FALSE(r.ok());
+  bool dropped = false;
+  for (const auto& pr : r.problems)
+    if (pr.kind == "dropped") {
+      dropped = true;
+      EXPECT_NEAR(pr.value, 0.1 - 0.005 - 0.030, 1e-4);  // from 65 mm down onto object1's top
+    }
+  EXPECT_TRUE(dropped);
+  // It still landed on object1, so the goal itself is met.
+  EXPECT_TRUE(r.goals[0].met) << r.goals[0].detail;
+}
+
+TEST_F(Verify, AGraspOfNothingAndAnUnmetGoalFail) {
+  // Closes 30 mm beside object2, then never places anything.
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.28, 0.005}, {0.25, 0.28, 0.1}});
+  event(p, 1, GripperAction::Close, "object2");
+  const VerifyReport r = verify_program(p, scene, robot);
+  ASSERT_FALSE(r.ok());
+  bool grasp = false;
+  for (const auto& pr : r.problems) grasp = grasp || pr.kind == "grasp";
+  EXPECT_TRUE(grasp);
+  EXPECT_FALSE(r.goals[0].met);
+  EXPECT_GT(r.goals[0].error, 0.05);
+}
+
+TEST_F(Verify, ReplayingWhatTeachingRecordedReproducesItsFinalPoses) {
+  TeachSession session(robot, scene);
+  test::TraceBuilder trace(robot, session.state().q);
+  trace.hold(0.05, 1.0)
+      .move_to(Vector3d(0.25, 0.25, 0.005), kDown, 0, 1.0, 1.0)
+      .key(true, 1.0)
+      .hold(1.2, 1.0)
+      .move_to(Vector3d(0.25, 0.25, 0.10), kDown, 0, 1.0, 1.0)
+      .move_to(Vector3d(0.30, 0.20, 0.10), kDown, 0, 1.0, 1.0)
+      .move_to(Vector3d(0.30, 0.20, 0.037), kDown, 0, 1.0, 1.0)
+      .key(false, 1.0)
+      .move_to(Vector3d(0.30, 0.20, 0.12), kDown, 0, 1.0, 1.0);
+  for (const auto& s : trace.samples()) session.step(s);
+  const VerifyReport r = verify_program(session.program(), scene, robot);
+  EXPECT_TRUE(r.ok()) << report_to_json(r, scene).dump(2);
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    EXPECT_LT((r.final_object_poses[i].translation() - session.object_pose(static_cast<int>(i)).translation())
+                  .norm(),
+              1e-4);
+}
+
+TEST_F(Verify, TouchingAndInsideGoals) {
+  Json j = scene_json;
+  j["objects"] = {
+      {{"name", "pole"}, {"shape", "box"}, {"size", {20, 20, 40}}, {"position", {200, 245, 0}}},
+      {{"name", "plate"}, {"shape", "box"}, {"size", {100, 10, 30}}, {"position", {200, 260, 0}}, {"movable", false}},
+      {{"name", "shaft"}, {"shape", "cylinder"}, {"radius", 14}, {"length", 30}, {"position", {0, 300, 20}}},
+      {{"name", "block"}, {"shape", "block_with_hole"}, {"size", {80, 80, 120}}, {"hole_radius", 14.5},
+       {"hole_depth", 100}, {"position", {0, 300, 0}}, {"movable", false}}};
+  j["goals"] = {{{"type", "touching"}, {"object", "pole"}, {"with", {"plate"}}, {"tolerance", 0.1}},
+                {{"type", "inside"}, {"object", "shaft"}, {"hole", "block"}, {"tolerance", 0.1}}};
+  const Scene s = parse_scene(j, "goals.json");
+  CollisionWorld world(robot, s.objects);
+  auto goals = check_goals(s, world);
+  ASSERT_EQ(goals.size(), 2u);
+  EXPECT_TRUE(goals[0].met) << goals[0].detail;  // pole face at 255 against the plate's at 255
+  EXPECT_TRUE(goals[1].met) << goals[1].detail;
+  // 1 mm apart / 0.3 mm off the axis: not met, with the measured error.
+  world.set_pose(world.object_body(0), make_pose(Vector3d(0.2, 0.244, 0)));
+  world.set_pose(world.object_body(2), make_pose(Vector3d(0.0003, 0.3, 0.02)));
+  goals = check_goals(s, world);
+  EXPECT_FALSE(goals[0].met);
+  EXPECT_NEAR(goals[0].error, 0.001, 1e-6);
+  EXPECT_FALSE(goals[1].met);
+  EXPECT_NEAR(goals[1].error, 0.0003, 1e-9);
+}
+
+}  // namespace
+}  // namespace vdt
