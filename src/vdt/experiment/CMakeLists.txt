@@ -1,0 +1,5 @@
+# vdt_experiment: the virtual operator (hand-sensor traces a person would
+# produce) and the paper's three experiments.
+add_library(vdt_experiment operator.cpp)
+add_library(vdt::experiment ALIAS vdt_experiment)
+target_link_libraries(vdt_experiment PUBLIC vdt::teach)

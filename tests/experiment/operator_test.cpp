@@ -1,0 +1,406 @@
+#include "vdt/experiment/operator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "vdt/core/units.hpp"
+#include "vdt/teach/session.hpp"
+
+namespace vdt::experiment {
+namespace {
+
+constexpr double kMm = 1e-3;
+
+std::string scene_path(const std::string& name) {
+  return std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/" + name;
+}
+
+struct Loaded {
+  Scene scene;
+  RobotModel robot;
+};
+
+Loaded load(const std::string& name) {
+  Scene scene = load_scene(scene_path(name));
+  RobotModel robot = load_scene_robot(scene);
+  return {std::move(scene), std::move(robot)};
+}
+
+std::string bytes(const std::vector<hand::HandSample>& trace, const OperatorOptions& o) {
+  std::ostringstream out;
+  hand::TraceWriter writer(out);
+  writer.write_header({operator_source(o), "scene.json"});
+  for (const auto& s : trace) writer.write(s);
+  return out.str();
+}
+
+// ---------------------------------------------------------------- minimum jerk and Fitts
+
+TEST(MinimumJerk, EndsAtRestAndMonotone) {
+  EXPECT_EQ(minimum_jerk(0.0), 0.0);
+  EXPECT_EQ(minimum_jerk(1.0), 1.0);
+  EXPECT_NEAR(minimum_jerk(0.5), 0.5, 1e-15);
+  EXPECT_EQ(minimum_jerk(-0.5), 0.0);  // clamped
+  EXPECT_EQ(minimum_jerk(1.5), 1.0);
+  // Velocity and acceleration vanish at both ends (finite differences).
+  const double h = 1e-4;
+  EXPECT_LT(minimum_jerk(h) / h, 1e-6);
+  EXPECT_LT((1.0 - minimum_jerk(1.0 - h)) / h, 1e-6);
+  // Peak velocity 1.875 at tau = 0.5; symmetric; monotone.
+  EXPECT_NEAR((minimum_jerk(0.5 + h) - minimum_jerk(0.5 - h)) / (2 * h), 1.875, 1e-6);
+  double previous = 0;
+  for (int i = 1; i <= 1000; ++i) {
+    const double tau = i / 1000.0;
+    const double s = minimum_jerk(tau);
+    EXPECT_GE(s, previous);
+    EXPECT_NEAR(s + minimum_jerk(1.0 - tau), 1.0, 1e-12);
+    previous = s;
+  }
+}
+
+TEST(ReachDuration, FittsLaw) {
+  const OperatorOptions o;
+  EXPECT_NEAR(reach_duration(0, 0.01, o), o.fitts_a_s, 1e-12);
+  EXPECT_NEAR(reach_duration(0.01, 0.01, o), o.fitts_a_s + o.fitts_b_s, 1e-12);  // one bit
+  EXPECT_LT(reach_duration(0.1, 0.01, o), reach_duration(0.2, 0.01, o));
+  EXPECT_LT(reach_duration(0.1, 0.01, o), reach_duration(0.1, 0.002, o));
+}
+
+// ---------------------------------------------------------------- determinism
+
+TEST(Operator, SameSeedSameBytesOtherSeedOtherBytes) {
+  const Loaded l = load("experiment1.json");
+  OperatorOptions a;
+  a.seed = 7;
+  const std::string first = bytes(operate(l.scene, l.robot, a), a);
+  const std::string again = bytes(operate(l.scene, l.robot, a), a);
+  EXPECT_EQ(first, again);
+  OperatorOptions b = a;
+  b.seed = 8;
+  EXPECT_NE(first, bytes(operate(l.scene, l.robot, b), b));
+  // The trace reads back (strictly increasing times, unit quaternions, flex in range).
+  std::istringstream in(first);
+  hand::TraceReader reader(in, "trace");
+  int n = 0;
+  while (reader.next()) ++n;
+  EXPECT_GT(n, 1000);
+  EXPECT_EQ(reader.header().scene, "scene.json");
+}
+
+// ---------------------------------------------------------------- the noise model
+
+// Per-axis RMS of the trace's deviation from the plan over hold samples
+// (those whose planned pose equals the previous one).
+struct Deviation {
+  Vector3d position_rms = Vector3d::Zero();  // [m]
+  Vector3d rotation_rms = Vector3d::Zero();  // [rad]
+  int samples = 0;
+};
+
+Deviation deviation(const OperatorPlan& p) {
+  Deviation d;
+  for (size_t k = 1; k < p.plan.size(); ++k) {
+    if (!p.plan[k].X_WP.isApprox(p.plan[k - 1].X_WP, 0)) continue;
+    const Vector3d dp = p.trace[k].X_WP.translation() - p.plan[k].X_WP.translation();
+    const Eigen::AngleAxisd aa(p.trace[k].X_WP.linear() * p.plan[k].X_WP.linear().transpose());
+    const Vector3d dr = aa.angle() * aa.axis();
+    d.position_rms += dp.cwiseProduct(dp);
+    d.rotation_rms += dr.cwiseProduct(dr);
+    ++d.samples;
+  }
+  d.position_rms = (d.position_rms / d.samples).cwiseSqrt();
+  d.rotation_rms = (d.rotation_rms / d.samples).cwiseSqrt();
+  return d;
+}
+
+TEST(NoiseModel, TrackerNoiseHasTheRmsAskedFor) {
+  const Loaded l = load("experiment1.json");
+  OperatorOptions o;
+  o.seed = 3;
+  o.tremor_mm = 0;
+  const OperatorPlan noisy = plan_operator(l.scene, l.robot, o);
+  OperatorOptions quiet = o;
+  quiet.tracker_noise_mm = 0;
+  quiet.tracker_noise_deg = 0;
+  const OperatorPlan plain = plan_operator(l.scene, l.robot, quiet);
+  // The noiseless plan does not depend on the noise (own random streams).
+  ASSERT_EQ(noisy.plan.size(), plain.plan.size());
+  for (size_t k = 0; k < plain.plan.size(); ++k)
+    ASSERT_TRUE(noisy.plan[k].X_WP.isApprox(plain.plan[k].X_WP, 0)) << k;
+  for (size_t k = 0; k < plain.plan.size(); ++k)
+    ASSERT_TRUE(plain.trace[k].X_WP.isApprox(plain.plan[k].X_WP, 1e-15)) << k;
+  const Deviation d = deviation(noisy);
+  ASSERT_GT(d.samples, 1000);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(d.position_rms[a], 0.8 * kMm, 0.15 * 0.8 * kMm) << "axis " << a;
+    EXPECT_NEAR(d.rotation_rms[a], deg_to_rad(0.15), 0.15 * deg_to_rad(0.15)) << "axis " << a;
+  }
+}
+
+TEST(NoiseModel, TremorHasTheRmsAskedForInItsBand) {
+  const Loaded l = load("experiment1.json");
+  OperatorOptions o;
+  o.seed = 4;
+  o.tracker_noise_mm = 0;
+  o.tracker_noise_deg = 0;
+  const OperatorPlan p = plan_operator(l.scene, l.robot, o);
+  const Deviation d = deviation(p);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.position_rms[a], 0.3 * kMm, 0.2 * 0.3 * kMm) << "axis " << a;
+  EXPECT_LT(d.rotation_rms.norm(), 1e-12);
+  // In its band: zero crossings of one axis give a mean frequency within 8-12 Hz.
+  int crossings = 0;
+  double previous = 0;
+  for (size_t k = 0; k < p.plan.size(); ++k) {
+    const double x = p.trace[k].X_WP.translation().x() - p.plan[k].X_WP.translation().x();
+    if (k > 0 && (x > 0) != (previous > 0)) ++crossings;
+    previous = x;
+  }
+  const double frequency = 0.5 * crossings / p.plan.back().t;
+  EXPECT_GT(frequency, 8.0);
+  EXPECT_LT(frequency, 12.5);
+}
+
+TEST(NoiseModel, JudgementOffsetsHaveTheRmsAskedFor) {
+  const Loaded l = load("experiment3.json");
+  double sum = 0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
+    OperatorOptions o;
+    o.seed = seed;
+    for (const Eigen::Vector2d& e : plan_operator(l.scene, l.robot, o).judgement_offsets) {
+      sum += e.squaredNorm();
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 300);
+  EXPECT_NEAR(std::sqrt(sum / n), 2.0 * kMm, 0.15 * 2.0 * kMm);
+}
+
+TEST(NoiseModel, RateAndFlexAndKeys) {
+  const Loaded l = load("experiment1.json");
+  OperatorOptions o;
+  const std::vector<hand::HandSample> trace = operate(l.scene, l.robot, o);
+  int close = 0, open = 0;
+  double max_flex = 0;
+  for (size_t k = 0; k < trace.size(); ++k) {
+    EXPECT_NEAR(trace[k].t, (k + 1) / 120.0, 1e-12);
+    close += trace[k].grip_close;
+    open += trace[k].grip_open;
+    max_flex = std::max(max_flex, trace[k].mean_flex());
+  }
+  EXPECT_EQ(close, 2);  // two picks, two places
+  EXPECT_EQ(open, 2);
+  EXPECT_NEAR(max_flex, 0.9, 1e-12);
+  EXPECT_NEAR(trace.front().mean_flex(), 0.1, 1e-12);
+  EXPECT_NEAR(trace.back().mean_flex(), 0.1, 1e-12);
+}
+
+// ---------------------------------------------------------------- bad tasks
+
+TEST(Operator, RefusesScenesItCannotPlan) {
+  Loaded l = load("experiment1.json");
+  Scene no_goals = l.scene;
+  no_goals.goals.clear();
+  try {
+    operate(no_goals, l.robot, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("experiment1.json: goals: the scene states no goal"),
+              std::string::npos)
+        << e.what();
+  }
+  Scene at = l.scene;
+  at.goals.resize(1);
+  at.goals[0].type = GoalType::At;
+  EXPECT_THROW(operate(at, l.robot, {}), InputError);
+  // A cube far out of reach.
+  Scene far = l.scene;
+  far.objects[1].X_WO.translation() = Vector3d(0.6, 0.6, 0);
+  try {
+    operate(far, l.robot, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reaches object \"object2\""), std::string::npos) << e.what();
+  }
+  OperatorOptions bad;
+  bad.tracker_noise_mm = -1;
+  EXPECT_THROW(operate(l.scene, l.robot, bad), InputError);
+}
+
+// ---------------------------------------------------------------- acceptance: the three experiments
+
+std::unique_ptr<TeachSession> teach(const Loaded& l, const std::vector<hand::HandSample>& trace,
+                                    TeachOptions options = {}) {
+  options.filter = true;
+  auto session = std::make_unique<TeachSession>(l.robot, l.scene, options);
+  for (const auto& s : trace) session->step(s);
+  return session;
+}
+
+// Horizontal offset of `object`'s bottom centre from `support`'s top centre,
+// and its height above that top face [m].
+std::pair<double, double> on_top(const TeachSession& s, int object, int support) {
+  const Isometry3d X_O = s.object_pose(object);
+  const Vector3d top = s.object_pose(support) * Vector3d(0, 0, s.scene().objects[support].height());
+  return {(X_O.translation() - top).head<2>().norm(), X_O.translation().z() - top.z()};
+}
+
+TEST(Experiment1, StacksBothCubesAtTwoSeeds) {
+  const Loaded l = load("experiment1.json");
+  for (uint64_t seed : {1u, 2u}) {
+    OperatorOptions o;
+    o.seed = seed;
+    const OperatorPlan plan = plan_operator(l.scene, l.robot, o);
+    const auto session = teach(l, plan.trace);
+    const auto [off2, dz2] = on_top(*session, 1, 0);
+    const auto [off3, dz3] = on_top(*session, 2, 1);
+    std::printf("experiment 1 seed %llu: object2 on object1 %.3f mm off centre (dz %.4f mm), "
+                "object3 on object2 %.3f mm (dz %.4f mm); pitches %.0f, %.0f deg; grasps %d, "
+                "contact %d, out of reach %d\n",
+                static_cast<unsigned long long>(seed), off2 / kMm, dz2 / kMm, off3 / kMm, dz3 / kMm,
+                rad_to_deg(plan.pitches[0]), rad_to_deg(plan.pitches[1]), session->counters().grasps,
+                session->counters().contact, session->counters().out_of_reach);
+    EXPECT_EQ(session->counters().grasps, 2) << seed;
+    // Resting on the top face: the bottom centre is on it up to the slight tilt
+    // the orientation noise leaves at the release (0.1 deg lifts a corner 0.02 mm).
+    EXPECT_NEAR(dz2, 0, 0.05 * kMm) << seed;
+    EXPECT_NEAR(dz3, 0, 0.05 * kMm) << seed;
+    EXPECT_LE(off2, l.scene.goals[0].tolerance) << seed;
+    EXPECT_LE(off3, l.scene.goals[1].tolerance) << seed;
+    EXPECT_FALSE(session->state().bound);
+    EXPECT_EQ(session->state().gripper.held, -1);
+  }
+}
+
+TEST(Experiment1, WithoutJudgementErrorThePlacementsAreWithinTwoMillimetres) {
+  const Loaded l = load("experiment1.json");
+  OperatorOptions o;
+  o.seed = 5;
+  o.judgement_mm = 0;
+  const auto session = teach(l, operate(l.scene, l.robot, o));
+  EXPECT_LE(on_top(*session, 1, 0).first, 2 * kMm);
+  EXPECT_LE(on_top(*session, 2, 1).first, 2 * kMm);
+}
+
+// Signed gap between two objects: the distance, or minus the penetration [m].
+double gap(const TeachSession& s, int a, int b) {
+  const CollisionWorld& w = s.world();
+  const int ba = w.object_body(a), bb = w.object_body(b);
+  return w.collide(ba, bb) ? -w.penetration(ba, bb) : w.distance(ba, bb);
+}
+
+TEST(Experiment2, WithContactsThePoleEndsTouchingBothPlates) {
+  const Loaded l = load("experiment2.json");
+  for (uint64_t seed : {1u, 2u}) {
+    OperatorOptions o;
+    o.seed = seed;
+    const std::vector<hand::HandSample> trace = operate(l.scene, l.robot, o);
+    const auto on = teach(l, trace);
+    TeachOptions off_options;
+    off_options.contacts = false;
+    const auto off = teach(l, trace, off_options);
+    const double on4 = gap(*on, 0, 1), on5 = gap(*on, 0, 2);
+    const double off4 = gap(*off, 0, 1), off5 = gap(*off, 0, 2);
+    std::printf("experiment 2 seed %llu: contacts on: gaps %.4f / %.4f mm (contact cuts %d); "
+                "contacts off: %.3f / %.3f mm\n",
+                static_cast<unsigned long long>(seed), on4 / kMm, on5 / kMm, on->counters().contact,
+                off4 / kMm, off5 / kMm);
+    EXPECT_EQ(on->counters().grasps, 1);
+    EXPECT_GE(on4, 0);
+    EXPECT_GE(on5, 0);
+    EXPECT_LE(on4, l.scene.goals[0].tolerance);
+    EXPECT_LE(on5, l.scene.goals[0].tolerance);
+    // Without contacts the eye alone decides: the pole ends in the plates.
+    EXPECT_GT(std::max(std::abs(off4), std::abs(off5)), 1 * kMm);
+  }
+}
+
+TEST(Experiment2, AimingByEyeWithoutContactsLeavesGapsOfTheJudgementError) {
+  const Loaded l = load("experiment2.json");
+  double sum = 0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    OperatorOptions o;
+    o.seed = seed;
+    o.aim_past_contacts = false;
+    TeachOptions off;
+    off.contacts = false;
+    const auto s = teach(l, operate(l.scene, l.robot, o), off);
+    for (int plate : {1, 2}) {
+      const double g = gap(*s, 0, plate);
+      std::printf("experiment 2 by eye, contacts off, seed %llu: plate %d gap %.3f mm\n",
+                  static_cast<unsigned long long>(seed), plate, g / kMm);
+      sum += g * g;
+      ++n;
+    }
+  }
+  EXPECT_GT(std::sqrt(sum / n), 0.3 * kMm);
+}
+
+struct Insertion {
+  double depth_error = 0;  // cylinder bottom above the hole's bottom [m]
+  double off_axis = 0;     // largest distance of its axis from the hole's [m]
+  int captures = 0;
+};
+
+Insertion insertion(const TeachSession& s) {
+  const Isometry3d X_C = s.object_pose(0), X_H = s.object_pose(1);
+  const SceneObject& block = s.scene().objects[1];
+  const Vector3d bottom = X_H * Vector3d(0, 0, block.height() - block.hole_depth);
+  Insertion r;
+  r.depth_error = X_C.translation().z() - bottom.z();
+  for (double z : {0.0, s.scene().objects[0].length})
+    r.off_axis = std::max(r.off_axis, ((X_C * Vector3d(0, 0, z)) - bottom).head<2>().norm());
+  r.captures = s.counters().aux_captures;
+  return r;
+}
+
+TEST(Experiment3, WithAuxLinesTheCylinderGoesToTheBottomCoaxialWithoutMostlyNot) {
+  const Loaded l = load("experiment3.json");
+  const SceneObject& block = l.scene.objects[1];
+  const double clearance = block.hole_radius - l.scene.objects[0].radius;
+  int inserted_by_eye = 0, within_clearance = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    OperatorOptions o;
+    o.seed = seed;
+    const OperatorPlan plan = plan_operator(l.scene, l.robot, o);
+    const auto with = teach(l, plan.trace);
+    TeachOptions no_aux;
+    no_aux.aux.enabled = false;
+    const auto without = teach(l, plan.trace, no_aux);
+    const Insertion a = insertion(*with), b = insertion(*without);
+    const double aim = plan.judgement_offsets.back().norm();
+    std::printf("experiment 3 seed %llu (%zu aims, last %.2f mm off): aux lines: %.4f mm above the "
+                "bottom, %.4f mm off axis, %d captures; without: %.2f mm above the bottom, %.3f mm "
+                "off axis, gap to the block %.5f mm\n",
+                static_cast<unsigned long long>(seed), plan.judgement_offsets.size() - 1, aim / kMm,
+                a.depth_error / kMm, a.off_axis / kMm, a.captures, b.depth_error / kMm,
+                b.off_axis / kMm, gap(*without, 0, 1) / kMm);
+    // With the lines: at the bottom, coaxial.
+    EXPECT_GE(a.captures, 1) << seed;
+    EXPECT_NEAR(a.depth_error, 0, 1e-5) << seed;
+    EXPECT_LE(a.off_axis, l.scene.goals[0].tolerance) << seed;
+    // Without: the eye alone must hit a 0.5 mm clearance; it rests on the
+    // block unless the aim happened to fall within the clearance.
+    EXPECT_EQ(b.captures, 0) << seed;
+    const bool in = b.depth_error < 1e-3;
+    const bool close_aim = aim < clearance + 0.3 * kMm;
+    inserted_by_eye += in;
+    within_clearance += close_aim;
+    if (!close_aim) {
+      EXPECT_GT(b.depth_error, 0.099) << seed;  // resting on the block's top
+    }
+    if (in) {
+      EXPECT_LT(b.off_axis, clearance) << seed;
+    }
+  }
+  // Only an aim that happened to fall within the clearance gets in by eye (a
+  // 2 mm RMS aim falls within 0.5 mm about one time in sixteen).
+  EXPECT_LE(inserted_by_eye, within_clearance);
+}
+
+}  // namespace
+}  // namespace vdt::experiment
