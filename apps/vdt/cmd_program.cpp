@@ -14,6 +14,7 @@
 #include "vdt/program/import.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/program/refine.hpp"
+#include "vdt/verify/verify.hpp"
 
 namespace vdt::cli {
 
@@ -141,8 +142,9 @@ void add_program_commands(CLI::App& app) {
   CLI::App* ref = app.add_subcommand(
       "refine",
       "Remove waypoints the path does not need (Ramer-Douglas-Peucker over TCP position and\n"
-      "orientation); gripper events, changes of held object / opening / motion, the first and\n"
-      "the last are kept, and so is a point whose shortcut would leave the joint ranges.\n"
+      "orientation); gripper events, changes of held object or motion, the first and the\n"
+      "last are kept, and so is a point whose shortcut, replayed in the program's scene,\n"
+      "would collide or leave the joint ranges.\n"
       "Prints {\"points_before\", \"points_after\", \"max_deviation_mm\", \"max_deviation_deg\"}.");
   ref->add_option("program", rf->program, "Program file (vdt-program JSON)")->required();
   ref->add_option("-o,--output", rf->output, "Refined program file to write")->required();
@@ -159,7 +161,17 @@ void add_program_commands(CLI::App& app) {
     RefineOptions options;
     options.tolerance_m = mm_to_m(rf->tolerance_mm);
     options.tolerance_rad = deg_to_rad(rf->tolerance_deg);
-    RefineResult res = refine_program(program, options, joint_range_check(model));
+    // Shortcuts are replayed against the program's scene (collisions and
+    // ranges); a program without a scene gets the joint-range check only.
+    ShortcutCheck check = joint_range_check(model);
+    if (program.scene.is_object()) {
+      const Scene scene = parse_scene(program.scene, rf->program + " (embedded scene)");
+      check = replay_shortcut_check(program, scene, model);
+    } else {
+      std::cerr << "warning: " << rf->program
+                << " embeds no scene: shortcuts are checked for joint ranges only\n";
+    }
+    RefineResult res = refine_program(program, options, check);
     res.program.source += "; vdt refine --tolerance-mm " + nlohmann::json(rf->tolerance_mm).dump() +
                           " --tolerance-deg " + nlohmann::json(rf->tolerance_deg).dump();
     save_program(rf->output, res.program);

@@ -163,5 +163,50 @@ TEST_F(TeachCli, AKilledSessionIsRecoveredFromItsJournal) {
   EXPECT_EQ(prog["waypoints"].size(), summary["waypoints"].get<size_t>());
 }
 
+TEST_F(TeachCli, TeachRefineVerifyExportImportVerify) {
+  write_trace(pick_and_place(), "trace.jsonl");
+  const auto p = [&](const char* name) { return (dir_ / name).string(); };
+  ASSERT_EQ(run_vdt("teach --scene " + p("scene.json") + " --input " + p("trace.jsonl") + " --out " +
+                        p("taught.json"),
+                    dir_)
+                .code,
+            0);
+  const CliRun refine = run_vdt("refine " + p("taught.json") + " -o " + p("refined.json"), dir_);
+  ASSERT_EQ(refine.code, 0) << refine.err;
+  const Json r = Json::parse(refine.out);
+  EXPECT_LT(r["points_after"].get<int>(), r["points_before"].get<int>() / 10);
+  EXPECT_LE(r["max_deviation_mm"].get<double>(), 1.0);
+  for (const char* program : {"taught.json", "refined.json"}) {
+    const CliRun v = run_vdt("verify " + p(program), dir_);
+    EXPECT_EQ(v.code, 0) << program << ": " << v.out << v.err;
+    const Json report = Json::parse(v.out);
+    EXPECT_TRUE(report["ok"].get<bool>());
+    EXPECT_TRUE(report["goals"][0]["met"].get<bool>());
+    EXPECT_NEAR(report["objects"]["object2"]["position"][2].get<double>(), 30.0, 0.01);
+  }
+  const CliRun ex = run_vdt("export " + p("refined.json") + " --format movemaster -o " + p("prog.txt"), dir_);
+  ASSERT_EQ(ex.code, 0) << ex.err;
+  const std::string text = read_text_file(p("prog.txt"));
+  EXPECT_EQ(text.rfind("NT\nTL 110\n", 0), 0u);
+  EXPECT_NE(text.find("GC\n"), std::string::npos);
+  EXPECT_NE(text.find("GO\n"), std::string::npos);
+  const CliRun im = run_vdt("import " + p("prog.txt") + " -o " + p("imported.json") + " --scene " +
+                                p("scene.json"),
+                            dir_);
+  ASSERT_EQ(im.code, 0) << im.err;
+  const CliRun v2 = run_vdt("verify " + p("imported.json"), dir_);
+  EXPECT_EQ(v2.code, 0) << v2.out << v2.err;
+  // A program that fails verification exits 1: the same program in a scene
+  // with an obstacle on the way.
+  Json scene = load_json_file(p("scene.json"));
+  scene["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {10, 80, 150}},
+                              {"position", {275, 180, 0}}, {"movable", false}});
+  std::ofstream(dir_ / "walled.json") << scene.dump();
+  const CliRun bad = run_vdt("verify --scene " + p("walled.json") + " " + p("refined.json"), dir_);
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  EXPECT_FALSE(Json::parse(bad.out)["ok"].get<bool>());
+  EXPECT_EQ(run_vdt("verify " + p("no-such-program.json"), dir_).code, 2);
+}
+
 }  // namespace
 }  // namespace vdt

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "teach/trace_builder.hpp"
+#include "vdt/program/refine.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/teach/session.hpp"
 
@@ -185,6 +186,23 @@ TEST_F(Verify, ReplayingWhatTeachingRecordedReproducesItsFinalPoses) {
     EXPECT_LT((r.final_object_poses[i].translation() - session.object_pose(static_cast<int>(i)).translation())
                   .norm(),
               1e-4);
+}
+
+TEST_F(Verify, RefinementKeepsAPointWhoseShortcutWouldCollide) {
+  // Over a wall and down the other side; a huge tolerance would cut the corner.
+  Json j = scene_json;
+  j["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {80, 10, 100}},
+                          {"position", {150, 300, 0}}, {"movable", false}});
+  const Scene s = parse_scene(j, "wall.json");
+  Program p = program_through({{0.15, 0.26, 0.03}, {0.15, 0.30, 0.16}, {0.15, 0.34, 0.03}});
+  p.scene = j;
+  RefineOptions options;
+  options.tolerance_m = 0.5;
+  options.tolerance_rad = kPi;
+  EXPECT_EQ(refine_program(p, options, joint_range_check(robot)).points_after, 2);
+  const RefineResult r = refine_program(p, options, replay_shortcut_check(p, s, robot));
+  EXPECT_EQ(r.points_after, 3);
+  EXPECT_TRUE(verify_program(r.program, s, robot).problems.empty());  // (its goal is another matter)
 }
 
 TEST_F(Verify, TouchingAndInsideGoals) {

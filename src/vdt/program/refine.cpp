@@ -11,8 +11,6 @@ namespace vdt {
 
 namespace {
 
-/// Opening change [m] that makes a waypoint a boundary.
-constexpr double kOpeningChange = 1e-6;
 /// Below this chord rotation [rad] the slerp is taken as a normalised lerp.
 constexpr double kSmallAngle = 1e-9;
 /// Below this squared chord length [m^2] the projection parameter is the index fraction.
@@ -114,8 +112,10 @@ std::vector<char> boundaries(const Program& p) {
   for (size_t i = 1; i < n; ++i) {
     const Waypoint& w0 = p.waypoints[i - 1];
     const Waypoint& w1 = p.waypoints[i];
-    if (w0.held != w1.held || std::abs(w0.opening - w1.opening) > kOpeningChange ||
-        w0.motion != w1.motion)
+    // The opening is not a reason to keep a point: it follows from the gripper
+    // events (replay closes and opens at them), and while the fingers close
+    // during teaching it changes at every sample.
+    if (w0.held != w1.held || w0.motion != w1.motion)
       keep[i - 1] = keep[i] = 1;
   }
   return keep;

@@ -219,6 +219,57 @@ VerifyReport verify_program(const Program& program, const Scene& scene, const Ro
   return r.report;
 }
 
+std::function<bool(const Program&, int, int)> replay_shortcut_check(const Program& program,
+                                                                     const Scene& scene,
+                                                                     const RobotModel& robot,
+                                                                     const VerifyOptions& options) {
+  // The world after each waypoint's events, from one replay of the events.
+  struct Snapshot {
+    std::vector<Isometry3d> object_poses;
+    GripperState gripper;
+  };
+  auto replay = std::make_shared<Replay>(program, scene, robot, options);
+  auto snapshots = std::make_shared<std::vector<Snapshot>>();
+  auto snapshot_of = std::make_shared<std::vector<int>>(program.waypoints.size(), 0);
+  const auto take = [&]() {
+    Snapshot s;
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+      s.object_poses.push_back(replay->world.pose(replay->world.object_body(static_cast<int>(i))));
+    s.gripper = replay->gripper;
+    snapshots->push_back(std::move(s));
+  };
+  take();
+  std::multimap<int, const GripperEvent*> events;
+  for (const GripperEvent& e : program.events) events.emplace(e.waypoint, &e);
+  for (size_t i = 0; i < program.waypoints.size(); ++i) {
+    const auto [first, last] = events.equal_range(static_cast<int>(i));
+    if (first != last) {
+      replay->pose(program.waypoints[i].q);
+      for (auto it = first; it != last; ++it) {
+        if (it->second->action == GripperAction::Close)
+          replay->close_gripper(program.waypoints[i].q, *it->second);
+        else
+          replay->open_gripper(program.waypoints[i].q, *it->second);
+      }
+      take();
+    }
+    (*snapshot_of)[i] = static_cast<int>(snapshots->size()) - 1;
+  }
+  const int n_objects = static_cast<int>(scene.objects.size());
+  return [replay, snapshots, snapshot_of, n_objects](const Program& p, int from, int to) {
+    const Snapshot& s = (*snapshots)[(*snapshot_of)[from]];
+    for (int i = 0; i < n_objects; ++i)
+      replay->world.set_pose(replay->world.object_body(i), s.object_poses[i]);
+    replay->gripper = s.gripper;
+    replay->report.problems.clear();
+    replay->active.clear();
+    replay->joint_active.assign(kNumJoints, false);
+    Joints q;
+    replay->move(p.waypoints[from].q, p.waypoints[to], p.waypoints[from].t, to, q);
+    return replay->report.problems.empty();
+  };
+}
+
 std::vector<GoalResult> check_goals(const Scene& scene, const CollisionWorld& world,
                                     const VerifyOptions& options) {
   std::vector<GoalResult> out;

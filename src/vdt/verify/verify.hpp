@@ -6,6 +6,8 @@
 /// by the teaching rules; joint ranges, collisions, dropped or floating parts
 /// and the scene's goals are checked.
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,15 @@ VerifyReport verify_program(const Program& program, const Scene& scene, const Ro
 /// and by teaching's summary). `world` must hold those poses.
 std::vector<GoalResult> check_goals(const Scene& scene, const CollisionWorld& world,
                                     const VerifyOptions& options = {});
+
+/// A refinement shortcut check (see refine.hpp) that replays the shortcut
+/// from waypoint `from` to `to` as verification would, in the world as it is
+/// at `from` (objects moved by earlier events, the part then held): true when
+/// it stays in the joint ranges and collides with nothing.
+std::function<bool(const Program&, int, int)> replay_shortcut_check(const Program& program,
+                                                                     const Scene& scene,
+                                                                     const RobotModel& robot,
+                                                                     const VerifyOptions& options = {});
 
 /// The report as JSON (mm, degrees).
 nlohmann::ordered_json report_to_json(const VerifyReport& report, const Scene& scene);
