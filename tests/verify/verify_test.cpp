@@ -191,18 +191,20 @@ TEST_F(Verify, ReplayingWhatTeachingRecordedReproducesItsFinalPoses) {
 TEST_F(Verify, RefinementKeepsAPointWhoseShortcutWouldCollide) {
   // Over a wall and down the other side; a huge tolerance would cut the corner.
   Json j = scene_json;
-  j["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {80, 10, 100}},
+  j["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {80, 10, 60}},
                           {"position", {150, 300, 0}}, {"movable", false}});
   const Scene s = parse_scene(j, "wall.json");
-  Program p = program_through({{0.15, 0.26, 0.03}, {0.15, 0.30, 0.16}, {0.15, 0.34, 0.03}});
+  Program p = program_through(
+      {{0.15, 0.25, 0.03}, {0.15, 0.25, 0.16}, {0.15, 0.35, 0.16}, {0.15, 0.35, 0.03}});
   p.scene = j;
   RefineOptions options;
   options.tolerance_m = 0.5;
   options.tolerance_rad = kPi;
   EXPECT_EQ(refine_program(p, options, joint_range_check(robot)).points_after, 2);
   const RefineResult r = refine_program(p, options, replay_shortcut_check(p, s, robot));
-  EXPECT_EQ(r.points_after, 3);
-  EXPECT_TRUE(verify_program(r.program, s, robot).problems.empty());  // (its goal is another matter)
+  EXPECT_EQ(r.points_after, 3);  // one corner stays; the diagonal from it clears the wall
+  const VerifyReport v = verify_program(r.program, s, robot);
+  EXPECT_TRUE(v.problems.empty()) << report_to_json(v, s).dump(2);  // (its goal is another matter)
 }
 
 TEST_F(Verify, TouchingAndInsideGoals) {
