@@ -4,6 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sys/wait.h>
 #include <sstream>
 
 #include "vdt/core/units.hpp"
@@ -88,6 +92,28 @@ TEST(Operator, SameSeedSameBytesOtherSeedOtherBytes) {
   while (reader.next()) ++n;
   EXPECT_GT(n, 1000);
   EXPECT_EQ(reader.header().scene, "scene.json");
+}
+
+TEST(OperatorCli, SameSeedSameFile) {
+  const std::string dir = ::testing::TempDir();
+  const auto run = [&](int seed, const std::string& out) {
+    const std::string command = std::string(VDT_CLI_PATH) + " operator --scene " +
+                                scene_path("experiment2.json") + " --seed " + std::to_string(seed) +
+                                " -o " + out + " > /dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream in(out, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = run(11, dir + "/op_a.jsonl"), b = run(11, dir + "/op_b.jsonl");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, run(12, dir + "/op_c.jsonl"));
+  EXPECT_NE(a.find("\"source\": \"vdt operator seed 11 ("), std::string::npos) << a.substr(0, 300);
+  // A bad option value is bad input (exit code 2).
+  const std::string bad = std::string(VDT_CLI_PATH) + " operator --scene " +
+                          scene_path("experiment2.json") + " --seed 1 -o " + dir +
+                          "/op_d.jsonl --tremor-mm -1 2> /dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
 
 // ---------------------------------------------------------------- the noise model

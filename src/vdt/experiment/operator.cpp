@@ -544,8 +544,6 @@ class Planner {
     double roll_target = 0;
     const Grasp c = choose_grasp(i, e_grasp, -1, [&](const Grasp& g) {
       // The roll at the goal that turns the part to yaw_target.
-      const Isometry3d X_WT_grasp = g.at.X_WT;
-      const double yaw_now = yaw_of((X_WT_grasp * g.X_TO).linear().col(0));
       double roll = g.roll;
       for (int k = 0; k < 4; ++k) {
         const auto t = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
@@ -556,7 +554,6 @@ class Planner {
         const double rate = wrap_angle(yaw_of((t2->X_WT * g.X_TO).linear().col(0)) - yaw) / 0.01;
         roll = wrap_angle(roll + wrap_period(yaw_target - yaw, period) / rate);
       }
-      (void)yaw_now;
       roll_target = roll;
       pre = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
       aim = tool_for_object(p_aim, g.pitch, roll, g.X_TO);
