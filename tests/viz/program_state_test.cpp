@@ -1,0 +1,124 @@
+#include "vdt/viz/program_state.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vdt/core/error.hpp"
+#include "vdt/core/units.hpp"
+#include "viz_test_util.hpp"
+
+namespace vdt::viz {
+namespace {
+
+class ProgramState : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = load_scene(test::default_scene_path());
+    robot_ = load_scene_robot(scene_);
+    // Start, go down to object2 and grasp it, lift and swing it, put it down.
+    const Joints q0 = scene_.initial_joints;
+    Joints q1 = q0, q2 = q0;
+    q1[1] -= 0.1;
+    q2[0] += 0.5;
+    add(0.0, q0, 0.06, "");
+    add(1.0, q1, 0.06, "");
+    add(2.0, q1, 0.02, "object2");
+    add(4.0, q2, 0.02, "object2");
+    add(5.0, q2, 0.06, "");
+    add(6.0, q0, 0.06, "");
+  }
+  void add(double t, const Joints& q, double opening, const std::string& held) {
+    Waypoint w;
+    w.t = t;
+    w.q = q;
+    w.pose = tool_pose5(robot_, q);
+    w.opening = opening;
+    w.held = held;
+    program_.waypoints.push_back(w);
+  }
+
+  Scene scene_;
+  RobotModel robot_;
+  Program program_;
+  std::vector<Isometry3d> X_WO_;
+};
+
+TEST_F(ProgramState, InterpolatesJointsAndOpeningLinearly) {
+  const ProgramInstant at = program_state_at(robot_, program_, scene_, 1.5, X_WO_);
+  EXPECT_EQ(at.segment, 1);
+  for (int k = 0; k < kNumJoints; ++k)
+    EXPECT_NEAR(at.q[k], program_.waypoints[1].q[k], 1e-12);  // q1 -> q1
+  EXPECT_NEAR(at.finger_travel[0], 0.5 * 0.04, 1e-12);
+  EXPECT_NEAR(at.finger_travel[1], 0.5 * 0.04, 1e-12);
+  EXPECT_EQ(at.held, -1);
+
+  const ProgramInstant mid = program_state_at(robot_, program_, scene_, 3.0, X_WO_);
+  EXPECT_NEAR(mid.q[0], scene_.initial_joints[0] + 0.25, 1e-12);
+  // The ends are exact.
+  const ProgramInstant last = program_state_at(robot_, program_, scene_, 6.0, X_WO_);
+  EXPECT_EQ(last.q, scene_.initial_joints);
+  EXPECT_EQ(last.segment, 5);
+  const ProgramInstant first = program_state_at(robot_, program_, scene_, 0.0, X_WO_);
+  EXPECT_EQ(first.q, scene_.initial_joints);
+}
+
+TEST_F(ProgramState, HeldObjectRidesWithTheGripperAndStaysWhereLeft) {
+  program_state_at(robot_, program_, scene_, 0.5, X_WO_);
+  ASSERT_EQ(X_WO_.size(), 2u);
+  EXPECT_TRUE(X_WO_[1].isApprox(scene_.objects[1].X_WO));
+  // From the grasp at t = 2 on, object2 keeps its pose in T.
+  const Isometry3d X_TO = tool_pose(robot_, program_.waypoints[2].q).inverse() * scene_.objects[1].X_WO;
+  const ProgramInstant at = program_state_at(robot_, program_, scene_, 3.0, X_WO_);
+  EXPECT_EQ(at.held, 1);
+  EXPECT_TRUE(X_WO_[1].isApprox(tool_pose(robot_, at.q) * X_TO, 1e-12));
+  EXPECT_TRUE(X_WO_[0].isApprox(scene_.objects[0].X_WO));
+  // Released at t = 5: it stays where the arm left it at t = 4.
+  const Isometry3d X_WO_left = tool_pose(robot_, program_.waypoints[3].q) * X_TO;
+  program_state_at(robot_, program_, scene_, 5.5, X_WO_);
+  EXPECT_TRUE(X_WO_[1].isApprox(X_WO_left, 1e-12));
+  EXPECT_GT((X_WO_[1].translation() - scene_.objects[1].X_WO.translation()).norm(), 0.05);
+}
+
+TEST_F(ProgramState, RefusesTimesOutsideAndUnknownObjects) {
+  for (double t : {-0.1, 6.01, std::nan("")}) {
+    try {
+      program_state_at(robot_, program_, scene_, t, X_WO_);
+      ADD_FAILURE() << "no error for t = " << t;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().field, "--time");
+      EXPECT_NE(std::string(e.what()).find("[0, 6] s"), std::string::npos) << e.what();
+    }
+  }
+  Program empty = program_;
+  empty.waypoints.clear();
+  EXPECT_THROW(program_state_at(robot_, empty, scene_, 0, X_WO_), InputError);
+  program_.waypoints[2].held = "nothing";
+  try {
+    program_state_at(robot_, program_, scene_, 3, X_WO_);
+    ADD_FAILURE() << "no error for an unknown held object";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().field, "waypoints[2].held");
+    EXPECT_NE(std::string(e.what()).find("nothing"), std::string::npos);
+  }
+}
+
+TEST_F(ProgramState, HandOnRobotTouchesTheRobotsHandAsABindingNeeds) {
+  RobotFrames frames;
+  frames.resize(robot_);
+  forward_kinematics(robot_, scene_.initial_joints, 0.06, frames);
+  const hand::HandPose hand = hand_on_robot(robot_, frames);
+  // The palm's box meets the robot hand's box (the binding test of the session).
+  const Geometry& g = robot_.components[robot_.hand_index].geometry.front();
+  const Isometry3d X_WG = frames.X_WL[robot_.hand_index] * g.X_LG;
+  const Vector3d e = X_WG.linear().cwiseAbs() * g.half_extents();
+  const Eigen::AlignedBox3d hand_box(X_WG.translation() - e, X_WG.translation() + e);
+  EXPECT_TRUE(hand::palm_box_world(hand).intersects(hand_box));
+  // It holds the -z face: the palm's centre lies outside the robot hand's box
+  // below it, the palm facing it (P's -z along F's +z).
+  const Vector3d p_G = X_WG.inverse() * hand.X_WG[hand::kPalmPart].translation();
+  EXPECT_LT(p_G.z(), -g.half_extents().z());
+  const Vector3d z_P = hand.X_WG[hand::kPalmPart].linear().col(2);
+  EXPECT_LT(z_P.dot(X_WG.linear().col(2)), -0.99);
+}
+
+}  // namespace
+}  // namespace vdt::viz
