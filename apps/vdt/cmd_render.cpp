@@ -34,7 +34,8 @@ std::pair<int, int> parse_size(const std::string& text) {
     throw InputError({"", 0, "--size"}, "\"" + text + "\": " + why);
   };
   const size_t x = text.find_first_of("xX");
-  if (x == std::string::npos) fail("expected WIDTHxHEIGHT in pixels, e.g. 1280x720");
+  if (x == std::string::npos)
+    fail("expected WIDTHxHEIGHT in pixels, e.g. 1280x720");
   const auto side = [&](const std::string& part, const char* what) {
     if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos)
       fail(std::string(what) + " \"" + part + "\" is not a positive whole number");
@@ -58,13 +59,15 @@ int run_render(const RenderCliOptions& o) {
 
   // The state: the scene's start, or the program at --time (default: its start).
   std::optional<Program> program;
-  if (!o.program.empty()) program = load_program(o.program);
+  if (!o.program.empty())
+    program = load_program(o.program);
   const RobotModel robot = program ? load_program_robot(*program) : load_scene_robot(scene);
   viz::StaticState state;
   std::vector<Isometry3d> X_WO;
   double time_s = 0;
   if (program) {
-    time_s = o.time_s ? *o.time_s : (program->waypoints.empty() ? 0.0 : program->waypoints.front().t);
+    time_s =
+        o.time_s ? *o.time_s : (program->waypoints.empty() ? 0.0 : program->waypoints.front().t);
     const viz::ProgramInstant at = viz::program_state_at(robot, *program, scene, time_s, X_WO);
     state.q = at.q;
     state.finger_travel = at.finger_travel;
@@ -102,7 +105,8 @@ int run_render(const RenderCliOptions& o) {
                                   {"eye", mm_json(camera.eye)},
                                   {"target", mm_json(camera.target)},
                                   {"fov_y", tidy(rad_to_deg(camera.fov_y))}}}};
-  if (program) out["time"] = tidy(time_s);
+  if (program)
+    out["time"] = tidy(time_s);
   print_json(out);
   return kExitOk;
 }
@@ -124,11 +128,13 @@ void add_render_commands(CLI::App& app) {
       "--size, --camera or --time, or a bad file.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)")->required();
   cmd->add_option("--program", o->program, "Taught program (JSON, format vdt-program)");
-  cmd->add_option("--time", o->time_s,
-                  "Time in the program [s], within its first and last waypoint (default: the first)");
-  cmd->add_option("--camera", o->camera,
-                  "front | side | top | iso, framed on the robot and objects, or the eye and target "
-                  "\"x,y,z,tx,ty,tz\" [mm]")
+  cmd->add_option(
+      "--time", o->time_s,
+      "Time in the program [s], within its first and last waypoint (default: the first)");
+  cmd->add_option(
+         "--camera", o->camera,
+         "front | side | top | iso, framed on the robot and objects, or the eye and target "
+         "\"x,y,z,tx,ty,tz\" [mm]")
       ->capture_default_str();
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT [pixels]")->capture_default_str();
   cmd->add_flag("--hide-hand", o->hide_hand, "Do not draw the operator's hand");

@@ -66,7 +66,8 @@ TEST_F(ProgramState, HeldObjectRidesWithTheGripperAndStaysWhereLeft) {
   ASSERT_EQ(X_WO_.size(), 2u);
   EXPECT_TRUE(X_WO_[1].isApprox(scene_.objects[1].X_WO));
   // From the grasp at t = 2 on, object2 keeps its pose in T.
-  const Isometry3d X_TO = tool_pose(robot_, program_.waypoints[2].q).inverse() * scene_.objects[1].X_WO;
+  const Isometry3d X_TO =
+      tool_pose(robot_, program_.waypoints[2].q).inverse() * scene_.objects[1].X_WO;
   const ProgramInstant at = program_state_at(robot_, program_, scene_, 3.0, X_WO_);
   EXPECT_EQ(at.held, 1);
   EXPECT_TRUE(X_WO_[1].isApprox(tool_pose(robot_, at.q) * X_TO, 1e-12));

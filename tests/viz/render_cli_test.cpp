@@ -37,7 +37,8 @@ std::pair<int, int> png_size(const fs::path& path) {
   if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0)
     return {0, 0};
   const auto be32 = [&](size_t at) {
-    return (static_cast<unsigned char>(b[at]) << 24) | (static_cast<unsigned char>(b[at + 1]) << 16) |
+    return (static_cast<unsigned char>(b[at]) << 24) |
+           (static_cast<unsigned char>(b[at + 1]) << 16) |
            (static_cast<unsigned char>(b[at + 2]) << 8) | static_cast<unsigned char>(b[at + 3]);
   };
   return {static_cast<int>(be32(16)), static_cast<int>(be32(20))};
@@ -46,8 +47,9 @@ std::pair<int, int> png_size(const fs::path& path) {
 class RenderCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vdt_render_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("vdt_render_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     scene_ = test::default_scene_path();
   }
@@ -55,7 +57,8 @@ class RenderCli : public ::testing::Test {
 
   CliRun run(const std::string& args) const {
     const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
-    const std::string cmd = std::string(VDT_CLI_PATH) + " render " + args + " >" + out + " 2>" + err;
+    const std::string cmd =
+        std::string(VDT_CLI_PATH) + " render " + args + " >" + out + " 2>" + err;
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
@@ -114,8 +117,9 @@ TEST_F(RenderCli, DefaultsAreIsoAt1280x720) {
 TEST_F(RenderCli, RendersAProgramAtATimeAndACustomCamera) {
   const std::string program = write_program();
   const fs::path png = dir_ / "program.png";
-  const CliRun r = run("--scene " + scene_ + " --program " + program +
-                       " --time 1.0 --camera 900,900,700,150,150,100 --size 200x150 -o " + png.string());
+  const CliRun r =
+      run("--scene " + scene_ + " --program " + program +
+          " --time 1.0 --camera 900,900,700,150,150,100 --size 200x150 -o " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(png_size(png), std::make_pair(200, 150));
   const nlohmann::json j = nlohmann::json::parse(r.out);

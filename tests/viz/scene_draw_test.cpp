@@ -20,7 +20,8 @@ constexpr int kRobotSolids = 9;  // rv-m1: nine components, one shape each
 // geometry in order).
 int component_solid(const RobotModel& robot, int component) {
   int index = 0;
-  for (int i = 0; i < component; ++i) index += static_cast<int>(robot.components[i].geometry.size());
+  for (int i = 0; i < component; ++i)
+    index += static_cast<int>(robot.components[i].geometry.size());
   return index;
 }
 
@@ -180,7 +181,8 @@ TEST_F(SceneDraw, HoleIsOpenDownToItsBottomAndTheBlockIsSolidAround) {
   ASSERT_EQ(static_cast<int>(list.solids.size()), object_solid_count(block, options_));
   const auto covered = [&](const Vector3d& p_O) {
     for (const render::Solid& s : list.solids)
-      if (inside_box(s, block.X_WO * p_O)) return true;
+      if (inside_box(s, block.X_WO * p_O))
+        return true;
     return false;
   };
   const double h = block.size.z(), z0 = h - block.hole_depth, r = block.hole_radius;
@@ -233,15 +235,19 @@ TEST_F(SceneDraw, StatusTintsTheMovingLinksAndContactsAreOutlined) {
   const DrawLayout layout = build_draw_list(robot_, scene_, state_, options_, frames_, list_);
   std::set<int> outlined;
   for (int i = 0; i < static_cast<int>(list_.solids.size()); ++i)
-    if (list_.solids[i].highlight) outlined.insert(i);
-  EXPECT_EQ(outlined, (std::set<int>{component_solid(robot_, robot_.hand_index), layout.objects.begin + 1}));
+    if (list_.solids[i].highlight)
+      outlined.insert(i);
+  EXPECT_EQ(outlined,
+            (std::set<int>{component_solid(robot_, robot_.hand_index), layout.objects.begin + 1}));
 }
 
 TEST_F(SceneDraw, ObjectPosesOverrideTheScenes) {
-  const std::vector<Isometry3d> poses = {make_pose(Vector3d(0.1, 0.3, 0.05)), scene_.objects[1].X_WO};
+  const std::vector<Isometry3d> poses = {make_pose(Vector3d(0.1, 0.3, 0.05)),
+                                         scene_.objects[1].X_WO};
   state_.X_WO = poses;
   const DrawLayout layout = build_draw_list(robot_, scene_, state_, options_, frames_, list_);
-  EXPECT_TRUE(list_.solids[layout.objects.begin].X_WG.translation().isApprox(Vector3d(0.1, 0.3, 0.065)));
+  EXPECT_TRUE(
+      list_.solids[layout.objects.begin].X_WG.translation().isApprox(Vector3d(0.1, 0.3, 0.065)));
 }
 
 TEST_F(SceneDraw, RefillingKeepsTheListsCapacity) {
@@ -269,7 +275,8 @@ TEST_F(SceneDraw, SessionStateIsDrawnBoundAndWithTheHand) {
   hand::HandSample sample;
   sample.X_WP = session.frames().X_WL[robot_.hand_index] * make_pose(Vector3d(0.03, 0, 0));
   sample.flex_count = 5;
-  for (int k = 0; k < 5; ++k) sample.flex[k] = 1.0;
+  for (int k = 0; k < 5; ++k)
+    sample.flex[k] = 1.0;
   for (int k = 1; k <= 12; ++k) {
     sample.t = k / 120.0;
     session.step(sample);
@@ -289,7 +296,8 @@ TEST_F(SceneDraw, SessionOutlinesPartsInContact) {
   Scene scene = scene_;
   const Isometry3d X_WT = tool_pose(robot_, scene.initial_joints);
   const Component& finger = robot_.components[robot_.finger_index[1]];
-  const Vector3d p_WQ = frames_.X_WL[robot_.finger_index[1]] * finger.geometry.front().X_LG.translation();
+  const Vector3d p_WQ =
+      frames_.X_WL[robot_.finger_index[1]] * finger.geometry.front().X_LG.translation();
   // The finger's outer face is 4 mm beyond its centre along -y of T.
   // The cube turned to face it, 10 um away (closer than the contact margin).
   const Vector3d out = -X_WT.linear().col(1);
@@ -304,7 +312,8 @@ TEST_F(SceneDraw, SessionOutlinesPartsInContact) {
   EXPECT_FALSE(list_.solids[layout.objects.begin].highlight);
   options_.show_contacts = false;
   build_draw_list(session, options_, list_);
-  for (const render::Solid& s : list_.solids) EXPECT_FALSE(s.highlight);
+  for (const render::Solid& s : list_.solids)
+    EXPECT_FALSE(s.highlight);
 }
 
 // Rendering checks, headless (Mesa llvmpipe without a GPU).
@@ -349,13 +358,15 @@ TEST_F(SceneRender, FrontViewShowsTheRobotWhereForwardKinematicsPutsIt) {
   const render::Image empty = renderer_->render_to_image(no_robot, camera, kW, kH);
 
   // The robot's hand (its box centre, from FK) is drawn there, grey like the hand.
-  const Vector3d p_W_hand = list_.solids[component_solid(robot_, robot_.hand_index)].X_WG.translation();
+  const Vector3d p_W_hand =
+      list_.solids[component_solid(robot_, robot_.hand_index)].X_WG.translation();
   const auto px = camera.project_to_pixel(p_W_hand, kW, kH);
   ASSERT_TRUE(px.has_value());
   const int x = static_cast<int>(px->x()), y = static_cast<int>(px->y());
   ASSERT_TRUE(x >= 0 && x < kW && y >= 0 && y < kH) << x << ", " << y;
   const std::uint8_t* p = image.pixel(x, y);
-  EXPECT_GT(difference(p, empty.pixel(x, y)), 40) << "hand pixel looks like the scene without robot";
+  EXPECT_GT(difference(p, empty.pixel(x, y)), 40)
+      << "hand pixel looks like the scene without robot";
   const std::uint8_t* bg = image.pixel(2, 2);
   EXPECT_GT(difference(p, bg), 40);
   EXPECT_LT(std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}), 40) << "hand is grey";
@@ -384,8 +395,7 @@ TEST_F(SceneRender, HoleIsDarkFromAbove) {
   const SceneObject& block = scene.objects[1];
   render::DrawList list;
   add_object(block, block.X_WO, options_, list);
-  const render::Camera camera =
-      render::camera_preset(render::CameraView::kTop, list.bounds(), 1.0);
+  const render::Camera camera = render::camera_preset(render::CameraView::kTop, list.bounds(), 1.0);
   const render::Image image = renderer_->render_to_image(list, camera, kW, kH);
   const auto brightness = [&](const Vector3d& p_O) {
     const auto px = camera.project_to_pixel(block.X_WO * p_O, kW, kH);

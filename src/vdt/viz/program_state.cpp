@@ -9,10 +9,11 @@
 
 namespace vdt::viz {
 
-ProgramInstant program_state_at(const RobotModel& robot, const Program& program,
-                                const Scene& scene, double t, std::vector<Isometry3d>& X_WO) {
+ProgramInstant program_state_at(const RobotModel& robot, const Program& program, const Scene& scene,
+                                double t, std::vector<Isometry3d>& X_WO) {
   const std::vector<Waypoint>& w = program.waypoints;
-  if (w.empty()) throw InputError({"", 0, "--time"}, "the program has no waypoints");
+  if (w.empty())
+    throw InputError({"", 0, "--time"}, "the program has no waypoints");
   const double t_first = w.front().t, t_last = w.back().t;
   if (!std::isfinite(t) || t < t_first - 1e-9 || t > t_last + 1e-9) {
     char buf[160];
@@ -31,13 +32,15 @@ ProgramInstant program_state_at(const RobotModel& robot, const Program& program,
   out.segment = i;
   const double span = w[j].t - w[i].t;
   const double s = span > 0 ? std::clamp((t - w[i].t) / span, 0.0, 1.0) : 0.0;
-  for (int k = 0; k < kNumJoints; ++k) out.q[k] = (1 - s) * w[i].q[k] + s * w[j].q[k];
+  for (int k = 0; k < kNumJoints; ++k)
+    out.q[k] = (1 - s) * w[i].q[k] + s * w[j].q[k];
   const double opening = (1 - s) * w[i].opening + s * w[j].opening;
   out.finger_travel = {0.5 * opening, 0.5 * opening};
 
   // Objects: replay the held runs up to waypoint i, then ride along to t.
   X_WO.resize(scene.objects.size());
-  for (size_t k = 0; k < scene.objects.size(); ++k) X_WO[k] = scene.objects[k].X_WO;
+  for (size_t k = 0; k < scene.objects.size(); ++k)
+    X_WO[k] = scene.objects[k].X_WO;
   int held = -1;
   Isometry3d X_TO = Isometry3d::Identity();
   for (int k = 0; k <= i; ++k) {
@@ -49,11 +52,14 @@ ProgramInstant program_state_at(const RobotModel& robot, const Program& program,
                          "object \"" + w[k].held + "\" is not in the scene " + scene.source);
     }
     const Isometry3d X_WT = tool_pose(robot, w[k].q);
-    if (now >= 0 && now != held) X_TO = X_WT.inverse() * X_WO[now];
-    if (now >= 0) X_WO[now] = X_WT * X_TO;
+    if (now >= 0 && now != held)
+      X_TO = X_WT.inverse() * X_WO[now];
+    if (now >= 0)
+      X_WO[now] = X_WT * X_TO;
     held = now;
   }
-  if (held >= 0) X_WO[held] = tool_pose(robot, out.q) * X_TO;
+  if (held >= 0)
+    X_WO[held] = tool_pose(robot, out.q) * X_TO;
   out.held = held;
   return out;
 }

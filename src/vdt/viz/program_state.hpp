@@ -14,10 +14,10 @@ namespace vdt::viz {
 
 /// The robot at one time of a program.
 struct ProgramInstant {
-  Joints q{};                                  ///< joints [rad], interpolated linearly
-  std::array<double, 2> finger_travel{0, 0};   ///< each finger, half the opening [m]
-  int held = -1;                               ///< scene object riding with the gripper, -1 none
-  int segment = 0;                             ///< waypoint at or before t
+  Joints q{};                                 ///< joints [rad], interpolated linearly
+  std::array<double, 2> finger_travel{0, 0};  ///< each finger, half the opening [m]
+  int held = -1;                              ///< scene object riding with the gripper, -1 none
+  int segment = 0;                            ///< waypoint at or before t
 };
 
 /// The program's state at time `t` [s]: joints and opening interpolated
@@ -29,16 +29,15 @@ struct ProgramInstant {
 /// physics: a picture, not a verification. Throws InputError (field "--time")
 /// for a program without waypoints or a t outside [first, last waypoint time],
 /// and (field "waypoints[i].held") for a held object the scene lacks.
-ProgramInstant program_state_at(const RobotModel& robot, const Program& program,
-                                const Scene& scene, double t, std::vector<Isometry3d>& X_WO);
+ProgramInstant program_state_at(const RobotModel& robot, const Program& program, const Scene& scene,
+                                double t, std::vector<Isometry3d>& X_WO);
 
 /// The operator's right hand holding the robot's hand, as in a binding: the
 /// palm against the hand's -z face (F's -z; from below when the arm points
 /// forward, from the robot's side when it points down), facing it, the
 /// fingers along the approach axis, bent by `flex` [0, 1] around the hand's
 /// edge. `frames` from forward_kinematics.
-hand::HandPose hand_on_robot(const RobotModel& robot, const RobotFrames& frames,
-                             double flex = 0.5,
+hand::HandPose hand_on_robot(const RobotModel& robot, const RobotFrames& frames, double flex = 0.5,
                              const hand::HandModel& model = hand::HandModel());
 
 }  // namespace vdt::viz

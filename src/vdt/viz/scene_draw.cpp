@@ -12,7 +12,8 @@ using render::DrawList;
 using render::Rgba;
 
 Rgba opaque(const Vector3d& rgb) {
-  return {static_cast<float>(rgb.x()), static_cast<float>(rgb.y()), static_cast<float>(rgb.z()), 1.0f};
+  return {static_cast<float>(rgb.x()), static_cast<float>(rgb.y()), static_cast<float>(rgb.z()),
+          1.0f};
 }
 
 // `c` blended towards tint's rgb by tint.a; stays opaque.
@@ -31,15 +32,19 @@ Rgba shade(Rgba c, float factor) {
   return c;
 }
 
-Isometry3d translation(double x, double y, double z) { return make_pose(Vector3d(x, y, z)); }
+Isometry3d translation(double x, double y, double z) {
+  return make_pose(Vector3d(x, y, z));
+}
 
 // Calls visit(a, b) with each auxiliary segment of `o` in O, as
 // object_aux_lines(o, aux) lists them, without building a vector.
 template <typename Visit>
 void for_each_aux_segment(const SceneObject& o, const AuxLineOptions& aux, Visit&& visit) {
-  if (!aux.enabled || o.aux_mode == AuxLinesMode::None) return;
+  if (!aux.enabled || o.aux_mode == AuxLinesMode::None)
+    return;
   if (o.aux_mode == AuxLinesMode::Explicit) {
-    for (const Segment& s : o.aux_lines) visit(s.a, s.b);
+    for (const Segment& s : o.aux_lines)
+      visit(s.a, s.b);
     return;
   }
   const double L = aux.length;
@@ -54,7 +59,8 @@ void for_each_aux_segment(const SceneObject& o, const AuxLineOptions& aux, Visit
 // The first solid of robot component `component` within the robot's range.
 int component_first_solid(const RobotModel& robot, const DrawLayout& layout, int component) {
   int index = layout.robot.begin;
-  for (int i = 0; i < component; ++i) index += static_cast<int>(robot.components[i].geometry.size());
+  for (int i = 0; i < component; ++i)
+    index += static_cast<int>(robot.components[i].geometry.size());
   return index;
 }
 
@@ -62,7 +68,8 @@ int component_first_solid(const RobotModel& robot, const DrawLayout& layout, int
 int object_first_solid(const Scene& scene, const DrawLayout& layout, int object,
                        const VizOptions& options) {
   int index = layout.objects.begin;
-  for (int j = 0; j < object; ++j) index += object_solid_count(scene.objects[j], options);
+  for (int j = 0; j < object; ++j)
+    index += object_solid_count(scene.objects[j], options);
   return index;
 }
 
@@ -72,7 +79,8 @@ void highlight_body(const RobotModel& robot, const Scene& scene, const DrawLayou
                     const VizOptions& options, int body, DrawList& list) {
   const int num_robot = static_cast<int>(robot.components.size());
   int first = 0, count = 0;
-  if (body < 0) return;
+  if (body < 0)
+    return;
   if (body < num_robot) {
     first = component_first_solid(robot, layout, body);
     count = static_cast<int>(robot.components[body].geometry.size());
@@ -80,7 +88,8 @@ void highlight_body(const RobotModel& robot, const Scene& scene, const DrawLayou
     first = object_first_solid(scene, layout, body - num_robot, options);
     count = object_solid_count(scene.objects[body - num_robot], options);
   }
-  for (int k = first; k < first + count; ++k) list.solids[k].highlight = true;
+  for (int k = first; k < first + count; ++k)
+    list.solids[k].highlight = true;
 }
 
 // The table: options.table_xy grown to every object (at pose_of(i)) with a margin.
@@ -113,17 +122,21 @@ DrawLayout build_common(const RobotModel& robot, const Scene& scene, const Robot
   const int num_objects = static_cast<int>(scene.objects.size());
 
   // Table: the reach rectangle grown to every object.
-  if (options.show_table) list.table = table_for(scene.objects, pose_of, options);
+  if (options.show_table)
+    list.table = table_for(scene.objects, pose_of, options);
 
   // Robot, objects, hand and grasp zone, in the layout's order.
   layout.robot.begin = static_cast<int>(list.solids.size());
   add_robot(robot, frames, status, options, list);
   layout.robot.end = layout.objects.begin = static_cast<int>(list.solids.size());
-  for (int i = 0; i < num_objects; ++i) add_object(scene.objects[i], pose_of(i), options, list);
+  for (int i = 0; i < num_objects; ++i)
+    add_object(scene.objects[i], pose_of(i), options, list);
   layout.objects.end = layout.operator_hand.begin = static_cast<int>(list.solids.size());
-  if (options.show_hand && hand != nullptr) add_hand(*hand, options, list);
+  if (options.show_hand && hand != nullptr)
+    add_hand(*hand, options, list);
   layout.operator_hand.end = layout.grasp_zone.begin = static_cast<int>(list.solids.size());
-  if (options.show_grasp_zone) add_grasp_zone(robot, frames, finger_travel, options, list);
+  if (options.show_grasp_zone)
+    add_grasp_zone(robot, frames, finger_travel, options, list);
   layout.grasp_zone.end = static_cast<int>(list.solids.size());
 
   // Auxiliary lines; the held part and the hole that captured it stand out.
@@ -139,7 +152,8 @@ DrawLayout build_common(const RobotModel& robot, const Scene& scene, const Robot
 }  // namespace
 
 int object_solid_count(const SceneObject& object, const VizOptions& options) {
-  if (!object.has_hole()) return 1;
+  if (!object.has_hole())
+    return 1;
   const bool floor = object.size.z() - object.hole_depth > 0;
   return (floor ? 4 : 3) + 2 * std::max(1, options.hole_strips);
 }
@@ -147,7 +161,8 @@ int object_solid_count(const SceneObject& object, const VizOptions& options) {
 render::TablePlane table_plane(const std::vector<SceneObject>& objects,
                                std::span<const Isometry3d> X_WO, const VizOptions& options) {
   assert(X_WO.size() == objects.size());
-  return table_for(objects, [&](int i) -> const Isometry3d& { return X_WO[i]; }, options);
+  return table_for(
+      objects, [&](int i) -> const Isometry3d& { return X_WO[i]; }, options);
 }
 
 void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus status,
@@ -159,8 +174,10 @@ void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus s
     Rgba color = opaque(c.color);
     const bool fixed_to_world = c.parent < 0 && c.joint == JointType::Fixed;
     if (options.tint_robot && !fixed_to_world) {
-      if (status == RobotStatus::Bound) color = blend(color, options.bound_tint);
-      if (status == RobotStatus::Rejected) color = blend(color, options.rejected_tint);
+      if (status == RobotStatus::Bound)
+        color = blend(color, options.bound_tint);
+      if (status == RobotStatus::Rejected)
+        color = blend(color, options.rejected_tint);
     }
     for (const Geometry& g : c.geometry) {
       const Isometry3d X_WG = frames.X_WL[i] * g.X_LG;
@@ -192,11 +209,12 @@ void add_object(const SceneObject& o, const Isometry3d& X_WO, const VizOptions& 
   const double z0 = h - depth, zc = z0 + 0.5 * depth;
   const bool floor = z0 > 0;
   // The floor under the hole.
-  if (floor) list.add_box(X_WO * translation(0, 0, 0.5 * z0), Vector3d(o.size.x(), o.size.y(), z0), color);
+  if (floor)
+    list.add_box(X_WO * translation(0, 0, 0.5 * z0), Vector3d(o.size.x(), o.size.y(), z0), color);
   // Full-width slabs in front of and behind the hole (|y| > r).
   for (int side : {-1, 1})
-    list.add_box(X_WO * translation(0, side * 0.5 * (r + hy), zc), Vector3d(o.size.x(), hy - r, depth),
-                 color);
+    list.add_box(X_WO * translation(0, side * 0.5 * (r + hy), zc),
+                 Vector3d(o.size.x(), hy - r, depth), color);
   // Strips across |y| <= r: a box each side of the hole, from the circle
   // (at the strip's edge nearest the axis, so the drawn hole is nowhere
   // narrower than the round one) out to the block's side.
@@ -247,7 +265,8 @@ void add_grasp_zone(const RobotModel& robot, const RobotFrames& frames,
     }
   }
   const double left = std::max(0.0, finger_travel[0]), right = std::max(0.0, finger_travel[1]);
-  if (left + right <= 0) return;
+  if (left + right <= 0)
+    return;
   const Isometry3d X_TZ = translation(-0.5 * finger_length, 0.5 * (left - right), 0);
   list.add_box(frames.X_WT * X_TZ, Vector3d(finger_length, left + right, finger_height),
                options.grasp_zone);
@@ -256,15 +275,15 @@ void add_grasp_zone(const RobotModel& robot, const RobotFrames& frames,
 DrawLayout build_draw_list(const TeachSession& session, const VizOptions& options, DrawList& list) {
   const SessionState& s = session.state();
   const RobotStatus status = s.last_reject != RejectReason::None ? RobotStatus::Rejected
-                             : s.bound                          ? RobotStatus::Bound
-                                                                : RobotStatus::Free;
+                             : s.bound                           ? RobotStatus::Bound
+                                                                 : RobotStatus::Free;
   const int held = s.gripper.held;
   const int captured_hole = s.aux.mode != AuxState::Mode::Free ? s.aux.hole_object : -1;
   const DrawLayout layout = build_common(
       session.robot(), session.scene(), session.frames(), status, s.gripper.travel,
       [&](int i) -> const Isometry3d& { return session.object_pose(i); },
-      session.counters().samples > 0 ? &s.hand : nullptr,
-      session.options().aux, held, captured_hole, options, list);
+      session.counters().samples > 0 ? &s.hand : nullptr, session.options().aux, held,
+      captured_hole, options, list);
 
   // Contacts: the rule of TeachSession::touching_pairs (the moving set against
   // the objects, closer than the margin), without building a vector.
@@ -274,13 +293,16 @@ DrawLayout build_draw_list(const TeachSession& session, const VizOptions& option
     const int held_body = held >= 0 ? world.object_body(held) : -1;
     const double m = options.contact_margin;
     for (int a = 0; a < n; ++a) {
-      if (a >= num_robot && a != held_body) continue;
+      if (a >= num_robot && a != held_body)
+        continue;
       for (int b = num_robot; b < n; ++b) {
-        if (b == a || (a < num_robot && b == held_body)) continue;
+        if (b == a || (a < num_robot && b == held_body))
+          continue;
         AlignedBox3d grown = world.aabb(a);
         grown.min().array() -= m;
         grown.max().array() += m;
-        if (!grown.intersects(world.aabb(b)) || world.distance(a, b) >= m) continue;
+        if (!grown.intersects(world.aabb(b)) || world.distance(a, b) >= m)
+          continue;
         highlight_body(session.robot(), session.scene(), layout, options, a, list);
         highlight_body(session.robot(), session.scene(), layout, options, b, list);
       }
@@ -292,7 +314,8 @@ DrawLayout build_draw_list(const TeachSession& session, const VizOptions& option
 DrawLayout build_draw_list(const RobotModel& robot, const Scene& scene, const StaticState& state,
                            const VizOptions& options, RobotFrames& frames, DrawList& list) {
   assert(state.X_WO.empty() || state.X_WO.size() == scene.objects.size());
-  if (frames.X_WL.size() != robot.components.size()) frames.resize(robot);
+  if (frames.X_WL.size() != robot.components.size())
+    frames.resize(robot);
   forward_kinematics(robot, state.q, state.finger_travel, frames);
   const auto pose_of = [&](int i) -> const Isometry3d& {
     return state.X_WO.empty() ? scene.objects[i].X_WO : state.X_WO[i];

@@ -38,13 +38,13 @@ struct VizOptions {
   /// (the drawn colour stays opaque).
   render::Rgba bound_tint{0.20f, 0.80f, 0.35f, 0.30f};
   render::Rgba rejected_tint{0.95f, 0.12f, 0.10f, 0.55f};
-  render::Rgba skin{0.93f, 0.73f, 0.60f, 1.0f};            ///< operator's hand
-  render::Rgba grasp_zone{0.30f, 0.95f, 0.45f, 0.28f};     ///< translucent
-  render::Rgba shaft_line{1.00f, 0.85f, 0.10f, 1.0f};      ///< a shaft's axis (yellow)
-  render::Rgba hole_line{0.10f, 0.85f, 0.95f, 1.0f};       ///< a hole's axis (cyan)
-  render::Rgba captured_line{1.00f, 0.30f, 0.85f, 1.0f};   ///< lines of a captured pair (magenta)
-  float line_width_px = 3.0f;           ///< auxiliary lines [pixels]
-  float captured_line_width_px = 5.0f;  ///< captured auxiliary lines [pixels]
+  render::Rgba skin{0.93f, 0.73f, 0.60f, 1.0f};           ///< operator's hand
+  render::Rgba grasp_zone{0.30f, 0.95f, 0.45f, 0.28f};    ///< translucent
+  render::Rgba shaft_line{1.00f, 0.85f, 0.10f, 1.0f};     ///< a shaft's axis (yellow)
+  render::Rgba hole_line{0.10f, 0.85f, 0.95f, 1.0f};      ///< a hole's axis (cyan)
+  render::Rgba captured_line{1.00f, 0.30f, 0.85f, 1.0f};  ///< lines of a captured pair (magenta)
+  float line_width_px = 3.0f;                             ///< auxiliary lines [pixels]
+  float captured_line_width_px = 5.0f;                    ///< captured auxiliary lines [pixels]
   /// Darkening of a hole's bottom disc relative to the block's colour, in [0, 1].
   float hole_bottom_shade = 0.45f;
   /// Strips across the hole that approximate its circle (each side of the hole
@@ -70,22 +70,22 @@ struct SolidRange {
 
 /// Where build_draw_list put each group of solids (in this order).
 struct DrawLayout {
-  SolidRange robot;           ///< each component's geometry, in component order
-  SolidRange objects;         ///< each object's solids, in scene order
-  SolidRange operator_hand;   ///< the 19 hand parts in hand::HandPose order (or none)
-  SolidRange grasp_zone;      ///< one translucent box (or none)
+  SolidRange robot;          ///< each component's geometry, in component order
+  SolidRange objects;        ///< each object's solids, in scene order
+  SolidRange operator_hand;  ///< the 19 hand parts in hand::HandPose order (or none)
+  SolidRange grasp_zone;     ///< one translucent box (or none)
 };
 
 /// A state not taken from a session: a program at some time, a scene's start.
 struct StaticState {
-  Joints q{};                                  ///< joints [rad]
+  Joints q{};                                       ///< joints [rad]
   std::array<double, 2> finger_travel{0.03, 0.03};  ///< each finger from the centre [m]
   /// One pose per scene object [m]; empty: the scene's initial poses.
   std::span<const Isometry3d> X_WO;
-  const hand::HandPose* hand = nullptr;        ///< the operator's hand; none when null
+  const hand::HandPose* hand = nullptr;  ///< the operator's hand; none when null
   RobotStatus status = RobotStatus::Free;
-  int held = -1;                               ///< object index held (for aux-line capture), -1 none
-  int captured_hole = -1;                      ///< object whose hole captured `held`, -1 none
+  int held = -1;           ///< object index held (for aux-line capture), -1 none
+  int captured_hole = -1;  ///< object whose hole captured `held`, -1 none
   /// Pairs in contact, as CollisionWorld body indices (robot components, then
   /// objects; b may be kTable, which is not outlined).
   std::span<const ContactPair> contacts;
@@ -141,7 +141,6 @@ DrawLayout build_draw_list(const TeachSession& session, const VizOptions& option
 /// Refills `list` with a static state of `robot` in `scene`. `frames` is a
 /// workspace, sized here on first use, then filled by forward_kinematics.
 DrawLayout build_draw_list(const RobotModel& robot, const Scene& scene, const StaticState& state,
-                           const VizOptions& options, RobotFrames& frames,
-                           render::DrawList& list);
+                           const VizOptions& options, RobotFrames& frames, render::DrawList& list);
 
 }  // namespace vdt::viz
