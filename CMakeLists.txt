@@ -39,6 +39,7 @@ foreach(module IN ITEMS hand world render program teach viz verify experiment)
     add_subdirectory(src/vdt/${module})
   endif()
 endforeach()
+add_subdirectory(apps/gui)
 add_subdirectory(apps/vdt)
 
 if(VDT_BUILD_TESTS)

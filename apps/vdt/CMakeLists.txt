@@ -16,4 +16,7 @@ target_link_libraries(vdt PRIVATE vdt::experiment)
 # Pictures: vdt render.
 target_sources(vdt PRIVATE cmd_render.cpp)
 target_link_libraries(vdt PRIVATE vdt::viz)
+# The teaching window: vdt gui.
+target_sources(vdt PRIVATE cmd_gui.cpp)
+target_link_libraries(vdt PRIVATE vdt::gui)
 target_compile_definitions(vdt PRIVATE VDT_VERSION="${PROJECT_VERSION}")

@@ -11,6 +11,7 @@ void add_program_commands(CLI::App& app);     // export, import, refine
 void add_teach_commands(CLI::App& app);       // teach
 void add_operator_commands(CLI::App& app);    // operator
 void add_render_commands(CLI::App& app);      // render
+void add_gui_commands(CLI::App& app);         // gui
 void add_verify_commands(CLI::App& app);      // verify
 
 }  // namespace vdt::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add_teach_commands(app);
   add_operator_commands(app);
   add_render_commands(app);
+  add_gui_commands(app);
   add_verify_commands(app);
   add_program_commands(app);
 

@@ -1,0 +1,480 @@
+#include "gui_app.hpp"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "vdt/core/error.hpp"
+#include "vdt/render/renderer.hpp"
+
+namespace vdt::gui {
+
+namespace {
+
+// The last GLFW error, for the message when the window cannot be opened.
+std::string g_glfw_error;
+
+void on_glfw_error(int code, const char* text) {
+  g_glfw_error = "GLFW error " + std::to_string(code) + ": " + (text ? text : "");
+}
+
+GuiApp& app_of(GLFWwindow* window) { return *static_cast<GuiApp*>(glfwGetWindowUserPointer(window)); }
+
+Modifiers modifiers_of(GLFWwindow* window) {
+  const auto down = [&](int a, int b) {
+    return glfwGetKey(window, a) == GLFW_PRESS || glfwGetKey(window, b) == GLFW_PRESS;
+  };
+  return {down(GLFW_KEY_LEFT_SHIFT, GLFW_KEY_RIGHT_SHIFT), down(GLFW_KEY_LEFT_CONTROL, GLFW_KEY_RIGHT_CONTROL),
+          down(GLFW_KEY_LEFT_ALT, GLFW_KEY_RIGHT_ALT)};
+}
+
+// The keys the view listens to, by GLFW code.
+const char* key_name(int key) {
+  switch (key) {
+    case GLFW_KEY_SPACE: return "space";
+    case GLFW_KEY_C: return "c";
+    case GLFW_KEY_O: return "o";
+    case GLFW_KEY_H: return "h";
+    case GLFW_KEY_1: case GLFW_KEY_KP_1: return "1";
+    case GLFW_KEY_2: case GLFW_KEY_KP_2: return "2";
+    case GLFW_KEY_3: case GLFW_KEY_KP_3: return "3";
+    case GLFW_KEY_4: case GLFW_KEY_KP_4: return "4";
+    default: return nullptr;
+  }
+}
+
+// The operator's palm resting on the robot's hand, 30 mm from the flange
+// along the approach axis (as the scripted operator of the teach tests), so a
+// grasp binds at once.
+Isometry3d palm_on_robot_hand(const TeachSession& session) {
+  const Isometry3d X_WF = session.frames().X_WT * session.robot().X_FT().inverse();
+  return X_WF * make_pose(Vector3d(0.03, 0, 0));
+}
+
+// A relative scene path that does not exist here is looked up in the source
+// tree, so the default scenes/pick_and_place.json works from any directory.
+std::string resolve_scene_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+#ifdef VDT_GUI_SOURCE_DIR
+  const fs::path in_source = fs::path(VDT_GUI_SOURCE_DIR) / path;
+  if (fs::exists(in_source)) return in_source.string();
+#endif
+  return path;
+}
+
+}  // namespace
+
+/// Buttons pressed in the view (not on a panel) and the last cursor position.
+struct GuiApp::MouseState {
+  bool left = false, right = false, middle = false;
+  double x = 0, y = 0;
+  bool has_position = false;
+};
+
+GuiApp::GuiApp(const GuiOptions& options) : options_(options), mouse_(std::make_unique<MouseState>()) {
+  options_.scene = resolve_scene_path(options_.scene);
+  // Inputs first, so a bad scene or script fails before a window opens.
+  controller_ = std::make_unique<TeachController>(options_.scene);
+  if (!options_.script.empty()) script_ = load_script(options_.script);
+  const render::CameraView view = render::parse_camera_view(options_.camera);
+  input_.set_palm(palm_on_robot_hand(controller_->session()));
+  std::snprintf(ui_.scene_path, sizeof ui_.scene_path, "%s", options_.scene.c_str());
+  if (!options_.trace.empty()) controller_->start_trace(options_.trace);
+
+  // The window with an OpenGL 3.3 core context.
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display?): " + g_glfw_error);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_SAMPLES, options_.msaa_samples > 1 ? options_.msaa_samples : 0);
+  const std::string title = "vdt gui - " + options_.scene;
+  window_ = glfwCreateWindow(options_.width, options_.height, title.c_str(), nullptr, nullptr);
+  if (!window_) {
+    glfwTerminate();
+    throw std::runtime_error("cannot open an OpenGL 3.3 core window: " + g_glfw_error);
+  }
+  glfwMakeContextCurrent(window_);
+  // Scripted runs go as fast as they can; interactive ones follow the display.
+  glfwSwapInterval(options_.frames > 0 ? 0 : 1);
+  glfwSetWindowUserPointer(window_, this);
+  install_callbacks();
+
+  // Dear ImGui on top of our callbacks (it chains to them); no imgui.ini.
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().Alpha = 0.92f;
+  ImGui_ImplGlfw_InitForOpenGL(window_, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  // The renderer in this context; what the named views frame.
+  render::RenderOptions render_options;
+  render_options.msaa_samples = 1;
+  render_options.shadow_map_size = options_.shadow_map_size;
+  renderer_ = std::make_unique<render::Renderer>(render_options);
+  viz::build_draw_list(controller_->session(), viz_, list_);
+  frame_box_W_ = list_.bounds();
+  set_view(view);
+}
+
+GuiApp::~GuiApp() {
+  if (!window_) return;
+  glfwMakeContextCurrent(window_);
+  renderer_.reset();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+void GuiApp::install_callbacks() {
+  glfwSetMouseButtonCallback(window_, [](GLFWwindow* w, int button, int action, int) {
+    GuiApp& app = app_of(w);
+    const bool down = action == GLFW_PRESS;
+    // A press on a panel belongs to the panel; a release always ends our drag.
+    if (down && ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
+    MouseState& m = *app.mouse_;
+    if (button == GLFW_MOUSE_BUTTON_LEFT) m.left = down;
+    if (button == GLFW_MOUSE_BUTTON_MIDDLE) m.middle = down;
+    if (button == GLFW_MOUSE_BUTTON_RIGHT) {
+      m.right = down;
+      app.on_button(MouseButton::Right, down);
+    }
+  });
+  glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) {
+    GuiApp& app = app_of(w);
+    MouseState& m = *app.mouse_;
+    const double dx = m.has_position ? x - m.x : 0, dy = m.has_position ? y - m.y : 0;
+    m.x = x, m.y = y, m.has_position = true;
+    if (dx == 0 && dy == 0) return;
+    const Modifiers mods = modifiers_of(w);
+    if (m.left) app.on_drag(dx, dy, MouseButton::Left, mods);
+    else if (m.right) app.on_drag(dx, dy, MouseButton::Right, mods);
+    else if (m.middle) app.on_drag(dx, dy, MouseButton::Middle, mods);
+  });
+  glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double yoffset) {
+    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
+    app_of(w).on_scroll(yoffset, modifiers_of(w));
+  });
+  glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action == GLFW_REPEAT) return;
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    const char* name = key_name(key);
+    if (!name) return;
+    const bool down = action == GLFW_PRESS;
+    // Typing in a text field is not teaching; releasing Space always ends the grasp.
+    const bool typing = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard;
+    if (typing && !(key == GLFW_KEY_SPACE && !down)) return;
+    app_of(w).on_key(name, down);
+  });
+}
+
+void GuiApp::on_drag(double dx, double dy, MouseButton button, const Modifiers& mods) {
+  int width = 0, height = 0;
+  glfwGetWindowSize(window_, &width, &height);
+  switch (button) {
+    case MouseButton::Left:
+      if (mods.alt) camera_.orbit(dx, dy);
+      else if (mods.shift) input_.turn(dx, dy, camera_.camera());
+      else input_.drag(dx, dy, camera_.camera(), height);
+      break;
+    case MouseButton::Right: camera_.orbit(dx, dy); break;
+    case MouseButton::Middle: camera_.pan(dx, dy, height); break;
+  }
+}
+
+void GuiApp::on_scroll(double notches, const Modifiers& mods) {
+  if (mods.ctrl) camera_.zoom(notches);
+  else input_.push(notches, camera_.camera());
+}
+
+void GuiApp::on_button(MouseButton button, bool down) {
+  if (button == MouseButton::Right) input_.set_grasp_button(down);
+}
+
+void GuiApp::on_key(const std::string& key, bool down) {
+  if (key == "space") input_.set_grasp_key(down);
+  if (!down) return;
+  if (key == "c") input_.press_close();
+  else if (key == "o") input_.press_open();
+  else if (key == "h") ui_.show_hand = !ui_.show_hand;
+  else if (key == "1") set_view(render::CameraView::kFront);
+  else if (key == "2") set_view(render::CameraView::kSide);
+  else if (key == "3") set_view(render::CameraView::kTop);
+  else if (key == "4") set_view(render::CameraView::kIso);
+}
+
+void GuiApp::set_view(render::CameraView view) {
+  int width = options_.width, height = options_.height;
+  if (window_) glfwGetFramebufferSize(window_, &width, &height);
+  const double aspect = height > 0 ? static_cast<double>(width) / height : 16.0 / 9.0;
+  camera_.set_view(view, frame_box_W_, aspect);
+}
+
+void GuiApp::apply_script_events() {
+  for (; script_next_ < script_.size() && script_[script_next_].frame <= frame_; ++script_next_) {
+    const ScriptEvent& e = script_[script_next_];
+    switch (e.kind) {
+      case ScriptEventKind::MouseDrag: on_drag(e.dx, e.dy, e.button, e.mods); break;
+      case ScriptEventKind::Scroll: on_scroll(e.dy, e.mods); break;
+      case ScriptEventKind::MouseDown: on_button(e.button, true); break;
+      case ScriptEventKind::MouseUp: on_button(e.button, false); break;
+      case ScriptEventKind::KeyDown: on_key(e.key, true); break;
+      case ScriptEventKind::KeyUp: on_key(e.key, false); break;
+      case ScriptEventKind::PalmMove: input_.move(e.move_W); break;
+      case ScriptEventKind::PalmTurn: input_.turn_world(e.axis_W, e.angle); break;
+      case ScriptEventKind::Command:
+        execute({e.command, e.path, e.format, e.tolerance_mm, e.tolerance_deg});
+        break;
+      case ScriptEventKind::Quit: quit_ = true; break;
+    }
+  }
+}
+
+void GuiApp::make_sample() {
+  // A trace being played feeds the session on its own clock; the operator's
+  // palm and clock follow it, so live input continues where it ends.
+  if (controller_->playing_trace()) {
+    trace_clock_ += kFramePeriod;
+    if (const auto s = controller_->advance_trace(trace_clock_)) {
+      input_.set_time(s->t);
+      if (s->valid) input_.set_palm(s->X_WP);
+    }
+    return;
+  }
+  controller_->step(input_.next_sample());
+}
+
+void GuiApp::start_replay() {
+  replay_ = std::make_unique<ProgramReplay>(controller_->program(), controller_->program_scene(),
+                                            controller_->program_robot());
+  ui_.show_replay = true;
+}
+
+void GuiApp::show_replay_at(double t) {
+  if (!replay_) start_replay();
+  replay_->playing = false;
+  replay_->seek(t);
+  ui_.show_replay = true;
+}
+
+void GuiApp::execute(const Command& c) {
+  try {
+    const auto need_path = [&] {
+      if (c.path.empty()) throw InputError({"", 0, "path"}, "command \"" + c.name + "\" needs a file path");
+    };
+    std::string status;
+    if (c.name == "record") {
+      controller_->record();
+      status = "recording (the session records while the robot is bound)";
+    } else if (c.name == "stop") {
+      controller_->stop();
+      status = "stopped: " + std::to_string(controller_->program().waypoints.size()) + " waypoints frozen";
+    } else if (c.name == "undo") {
+      const auto s = controller_->undo_last_segment();
+      if (!s) throw InputError({"", 0, "undo"}, "nothing to undo: no recorded segment");
+      if (s->t > 0 && s->valid) input_.set_palm(s->X_WP);
+      status = "undone: back to " + std::to_string(controller_->program().waypoints.size()) + " waypoints";
+    } else if (c.name == "refine") {
+      RefineOptions o;
+      o.tolerance_m = mm_to_m(c.tolerance_mm);
+      o.tolerance_rad = deg_to_rad(c.tolerance_deg);
+      refine_result_ = controller_->refine(o);
+      status = "refined: " + std::to_string(refine_result_->points_before) + " -> " +
+               std::to_string(refine_result_->points_after) + " waypoints (program frozen)";
+    } else if (c.name == "verify") {
+      report_ = controller_->verify();
+      start_replay();
+      status = report_->ok() ? "verify: ok" : "verify: " + std::to_string(report_->problems.size()) + " problem(s)";
+      if (!report_->ok()) ui_.status_error = true;
+    } else if (c.name == "save_program") {
+      need_path();
+      controller_->save_program(c.path);
+      status = "saved " + c.path;
+    } else if (c.name == "load_program") {
+      need_path();
+      controller_->load_program(c.path);
+      report_.reset();
+      start_replay();
+      status = "loaded " + c.path + " (frozen; replay shown)";
+    } else if (c.name == "export") {
+      need_path();
+      const ExportResult r = controller_->export_to(c.path, parse_export_format(c.format, "format"));
+      if (!r.ok())
+        throw InputError({"", 0, "waypoints[" + std::to_string(r.failed_waypoint) + "]"}, r.failure);
+      status = "exported " + c.path + (r.meta.empty() ? "" : " (+ .meta.json)");
+    } else if (c.name == "trace_start") {
+      need_path();
+      controller_->start_trace(c.path);
+      status = "recording the input to " + c.path;
+    } else if (c.name == "trace_stop") {
+      controller_->stop_trace();
+      status = "trace closed";
+    } else if (c.name == "play_trace") {
+      need_path();
+      controller_->play_trace(c.path);
+      trace_clock_ = controller_->trace_start_time() - kFramePeriod;
+      ui_.show_replay = false;
+      status = "playing " + c.path;
+    } else if (c.name == "screenshot") {
+      need_path();
+      pending_screenshot_ = c.path;
+      status = "screenshot " + c.path;
+    } else if (c.name == "replay") {
+      start_replay();
+      status = "replaying the program";
+    } else if (c.name == "live") {
+      ui_.show_replay = false;
+      status = "live view";
+    } else if (c.name == "open_scene") {
+      need_path();
+      controller_->open_scene(c.path);
+      replay_.reset();
+      report_.reset();
+      refine_result_.reset();
+      ui_.show_replay = false;
+      input_.set_palm(palm_on_robot_hand(controller_->session()));
+      viz::build_draw_list(controller_->session(), viz_, list_);
+      frame_box_W_ = list_.bounds();
+      set_view(render::CameraView::kIso);
+      status = "opened " + c.path;
+    } else if (c.name == "save_scene") {
+      need_path();
+      controller_->save_scene(c.path);
+      status = "saved " + c.path;
+    } else {
+      throw InputError({"", 0, "command"}, "unknown command \"" + c.name + "\"");
+    }
+    if (!(c.name == "verify" && report_ && !report_->ok())) ui_.status_error = false;
+    ui_.status = status;
+  } catch (const std::exception& e) {
+    ui_.status = c.name + ": " + e.what();
+    ui_.status_error = true;
+  }
+  std::fprintf(stderr, "vdt gui: frame %ld: %s\n", frame_, ui_.status.c_str());
+}
+
+void GuiApp::draw_view(int fb_width, int fb_height) {
+  viz_.show_hand = ui_.show_hand;
+  if (ui_.show_replay && replay_) {
+    // The program at the replay's play head.
+    const viz::ProgramInstant& at = replay_->instant();
+    viz::StaticState state;
+    state.q = at.q;
+    state.finger_travel = at.finger_travel;
+    state.X_WO = replay_->X_WO();
+    state.held = at.held;
+    viz::build_draw_list(replay_->robot(), replay_->scene(), state, viz_, replay_frames_, list_);
+  } else {
+    viz::build_draw_list(controller_->session(), viz_, list_);
+  }
+  renderer_->render(list_, camera_.camera(), fb_width, fb_height);
+}
+
+void GuiApp::write_screenshot(const std::string& path, int fb_width, int fb_height) {
+  // The back buffer as drawn this frame, rows flipped to top-first.
+  render::Image image;
+  image.width = fb_width;
+  image.height = fb_height;
+  image.rgba.resize(static_cast<size_t>(fb_width) * fb_height * 4);
+  std::vector<std::uint8_t> rows(image.rgba.size());
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, fb_width, fb_height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  const size_t stride = static_cast<size_t>(fb_width) * 4;
+  for (int y = 0; y < fb_height; ++y)
+    std::copy_n(rows.data() + (fb_height - 1 - y) * stride, stride, image.rgba.data() + y * stride);
+  for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  render::write_png(path, image);
+}
+
+int GuiApp::run() {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point first_end{};
+  while (!quit_ && !glfwWindowShouldClose(window_) && (options_.frames <= 0 || frame_ < options_.frames)) {
+    glfwPollEvents();
+    apply_script_events();
+
+    // One hand sample per frame through the session; errors go to the status line.
+    try {
+      make_sample();
+    } catch (const std::exception& e) {
+      ui_.status = std::string("input: ") + e.what();
+      ui_.status_error = true;
+    }
+    if (replay_) replay_->advance(kFramePeriod);
+
+    // Panels, then the view, then the panels over it.
+    int fb_width = 0, fb_height = 0;
+    glfwGetFramebufferSize(window_, &fb_width, &fb_height);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (!options_.hide_panels) draw_panels(*this);
+    ImGui::Render();
+    if (fb_width > 0 && fb_height > 0) {
+      draw_view(fb_width, fb_height);
+      glViewport(0, 0, fb_width, fb_height);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      const bool last = quit_ || (options_.frames > 0 && frame_ + 1 == options_.frames);
+      if (last && !options_.screenshot.empty()) write_screenshot(options_.screenshot, fb_width, fb_height);
+      if (!pending_screenshot_.empty()) {
+        try {
+          write_screenshot(pending_screenshot_, fb_width, fb_height);
+        } catch (const std::exception& e) {
+          ui_.status = std::string("screenshot: ") + e.what();
+          ui_.status_error = true;
+        }
+        pending_screenshot_.clear();
+      }
+    }
+    glfwSwapBuffers(window_);
+    ++frame_;
+
+    // Frame rate over the frames after the first (which builds the shaders).
+    const Clock::time_point now = Clock::now();
+    if (frame_ == 1) first_end = now;
+    const double seconds = std::chrono::duration<double>(now - first_end).count();
+    if (frame_ > 1 && seconds > 0) fps_ = (frame_ - 1) / seconds;
+  }
+  controller_->stop_trace();
+
+  if (!options_.save_program.empty()) controller_->save_program(options_.save_program);
+  if (options_.report_fps) {
+    const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    nlohmann::ordered_json out = {
+        {"frames", frame_},
+        {"mean_fps", std::round(fps_ * 100) / 100},
+        {"width", options_.width},
+        {"height", options_.height},
+        {"scene", options_.scene},
+        {"gl_renderer", gl_renderer ? gl_renderer : ""},
+        {"samples", controller_->session().counters().samples},
+        {"waypoints", controller_->program().waypoints.size()}};
+    std::cout << out.dump() << std::endl;
+  }
+  return 0;
+}
+
+int run_gui(const GuiOptions& options) {
+  GuiApp app(options);
+  return app.run();
+}
+
+}  // namespace vdt::gui

@@ -1,0 +1,143 @@
+#pragma once
+/// vdt gui: a GLFW window (OpenGL 3.3 core) in which a person teaches the
+/// robot directly with the mouse and keyboard, drawn by the shared renderer
+/// with Dear ImGui panels on top. A thin client: the panels read the session's
+/// state and issue commands to TeachController; the libraries do the work.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "operator_input.hpp"
+#include "orbit_camera.hpp"
+#include "program_replay.hpp"
+#include "script.hpp"
+#include "teach_controller.hpp"
+#include "vdt/render/draw_list.hpp"
+#include "vdt/render/renderer.hpp"
+#include "vdt/viz/scene_draw.hpp"
+
+struct GLFWwindow;
+
+namespace vdt::gui {
+
+/// Settings of a run (the `vdt gui` options).
+struct GuiOptions {
+  std::string scene = "scenes/pick_and_place.json";  ///< scene file
+  int frames = 0;                 ///< frames to render, then exit; 0: until the window closes
+  std::string screenshot;         ///< PNG of the last frame when set
+  std::string script;             ///< JSON Lines of timed input events when set
+  bool report_fps = false;        ///< print {"frames", "seconds", "mean_fps", ...} on stdout at exit
+  std::string save_program;       ///< save the program here at exit when set
+  std::string trace;              ///< record the live input to this trace file when set
+  int width = 1280;               ///< window width [pixels]
+  int height = 720;               ///< window height [pixels]
+  int msaa_samples = 1;           ///< window multisampling; 1: none (llvmpipe)
+  int shadow_map_size = 1024;     ///< key-light shadow map side [texels]; 0: no shadows
+  std::string camera = "iso";     ///< initial view: front | side | top | iso
+  bool hide_panels = false;       ///< no ImGui panels (the bare view)
+};
+
+/// A command of the panels (and of scripts), see docs/gui.md.
+struct Command {
+  Command(std::string name_, std::string path_ = "", std::string format_ = "movemaster",
+          double tolerance_mm_ = 1.0, double tolerance_deg_ = 1.0)
+      : name(std::move(name_)), path(std::move(path_)), format(std::move(format_)),
+        tolerance_mm(tolerance_mm_), tolerance_deg(tolerance_deg_) {}
+
+  std::string name;               ///< one of kCommandNames
+  std::string path;               ///< file to read or write
+  std::string format = "movemaster";  ///< export: movemaster | csv | json
+  double tolerance_mm = 1.0;      ///< refine [mm]
+  double tolerance_deg = 1.0;     ///< refine [deg]
+};
+
+/// Settings of the panels that are the UI's own (not the model's).
+struct UiState {
+  bool show_hand = true;
+  bool show_replay = false;        ///< the view shows the replayed program, not the session
+  char program_path[512] = "program.json";
+  char export_path[512] = "program.txt";
+  char scene_path[512] = "";
+  char trace_path[512] = "gui.trace.jsonl";
+  int export_format = 0;           ///< 0 movemaster, 1 csv, 2 json
+  float tolerance_mm = 1.0f;
+  float tolerance_deg = 1.0f;
+  std::string status;              ///< last command's outcome, one line
+  bool status_error = false;
+};
+
+/// The application: window, renderer, input, controller and panels.
+class GuiApp {
+ public:
+  explicit GuiApp(const GuiOptions& options);
+  ~GuiApp();
+  GuiApp(const GuiApp&) = delete;
+  GuiApp& operator=(const GuiApp&) = delete;
+
+  /// Runs the frame loop; returns the exit code (0).
+  int run();
+
+  // Input, from the GLFW callbacks and from scripts alike.
+  void on_drag(double dx, double dy, MouseButton button, const Modifiers& mods);
+  void on_scroll(double notches, const Modifiers& mods);
+  void on_button(MouseButton button, bool down);
+  void on_key(const std::string& key, bool down);
+  /// Runs a panel command; errors become the status line (never thrown).
+  void execute(const Command& command);
+
+  // What the panels read.
+  const TeachController& controller() const { return *controller_; }
+  const OperatorInput& input() const { return input_; }
+  const std::optional<VerifyReport>& report() const { return report_; }
+  const std::optional<RefineResult>& refine_result() const { return refine_result_; }
+  ProgramReplay* replay() { return replay_ ? replay_.get() : nullptr; }
+  UiState& ui() { return ui_; }
+  double fps() const { return fps_; }
+  long frame() const { return frame_; }
+  /// Seeks the replay to a time and shows it (a click on a problem).
+  void show_replay_at(double t);
+
+ private:
+  struct MouseState;
+  void apply_script_events();
+  void make_sample();
+  void draw_view(int fb_width, int fb_height);
+  void write_screenshot(const std::string& path, int fb_width, int fb_height);
+  void set_view(render::CameraView view);
+  void start_replay();
+  void install_callbacks();
+
+  GuiOptions options_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<TeachController> controller_;
+  OperatorInput input_;
+  OrbitCamera camera_;
+  Eigen::AlignedBox3d frame_box_W_;   // what the named views frame
+  viz::VizOptions viz_;
+  render::DrawList list_;
+  RobotFrames replay_frames_;
+  std::unique_ptr<ProgramReplay> replay_;
+  std::optional<VerifyReport> report_;
+  std::optional<RefineResult> refine_result_;
+  std::vector<ScriptEvent> script_;
+  size_t script_next_ = 0;
+  double trace_clock_ = 0;            // trace playback clock [s]
+  UiState ui_;
+  std::unique_ptr<MouseState> mouse_;
+  long frame_ = 0;
+  double fps_ = 0;
+  bool quit_ = false;
+  std::string pending_screenshot_;
+};
+
+/// Opens the window and runs; returns the exit code. Throws InputError for a
+/// bad scene or script, std::runtime_error when no window can be opened.
+int run_gui(const GuiOptions& options);
+
+/// Draws the ImGui panels (panels.cpp).
+void draw_panels(GuiApp& app);
+
+}  // namespace vdt::gui

@@ -1,0 +1,269 @@
+// The ImGui panels: they read the session, the controller and the replay, and
+// issue commands through GuiApp::execute. They hold no domain state.
+
+#include <imgui.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gui_app.hpp"
+#include "vdt/core/units.hpp"
+
+namespace vdt::gui {
+
+namespace {
+
+const ImVec4 kFree{0.85f, 0.85f, 0.85f, 1.0f};
+const ImVec4 kBound{0.35f, 0.95f, 0.45f, 1.0f};
+const ImVec4 kRejected{1.0f, 0.35f, 0.30f, 1.0f};
+
+const char* reject_name(RejectReason r) {
+  switch (r) {
+    case RejectReason::OutOfReach: return "out of reach";
+    case RejectReason::JointLimit: return "joint limit";
+    case RejectReason::Contact: return "contact";
+    case RejectReason::None: break;
+  }
+  return "none";
+}
+
+const char* motion_name(GripperState::Motion m) {
+  return m == GripperState::Motion::Closing ? "closing" : m == GripperState::Motion::Opening ? "opening" : "idle";
+}
+
+// The robot's state as one coloured line: free, bound, or rejected with the reason.
+void status_line(const SessionState& s, ImVec4& color, std::string& text) {
+  if (s.last_reject != RejectReason::None) {
+    color = kRejected;
+    text = std::string("REJECTED: ") + reject_name(s.last_reject);
+    if (!s.last_reject_message.empty()) text += " - " + s.last_reject_message;
+  } else if (s.bound) {
+    color = kBound;
+    text = "BOUND: the robot's hand follows the palm";
+  } else {
+    color = kFree;
+    text = s.sensor_valid ? "FREE" : "FREE (sensor dropout)";
+  }
+}
+
+void view_overlay(GuiApp& app) {
+  // Top centre of the view: the state (or the replay's time) in its colour.
+  ImVec4 color;
+  std::string text;
+  if (app.ui().show_replay && app.replay()) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "REPLAY  t = %.2f s of [%.2f, %.2f]", app.replay()->time(),
+                  app.replay()->begin(), app.replay()->end());
+    color = ImVec4(0.45f, 0.75f, 1.0f, 1.0f);
+    text = buf;
+  } else {
+    status_line(app.controller().session().state(), color, text);
+  }
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  const ImVec2 at(vp->Pos.x + 0.5f * (vp->Size.x - size.x), vp->Pos.y + 8.0f);
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  draw->AddRectFilled(ImVec2(at.x - 8, at.y - 4), ImVec2(at.x + size.x + 8, at.y + size.y + 4),
+                      IM_COL32(20, 20, 24, 200), 4.0f);
+  draw->AddText(at, ImGui::ColorConvertFloat4ToU32(color), text.c_str());
+}
+
+void robot_panel(GuiApp& app) {
+  const TeachSession& session = app.controller().session();
+  const SessionState& s = session.state();
+  const RobotModel& robot = session.robot();
+  ImGui::SetNextWindowPos(ImVec2(10, 40), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Robot");
+
+  ImVec4 color;
+  std::string text;
+  status_line(s, color, text);
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(color, "%s", text.c_str());
+  ImGui::PopTextWrapPos();
+
+  // Joints: value and where it lies in its range.
+  if (ImGui::CollapsingHeader("Joints [deg]", ImGuiTreeNodeFlags_DefaultOpen)) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double lo = robot.lower[j], hi = robot.upper[j];
+      const float fraction = hi > lo ? static_cast<float>((s.q[j] - lo) / (hi - lo)) : 0.0f;
+      char overlay[96];
+      std::snprintf(overlay, sizeof overlay, "%s %8.2f  [%.0f, %.0f]", robot.joint_names[j].c_str(),
+                    rad_to_deg(s.q[j]), rad_to_deg(lo), rad_to_deg(hi));
+      ImGui::ProgressBar(fraction, ImVec2(-1, 0), overlay);
+    }
+  }
+
+  // The tool centre point in mm and degrees.
+  if (ImGui::CollapsingHeader("TCP pose", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const Vector3d p = session.frames().X_WT.translation() * kMmPerM;
+    const double pitch = s.q[1] + s.q[2] + s.q[3], roll = s.q[4];
+    ImGui::Text("position  %8.2f %8.2f %8.2f mm", p.x(), p.y(), p.z());
+    ImGui::Text("pitch %7.2f deg   roll %7.2f deg", rad_to_deg(pitch), rad_to_deg(roll));
+  }
+
+  // Operator, binding, gripper, constraint.
+  if (ImGui::CollapsingHeader("Teaching", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const Vector3d palm = app.input().X_WP().translation() * kMmPerM;
+    ImGui::Text("palm (input) %7.1f %7.1f %7.1f mm", palm.x(), palm.y(), palm.z());
+    ImGui::Text("gesture: %s%s", hand::to_string(s.gesture), app.input().grasping() ? " (grasp held)" : "");
+    ImGui::Text("binding: %s", s.bound ? "bound" : "free");
+    const GripperState& g = s.gripper;
+    ImGui::Text("gripper: %.2f mm open, %s", m_to_mm(g.opening()), motion_name(g.motion));
+    const char* held = g.held >= 0 ? session.scene().objects[g.held].name.c_str() : "(none)";
+    ImGui::Text("held object: %s", held);
+    ImGui::Text("aux line: %s%s%s", to_string(s.aux.mode), s.aux.hole_name.empty() ? "" : " at ",
+                s.aux.hole_name.c_str());
+    if (s.aux.mode != AuxState::Mode::Free) ImGui::Text("  axis offset %.3f mm", m_to_mm(s.aux.axis_offset));
+    const TeachCounters& c = session.counters();
+    ImGui::Text("t %.3f s  samples %d  waypoints %d", s.t, c.samples, c.waypoints);
+    ImGui::Text("grasps %d  bindings %d  rejected %d/%d/%d", c.grasps, c.bindings, c.out_of_reach,
+                c.joint_limit, c.contact);
+    const size_t touching = session.touching_pairs().size();
+    ImGui::Text("parts in contact: %zu pair(s)", touching);
+  }
+
+  // The view.
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const char* names[] = {"Front (1)", "Side (2)", "Top (3)", "Iso (4)"};
+    const char* keys[] = {"1", "2", "3", "4"};
+    for (int i = 0; i < 4; ++i) {
+      if (i) ImGui::SameLine();
+      if (ImGui::Button(names[i])) app.on_key(keys[i], true);
+    }
+    ImGui::Checkbox("show hand (H)", &app.ui().show_hand);
+    ImGui::Text("%.1f fps, frame %ld", app.fps(), app.frame());
+  }
+  ImGui::End();
+}
+
+void waypoint_list(const Program& program) {
+  ImGui::BeginChild("waypoints", ImVec2(0, 140), true);
+  ImGuiListClipper clipper;
+  clipper.Begin(static_cast<int>(program.waypoints.size()));
+  while (clipper.Step()) {
+    for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+      const Waypoint& w = program.waypoints[i];
+      ImGui::Text("%4d %7.3f s %6.1f %6.1f %6.1f %6.1f %6.1f  %5.1f mm %s", i, w.t, rad_to_deg(w.q[0]),
+                  rad_to_deg(w.q[1]), rad_to_deg(w.q[2]), rad_to_deg(w.q[3]), rad_to_deg(w.q[4]),
+                  m_to_mm(w.opening), w.held.c_str());
+    }
+  }
+  ImGui::EndChild();
+}
+
+void program_panel(GuiApp& app) {
+  UiState& ui = app.ui();
+  const TeachController& ctl = app.controller();
+  const Program& program = ctl.program();
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 430, 40), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Program");
+
+  // Recording.
+  ImGui::Text("%s: %zu waypoints, %zu gripper events", ctl.recording() ? "recording" : "stopped",
+              program.waypoints.size(), program.events.size());
+  if (ImGui::Button(ctl.recording() ? "Stop" : "Record")) app.execute({ctl.recording() ? "stop" : "record"});
+  ImGui::SameLine();
+  char undo[48];
+  std::snprintf(undo, sizeof undo, "Undo segment (%d)", ctl.segments());
+  if (ImGui::Button(undo)) app.execute({"undo"});
+  if (ImGui::CollapsingHeader("Waypoints")) waypoint_list(program);
+
+  // Refinement.
+  if (ImGui::CollapsingHeader("Refine", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::SetNextItemWidth(120);
+    ImGui::InputFloat("mm", &ui.tolerance_mm, 0.1f, 1.0f, "%.2f");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(120);
+    ImGui::InputFloat("deg", &ui.tolerance_deg, 0.1f, 1.0f, "%.2f");
+    if (ImGui::Button("Refine (replay-checked shortcuts)"))
+      app.execute({"refine", "", "movemaster", ui.tolerance_mm, ui.tolerance_deg});
+    if (const auto& r = app.refine_result())
+      ImGui::Text("%d -> %d points, max %.3f mm / %.3f deg", r->points_before, r->points_after,
+                  m_to_mm(r->max_deviation_m), rad_to_deg(r->max_deviation_rad));
+  }
+
+  // Verification and its replay.
+  if (ImGui::CollapsingHeader("Verify", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::Button("Verify by replay")) app.execute({"verify"});
+    ImGui::SameLine();
+    if (ImGui::Button(ui.show_replay ? "Live view" : "Replay view")) app.execute({ui.show_replay ? "live" : "replay"});
+    if (const auto& report = app.report()) {
+      ImGui::TextColored(report->ok() ? kBound : kRejected, "%s: %zu problem(s), %ld configurations",
+                         report->ok() ? "OK" : "FAILED", report->problems.size(), report->configurations_checked);
+      for (const GoalResult& g : report->goals)
+        ImGui::TextColored(g.met ? kBound : kRejected, "goal %s: %s", g.met ? "met" : "not met", g.detail.c_str());
+      for (size_t i = 0; i < report->problems.size(); ++i) {
+        const VerifyProblem& p = report->problems[i];
+        char label[320];
+        std::snprintf(label, sizeof label, "%7.3f s  wp %d  %s: %s##problem%zu", p.t, p.waypoint, p.kind.c_str(),
+                      p.message.c_str(), i);
+        if (ImGui::Selectable(label)) app.show_replay_at(p.t);
+      }
+    }
+    if (ProgramReplay* replay = app.replay(); replay && ui.show_replay) {
+      if (ImGui::Button(replay->playing ? "Pause" : "Play")) {
+        if (!replay->playing && replay->time() >= replay->end()) replay->seek(replay->begin());
+        replay->playing = !replay->playing;
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("<")) replay->step_back();
+      ImGui::SameLine();
+      if (ImGui::Button(">")) replay->step_forward();
+      ImGui::SameLine();
+      float speed = static_cast<float>(replay->speed);
+      ImGui::SetNextItemWidth(120);
+      if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.1fx")) replay->speed = speed;
+      float t = static_cast<float>(replay->time());
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::SliderFloat("##time", &t, static_cast<float>(replay->begin()), static_cast<float>(replay->end()),
+                             "t = %.2f s"))
+        replay->seek(t);
+    }
+  }
+
+  // Files.
+  if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::InputText("program", ui.program_path, sizeof ui.program_path);
+    if (ImGui::Button("Save program")) app.execute({"save_program", ui.program_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Open program")) app.execute({"load_program", ui.program_path});
+    ImGui::InputText("export", ui.export_path, sizeof ui.export_path);
+    const char* formats[] = {"movemaster", "csv", "json"};
+    ImGui::SetNextItemWidth(140);
+    ImGui::Combo("format", &ui.export_format, formats, 3);
+    ImGui::SameLine();
+    if (ImGui::Button("Export")) app.execute({"export", ui.export_path, formats[ui.export_format]});
+    ImGui::InputText("scene", ui.scene_path, sizeof ui.scene_path);
+    if (ImGui::Button("Open scene")) app.execute({"open_scene", ui.scene_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Save scene")) app.execute({"save_scene", ui.scene_path});
+    ImGui::InputText("trace", ui.trace_path, sizeof ui.trace_path);
+    if (ImGui::Button(ctl.tracing() ? "Stop trace" : "Record trace"))
+      app.execute({ctl.tracing() ? "trace_stop" : "trace_start", ui.trace_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Play trace")) app.execute({"play_trace", ui.trace_path});
+    if (ctl.playing_trace()) ImGui::Text("playing a trace ...");
+  }
+  if (!ui.status.empty()) {
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextColored(ui.status_error ? kRejected : kFree, "%s", ui.status.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::End();
+}
+
+}  // namespace
+
+void draw_panels(GuiApp& app) {
+  view_overlay(app);
+  robot_panel(app);
+  program_panel(app);
+}
+
+}  // namespace vdt::gui

@@ -1,0 +1,131 @@
+#include "script.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+
+namespace vdt::gui {
+
+namespace {
+
+const std::vector<std::string> kEventNames = {"mouse_drag", "scroll",    "mouse_down", "mouse_up",
+                                              "key_down",   "key_up",    "palm_move",  "palm_turn",
+                                              "command",    "quit"};
+
+MouseButton parse_button(const JsonReader& r) {
+  const std::string b = r.has("button") ? r.choice("button", {"left", "right", "middle"}) : "left";
+  return b == "right" ? MouseButton::Right : b == "middle" ? MouseButton::Middle : MouseButton::Left;
+}
+
+Modifiers parse_mods(const JsonReader& r) {
+  Modifiers m;
+  if (!r.has("mods")) return m;
+  const Json& list = r.raw("mods");
+  if (!list.is_array()) r.fail("mods", "expected an array of \"shift\", \"ctrl\", \"alt\"");
+  for (const Json& item : list) {
+    const std::string name = item.is_string() ? item.get<std::string>() : item.dump();
+    if (name == "shift") m.shift = true;
+    else if (name == "ctrl") m.ctrl = true;
+    else if (name == "alt") m.alt = true;
+    else r.fail("mods", "unknown modifier " + item.dump() + " (shift, ctrl, alt)");
+  }
+  return m;
+}
+
+ScriptEvent parse_event(const JsonReader& r) {
+  ScriptEvent e;
+  e.frame = r.integer("frame");
+  if (e.frame < 0) r.fail("frame", std::to_string(e.frame) + " is negative");
+  const std::string name = r.choice("event", kEventNames);
+  const auto spread = [&] {
+    const int n = r.has("frames") ? r.integer("frames") : 1;
+    if (n < 1) r.fail("frames", std::to_string(n) + " is not >= 1");
+    return n;
+  };
+  int frames = 1;
+  if (name == "mouse_drag") {
+    e.kind = ScriptEventKind::MouseDrag;
+    e.dx = r.number("dx");
+    e.dy = r.number("dy");
+    e.button = parse_button(r);
+    e.mods = parse_mods(r);
+    frames = spread();
+  } else if (name == "scroll") {
+    e.kind = ScriptEventKind::Scroll;
+    e.dy = r.number("dy");
+    e.mods = parse_mods(r);
+  } else if (name == "mouse_down" || name == "mouse_up") {
+    e.kind = name == "mouse_down" ? ScriptEventKind::MouseDown : ScriptEventKind::MouseUp;
+    e.button = parse_button(r);
+  } else if (name == "key_down" || name == "key_up") {
+    e.kind = name == "key_down" ? ScriptEventKind::KeyDown : ScriptEventKind::KeyUp;
+    e.key = r.choice("key", kKeyNames);
+  } else if (name == "palm_move") {
+    e.kind = ScriptEventKind::PalmMove;
+    e.move_W = Vector3d(r.number_or("dx_mm", 0), r.number_or("dy_mm", 0), r.number_or("dz_mm", 0)) / kMmPerM;
+    frames = spread();
+  } else if (name == "palm_turn") {
+    e.kind = ScriptEventKind::PalmTurn;
+    e.axis_W = r.vec3("axis");
+    if (e.axis_W.norm() < 1e-12) r.fail("axis", "is zero");
+    e.axis_W.normalize();
+    e.angle = deg_to_rad(r.number("deg"));
+    frames = spread();
+  } else if (name == "command") {
+    e.kind = ScriptEventKind::Command;
+    e.command = r.choice("name", kCommandNames);
+    e.path = r.string_or("path", "");
+    e.format = r.has("format") ? r.choice("format", {"movemaster", "csv", "json"}) : "movemaster";
+    if (r.has("tolerance_mm")) e.tolerance_mm = r.positive("tolerance_mm");
+    if (r.has("tolerance_deg")) e.tolerance_deg = r.positive("tolerance_deg");
+    const bool needs_path = e.command == "save_program" || e.command == "load_program" ||
+                            e.command == "export" || e.command == "trace_start" ||
+                            e.command == "play_trace" || e.command == "screenshot" ||
+                            e.command == "open_scene" || e.command == "save_scene";
+    if (needs_path && e.path.empty()) r.fail("path", "command \"" + e.command + "\" needs a path");
+  } else {
+    e.kind = ScriptEventKind::Quit;
+  }
+  r.finish();
+
+  // Spread a motion evenly over its frames.
+  if (frames == 1) return e;
+  e.dx /= frames;
+  e.dy /= frames;
+  e.move_W /= frames;
+  e.angle /= frames;
+  return e;
+}
+
+}  // namespace
+
+std::vector<ScriptEvent> parse_script(const std::string& text, const std::string& name) {
+  std::vector<ScriptEvent> events;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const InputLocation where(name, number);
+    const Json json = parse_json(line, where);
+    const JsonReader r(json, where);
+    const ScriptEvent e = parse_event(r);
+    const int frames = r.json().contains("frames") ? r.json()["frames"].get<int>() : 1;
+    for (int k = 0; k < frames; ++k) {
+      events.push_back(e);
+      events.back().frame = e.frame + k;
+    }
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const ScriptEvent& a, const ScriptEvent& b) { return a.frame < b.frame; });
+  return events;
+}
+
+std::vector<ScriptEvent> load_script(const std::string& path) {
+  return parse_script(read_text_file(path), path);
+}
+
+}  // namespace vdt::gui
