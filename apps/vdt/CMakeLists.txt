@@ -4,6 +4,8 @@ target_link_libraries(vdt PRIVATE vdt::robot CLI11::CLI11)
 # Programs: vdt export, import, refine.
 target_sources(vdt PRIVATE cmd_program.cpp)
 target_link_libraries(vdt PRIVATE vdt::program)
+# The paper's experiments: vdt experiment.
+target_sources(vdt PRIVATE cmd_experiment.cpp)
 # Verification: vdt verify.
 target_sources(vdt PRIVATE cmd_verify.cpp)
 target_link_libraries(vdt PRIVATE vdt::verify)

@@ -13,5 +13,6 @@ void add_operator_commands(CLI::App& app);    // operator
 void add_render_commands(CLI::App& app);      // render
 void add_gui_commands(CLI::App& app);         // gui
 void add_verify_commands(CLI::App& app);      // verify
+void add_experiment_commands(CLI::App& app);  // experiment
 
 }  // namespace vdt::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add_render_commands(app);
   add_gui_commands(app);
   add_verify_commands(app);
+  add_experiment_commands(app);
   add_program_commands(app);
 
   try {

@@ -1,5 +1,5 @@
 # vdt_experiment: the virtual operator (hand-sensor traces a person would
-# produce) and the paper's three experiments.
-add_library(vdt_experiment operator.cpp)
+# produce) and the paper's three experiments end to end.
+add_library(vdt_experiment operator.cpp runner.cpp)
 add_library(vdt::experiment ALIAS vdt_experiment)
-target_link_libraries(vdt_experiment PUBLIC vdt::teach)
+target_link_libraries(vdt_experiment PUBLIC vdt::teach PRIVATE vdt::verify vdt::viz)

@@ -153,8 +153,10 @@ struct Replay {
     if (gripper.held >= 0) {
       const int o = gripper.held;
       gripper.held = -1;
+      const bool guided = in_a_hole(o);
       const double fall = settle_object(world, o, 1e-6);
-      if (fall > options.drop_tolerance) {
+      // A part let go inside a hole slides down it: that is an insertion, not a drop.
+      if (fall > options.drop_tolerance && !guided) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "%s fell %.1f mm when released", scene.objects[o].name.c_str(),
                       m_to_mm(fall));
@@ -163,6 +165,22 @@ struct Replay {
     }
     gripper.travel = {0.5 * robot.max_opening, 0.5 * robot.max_opening};
     pose(q);
+  }
+
+  // Whether object o's bottom centre lies inside some hole (within its radius
+  // of the axis, between its floor and its mouth).
+  bool in_a_hole(int o) const {
+    const Vector3d p = world.pose(world.object_body(o)).translation();
+    for (size_t h = 0; h < scene.objects.size(); ++h) {
+      const SceneObject& hole = scene.objects[h];
+      if (!hole.has_hole() || static_cast<int>(h) == o) continue;
+      const Isometry3d& X_WH = world.pose(world.object_body(static_cast<int>(h)));
+      const Vector3d p_H = X_WH.inverse() * p;
+      if (p_H.head<2>().norm() < hole.hole_radius && p_H.z() >= hole.size.z() - hole.hole_depth - 1e-6 &&
+          p_H.z() <= hole.size.z() + 1e-6)
+        return true;
+    }
+    return false;
   }
 
   // Parts released but resting on nothing.

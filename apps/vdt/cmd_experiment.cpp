@@ -1,0 +1,53 @@
+// vdt experiment N: the paper's experiments end to end, headless.
+
+#include <cstdio>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/experiment/runner.hpp"
+
+namespace vdt::cli {
+
+void add_experiment_commands(CLI::App& app) {
+  auto o = std::make_shared<experiment::ExperimentOptions>();
+  auto out = std::make_shared<std::string>();
+  auto no_pictures = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "experiment",
+      "Run one of the paper's experiments end to end, headless: 1 stacking cubes, 2 a pole\n"
+      "into the corner of two plates, 3 a cylinder into a hole. Per trial: the virtual\n"
+      "operator's hand-sensor trace, teaching with the One Euro filter, the program, its\n"
+      "refinement, verification and MOVEMASTER export; experiment 2 also teaches with the\n"
+      "operator aiming by eye and no contact constraints, experiment 3 also without auxiliary\n"
+      "lines. Writes DIR/trialN/..., DIR/summary.json, DIR/summary.md and a storyboard of PNG\n"
+      "pictures of the first trial (DIR/story_*.png). Progress on stderr. Prints summary.json.\n"
+      "Exits 0 when every trial met its goals, 1 otherwise, 2 on bad input.");
+  cmd->add_option("experiment", o->experiment, "1, 2 or 3")->required()->check(CLI::Range(1, 3));
+  cmd->add_option("--trials", o->trials, "Trials (for each variant)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->seed, "Seed of the first trial (trial k uses seed + k)")->capture_default_str();
+  cmd->add_option("--out", *out, "Output directory (default: out/experimentN)");
+  cmd->add_option("--scene", o->scene_path, "Scene (default: scenes/experimentN.json)");
+  cmd->add_flag("--no-pictures", *no_pictures, "Skip the storyboard");
+  cmd->add_option("--judgement-mm", o->operator_options.judgement_mm,
+                  "Operator's error of visual judgement, RMS per placement [mm]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--tracker-noise-mm", o->operator_options.tracker_noise_mm, "Tracker noise, RMS [mm]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  set_action(cmd, [o, out, no_pictures]() {
+    experiment::ExperimentOptions opt = *o;
+    opt.out_dir = out->empty() ? "out/experiment" + std::to_string(opt.experiment) : *out;
+    opt.pictures = !*no_pictures;
+    opt.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+    const nlohmann::ordered_json summary = experiment::run_experiment(opt);
+    nlohmann::ordered_json brief = summary;
+    brief.erase("results");
+    print_json(brief);
+    std::fprintf(stderr, "results in %s (summary.md, summary.json, trialN/)\n", opt.out_dir.c_str());
+    return summary["success"].get<int>() == opt.trials ? kExitOk : kExitFailed;
+  });
+}
+
+}  // namespace vdt::cli
