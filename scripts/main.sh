@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job on a fresh Debian 12 machine: installs the packages, builds, and
-# teaches the bundled default scene (scenes/pick_and_place.json) from its
-# recorded hand-sensor trace, then refines the taught program and exports it
-# for the real robot. Results go to out/ (or the directory given as $1).
+# The main job on a fresh Debian 12 machine: installs the packages, builds,
+# runs the paper's three experiments end to end (virtual operator, teaching,
+# refinement, verification, MOVEMASTER export, storyboard pictures), and the
+# bundled default scene's teach / refine / verify / export cycle. Results go to
+# out/ (or the directory given as $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -10,14 +11,21 @@ cd "$(dirname "$0")/.."
 vdt=./build/apps/vdt/vdt
 out="${1:-out}"
 mkdir -p "$out"
-echo "== teach: the recorded trace through the teaching loop"
+status=0
+for n in 1 2 3; do
+  echo "== experiment $n (10 trials): $out/experiment$n/"
+  "$vdt" experiment "$n" --out "$out/experiment$n" >/dev/null || status=1
+  cat "$out/experiment$n/summary.md"
+  echo
+done
+echo "== the default scene: teach from its recorded trace, refine, verify, export"
 "$vdt" teach --scene scenes/pick_and_place.json --input scenes/pick_and_place.trace.jsonl \
-  --out "$out/program.json" | tee "$out/teach-summary.json"
-echo "== refine: remove redundant points (1 mm, 1 deg)"
+  --out "$out/program.json" --quiet >"$out/teach-summary.json"
 "$vdt" refine "$out/program.json" -o "$out/refined.json"
-echo "== export: MOVEMASTER drive-unit program"
+"$vdt" verify "$out/refined.json" --report "$out/verify.json" >/dev/null && echo "verify: ok"
 "$vdt" export "$out/refined.json" --format movemaster -o "$out/program.txt"
-echo "== kinematics: the zero pose, and a pose beyond reach (exit code 3 and the reason)"
-"$vdt" fk 0 0 0 0 0
-"$vdt" ik 0 650 300 0 0 || echo "(exit code $?)"
-echo "results in $out/: program.json (taught), refined.json, program.txt (+ .meta.json)"
+"$vdt" render --scene scenes/pick_and_place.json -o "$out/pick_and_place.png" >/dev/null
+echo
+echo "results: $out/experimentN/summary.md (with the storyboard story_*.png), $out/experimentN/trialK/"
+echo "(trace, programs, verification report, MOVEMASTER program), and $out/program.txt for the default scene"
+exit $status
