@@ -54,14 +54,6 @@ const char* key_name(int key) {
   }
 }
 
-// The operator's palm resting on the robot's hand, 30 mm from the flange
-// along the approach axis (as the scripted operator of the teach tests), so a
-// grasp binds at once.
-Isometry3d palm_on_robot_hand(const TeachSession& session) {
-  const Isometry3d X_WF = session.frames().X_WT * session.robot().X_FT().inverse();
-  return X_WF * make_pose(Vector3d(0.03, 0, 0));
-}
-
 // A relative scene path that does not exist here is looked up in the source
 // tree, so the default scenes/pick_and_place.json works from any directory.
 std::string resolve_scene_path(const std::string& path) {

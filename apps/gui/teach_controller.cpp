@@ -6,6 +6,11 @@
 
 namespace vdt::gui {
 
+Isometry3d palm_on_robot_hand(const TeachSession& session) {
+  const Isometry3d X_WF = session.frames().X_WT * session.robot().X_FT().inverse();
+  return X_WF * make_pose(Vector3d(0.03, 0, 0));
+}
+
 TeachOptions TeachController::default_options() {
   TeachOptions options;
   options.filter = true;

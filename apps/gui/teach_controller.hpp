@@ -20,6 +20,11 @@
 
 namespace vdt::gui {
 
+/// The operator's palm resting on the robot's hand, 30 mm from the flange
+/// along the approach axis (as the scripted operator of the teach tests), so
+/// that a grasp binds at once: where the window starts the palm.
+Isometry3d palm_on_robot_hand(const TeachSession& session);
+
 /// A teaching session and the program operations around it.
 class TeachController {
  public:

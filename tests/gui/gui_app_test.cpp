@@ -1,0 +1,227 @@
+// `vdt gui` end to end: runs the vdt executable (VDT_CLI_PATH) as a
+// subprocess under the display this test runs in (ctest starts it through
+// xvfb-run -a). A scripted pick-and-place saves a program that `vdt verify`
+// accepts, and its screenshot shows the scene; the same script gives the same
+// bytes; panel commands run from a script; bad inputs exit with 2.
+
+#include "gui_app.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#include <stb_image.h>
+
+#include "gui_test_util.hpp"
+
+namespace vdt::gui {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Hue [deg], saturation and value of an sRGB pixel.
+void hsv(const unsigned char* p, double& h, double& s, double& v) {
+  const double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
+  const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
+  v = mx;
+  s = mx > 0 ? d / mx : 0;
+  if (d == 0) h = 0;
+  else if (mx == r) h = 60 * std::fmod((g - b) / d + 6, 6.0);
+  else if (mx == g) h = 60 * ((b - r) / d + 2);
+  else h = 60 * ((r - g) / d + 4);
+}
+
+class GuiCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / (std::string("vdt_gui_cli_") + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    scene_ = test::default_scene_path();
+    scene_data_ = load_scene(scene_);
+    robot_ = load_scene_robot(scene_data_);
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run -a)";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliRun run(const std::string& args) const {
+    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
+    const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+
+  fs::path dir_;
+  std::string scene_;
+  Scene scene_data_;
+  RobotModel robot_;
+};
+
+TEST_F(GuiCli, ScriptedPickAndPlaceSavesAProgramThatVerifies) {
+  const test::GuiScript script = test::pick_and_place_script(
+      scene_data_, robot_, "object2", "object1",
+      "\"event\": \"command\", \"name\": \"stop\"\n\"event\": \"command\", \"name\": \"verify\"\n"
+      "\"event\": \"command\", \"name\": \"live\"\n");
+  const std::string script_path = write("pick_and_place.jsonl", script.text);
+  const std::string program = (dir_ / "program.json").string(), png = (dir_ / "last.png").string();
+  const CliRun r = run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
+                       std::to_string(script.frames) + " --screenshot " + png + " --save-program " + program +
+                       " --report-fps");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("verify: ok"), std::string::npos) << r.err;
+
+  // The fps report.
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["frames"], script.frames);
+  EXPECT_GT(report["mean_fps"].get<double>(), 0.0);
+  EXPECT_EQ(report["width"], 1280);
+  EXPECT_EQ(report["samples"], script.frames);
+  EXPECT_FALSE(report["gl_renderer"].get<std::string>().empty());
+
+  // vdt verify accepts the program: no problems, object2 on object1.
+  const CliRun v = run("verify " + program);
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  const nlohmann::json verdict = nlohmann::json::parse(v.out);
+  EXPECT_TRUE(verdict["ok"].get<bool>());
+  EXPECT_TRUE(verdict["goals"][0]["met"].get<bool>());
+
+  // The screenshot is the window's size, not blank, and shows the robot's orange links.
+  int w = 0, h = 0, n = 0;
+  unsigned char* pixels = stbi_load(png.c_str(), &w, &h, &n, 4);
+  ASSERT_NE(pixels, nullptr) << png;
+  EXPECT_EQ(w, 1280);
+  EXPECT_EQ(h, 720);
+  std::set<std::uint32_t> colours;
+  int robot_orange = 0;
+  for (int i = 0; i < w * h; ++i) {
+    const unsigned char* p = pixels + 4 * i;
+    colours.insert(p[0] | (p[1] << 8) | (p[2] << 16));
+    double hue, sat, val;
+    hsv(p, hue, sat, val);
+    robot_orange += hue > 22 && hue < 38 && sat > 0.6 && val > 0.25;
+  }
+  stbi_image_free(pixels);
+  EXPECT_GT(colours.size(), 1000u);
+  EXPECT_GT(robot_orange, 2000);
+}
+
+TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAndATraceVdtTeachReads) {
+  const test::GuiScript script = test::pick_and_place_script(scene_data_, robot_);
+  const std::string script_path = write("s.jsonl", script.text);
+  std::string bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string program = (dir_ / (std::string("p") + std::to_string(k) + ".json")).string();
+    const std::string trace = (dir_ / (std::string("t") + std::to_string(k) + ".jsonl")).string();
+    const CliRun r = run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
+                         std::to_string(script.frames) + " --size 320x180 --hide-panels --shadow-map 0" +
+                         " --save-program " + program + " --trace " + trace);
+    ASSERT_EQ(r.code, 0) << r.err;
+    bytes[k] = slurp(program);
+    if (k == 1) {
+      // Another window size changes nothing; the trace is the same input.
+      EXPECT_EQ(slurp(trace), slurp(dir_ / "t0.jsonl"));
+      const CliRun t = run("teach --filter --scene " + scene_ + " --input " + trace + " --out " +
+                           (dir_ / "taught.json").string());
+      ASSERT_EQ(t.code, 0) << t.err;
+      const nlohmann::json summary = nlohmann::json::parse(t.out);
+      EXPECT_EQ(summary["samples"], script.frames);
+      EXPECT_EQ(summary["grasps"], 1);
+      EXPECT_EQ(run(std::string("verify ") + (dir_ / "taught.json").string()).code, 0);
+    }
+  }
+  EXPECT_FALSE(bytes[0].empty());
+  EXPECT_EQ(bytes[0], bytes[1]);
+}
+
+TEST_F(GuiCli, PanelCommandsRunFromAScript) {
+  // Play the bundled trace, then refine, verify, export, save, undo, screenshot.
+  const std::string trace = std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.trace.jsonl";
+  const fs::path d = dir_;
+  const auto cmd = [](int frame, const std::string& name, const std::string& extra = "") {
+    return std::string("{\"frame\": ") + std::to_string(frame) + ", \"event\": \"command\", \"name\": \"" + name + "\"" +
+           extra + "}\n";
+  };
+  const auto path = [&](const std::string& file) { return std::string(", \"path\": \"") + (d / file).string() + "\""; };
+  const std::string script =
+      cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "stop") +
+      cmd(461, "save_program", path("taught.json")) + cmd(462, "refine", ", \"tolerance_mm\": 1") +
+      cmd(463, "verify") + cmd(464, "export", path("p.txt")) +
+      cmd(465, "export", path("p.csv") + ", \"format\": \"csv\"") + cmd(466, "save_program", path("refined.json")) +
+      cmd(467, "replay") + "{\"frame\": 468, \"event\": \"quit\"}\n";
+  const std::string script_path = write("commands.jsonl", script);
+  const CliRun r = run("gui --scene " + scene_ + " --script " + script_path +
+                       std::string(" --size 320x180 --shadow-map 0 --screenshot ") + (d / "replay.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("refined:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("verify: ok"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exported"), std::string::npos) << r.err;
+  for (const char* file : {"taught.json", "refined.json", "p.txt", "p.txt.meta.json", "p.csv", "replay.png"})
+    EXPECT_TRUE(fs::exists(d / file)) << file;
+  EXPECT_EQ(run(std::string("verify ") + (d / "refined.json").string()).code, 0);
+  // The trace taught the same as vdt teach does (filter on, as in the window).
+  const CliRun t = run("teach --filter --scene " + scene_ + " --input " + trace + std::string(" --out ") + (d / "t.json").string());
+  ASSERT_EQ(t.code, 0) << t.err;
+  const nlohmann::json taught = nlohmann::json::parse(slurp(d / "taught.json"));
+  const nlohmann::json cli = nlohmann::json::parse(slurp(d / "t.json"));
+  EXPECT_EQ(taught["waypoints"].size(), cli["waypoints"].size());
+  EXPECT_EQ(taught["waypoints"], cli["waypoints"]);
+
+  // Undo after the play: the trace's one binding goes, the program is empty.
+  const std::string undo = cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "undo") +
+                           cmd(461, "undo") + cmd(462, "save_program", path("undone.json")) +
+                           "{\"frame\": 463, \"event\": \"quit\"}\n";
+  const CliRun u = run("gui --scene " + scene_ + " --script " + write("undo.jsonl", undo) +
+                       " --size 320x180 --hide-panels --shadow-map 0");
+  ASSERT_EQ(u.code, 0) << u.err;
+  EXPECT_NE(u.err.find("undone"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("undo: nothing to undo"), std::string::npos) << u.err;
+  EXPECT_TRUE(nlohmann::json::parse(slurp(d / "undone.json"))["waypoints"].empty());
+}
+
+TEST_F(GuiCli, BadInputsExitWithTwoAndSayWhere) {
+  const std::string bad = write("bad.jsonl", "{\"frame\": 0, \"event\": \"quit\"}\n{\"frame\": 1, \"event\": \"fly\"}\n");
+  CliRun r = run("gui --scene " + scene_ + " --frames 2 --script " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.jsonl:2"), std::string::npos) << r.err;
+  r = run(std::string("gui --scene ") + (dir_ / "missing.json").string() + " --frames 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  r = run("gui --scene " + scene_ + " --frames 2 --size 12x10000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
+  r = run("gui --scene " + scene_ + " --frames 2 --camera above");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("above"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vdt::gui

@@ -1,0 +1,173 @@
+// TeachController: the pick-and-place taught through it verifies; undo takes
+// back the last segment exactly; a live trace replays to the same program;
+// record / stop freezes; refine, export, save and load work on program().
+
+#include "teach_controller.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "gui_test_util.hpp"
+#include "vdt/core/error.hpp"
+#include "vdt/program/program_io.hpp"
+
+namespace vdt::gui {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Controller : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vdt_gui_controller_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // The pick-and-place of the default scene, taught without a window.
+  void teach(TeachController& controller, OperatorInput& input, const std::string& tail = "") {
+    const test::GuiScript script =
+        test::pick_and_place_script(controller.scene(), controller.robot(), "object2", "object1", tail);
+    input.set_palm(palm_on_robot_hand(controller.session()));
+    test::run_without_window(parse_script(script.text, "script"), script.frames, input, controller);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Controller, PickAndPlaceVerifiesAndMeetsTheGoal) {
+  TeachController controller(test::default_scene_path());
+  EXPECT_TRUE(controller.session().options().filter);
+  OperatorInput input;
+  teach(controller, input);
+  const Program& program = controller.program();
+  ASSERT_EQ(program.events.size(), 2u);
+  EXPECT_EQ(program.events[0].object, "object2");
+  EXPECT_EQ(program.events[1].action, GripperAction::Open);
+  const VerifyReport report = controller.verify();
+  EXPECT_TRUE(report.ok()) << report_to_json(report, controller.scene()).dump();
+  ASSERT_EQ(report.goals.size(), 1u);
+  EXPECT_TRUE(report.goals[0].met) << report.goals[0].detail;
+  EXPECT_EQ(controller.segments(), 1);
+}
+
+TEST_F(Controller, UndoTakesBackTheLastSegmentExactly) {
+  TeachController controller(test::default_scene_path());
+  OperatorInput input;
+  teach(controller, input);
+  const size_t after_first = controller.program().waypoints.size();
+  const Isometry3d X_WO_placed = controller.session().object_pose(1);
+  const size_t samples_first = controller.history().size();
+
+  // A second segment: grasp again and move the robot up 30 mm.
+  input.set_palm(palm_on_robot_hand(controller.session()));
+  input.set_grasp_key(true);
+  for (int f = 0; f < 60; ++f) {
+    input.move(Vector3d(0, 0, 0.0005));
+    controller.step(input.next_sample());
+  }
+  ASSERT_EQ(controller.segments(), 2);
+  ASSERT_GT(controller.program().waypoints.size(), after_first);
+
+  // Undo: back to the program just before the second binding.
+  const auto last = controller.undo_last_segment();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(controller.segments(), 1);
+  EXPECT_EQ(controller.program().waypoints.size(), after_first);
+  EXPECT_EQ(controller.history().size(), samples_first);  // the second grasp bound on its first sample
+  EXPECT_FALSE(controller.session().state().bound);
+  EXPECT_TRUE(controller.session().object_pose(1).isApprox(X_WO_placed, 1e-12));
+  EXPECT_EQ(last->t, controller.history().back().t);
+
+  // Undo the first too: the scene's start, no program.
+  ASSERT_TRUE(controller.undo_last_segment());
+  EXPECT_TRUE(controller.program().waypoints.empty());
+  EXPECT_TRUE(controller.session().object_pose(1).isApprox(controller.scene().objects[1].X_WO, 1e-12));
+  EXPECT_FALSE(controller.undo_last_segment());
+}
+
+TEST_F(Controller, ALiveTraceReplaysToTheSameProgram) {
+  const std::string trace = (dir_ / "live.trace.jsonl").string();
+  TeachController live(test::default_scene_path());
+  live.start_trace(trace);
+  EXPECT_TRUE(live.tracing());
+  OperatorInput input;
+  teach(live, input);
+  live.stop_trace();
+
+  TeachController played(test::default_scene_path());
+  played.play_trace(trace);
+  ASSERT_TRUE(played.playing_trace());
+  EXPECT_NEAR(played.trace_start_time(), kFramePeriod, 1e-9);
+  // Fed over "frames" of the trace's clock, as the window does.
+  double t = played.trace_start_time() - kFramePeriod;
+  while (played.playing_trace()) played.advance_trace(t += kFramePeriod);
+  const Program& a = live.program();
+  const Program& b = played.program();
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  ASSERT_EQ(a.events.size(), b.events.size());
+  // The trace holds 1e-6 mm and 1e-9 quaternions, so the replay agrees closely, not bit for bit.
+  for (size_t i = 0; i < a.waypoints.size(); ++i)
+    for (int j = 0; j < kNumJoints; ++j) ASSERT_NEAR(a.waypoints[i].q[j], b.waypoints[i].q[j], 1e-6) << i;
+  EXPECT_THROW(played.play_trace((dir_ / "missing.jsonl").string()), InputError);
+}
+
+TEST_F(Controller, StopFreezesRefineExportSaveAndLoad) {
+  TeachController controller(test::default_scene_path());
+  OperatorInput input;
+  teach(controller, input);
+  const size_t n = controller.program().waypoints.size();
+  controller.stop();
+  EXPECT_FALSE(controller.recording());
+  // More samples do not change the frozen copy.
+  input.set_grasp_key(true);
+  input.set_palm(palm_on_robot_hand(controller.session()));
+  for (int f = 0; f < 20; ++f) {
+    input.move(Vector3d(0, 0, 0.001));
+    controller.step(input.next_sample());
+  }
+  EXPECT_EQ(controller.program().waypoints.size(), n);
+  EXPECT_GT(controller.session().program().waypoints.size(), n);
+  controller.record();
+  EXPECT_GT(controller.program().waypoints.size(), n);
+  controller.stop();
+
+  // Refine keeps the events and verifies.
+  RefineOptions o;
+  const RefineResult r = controller.refine(o);
+  EXPECT_LT(r.points_after, r.points_before);
+  EXPECT_EQ(controller.program().waypoints.size(), static_cast<size_t>(r.points_after));
+  EXPECT_EQ(controller.program().events.size(), 2u);
+  EXPECT_TRUE(controller.verify().ok());
+
+  // Export in the three formats; save and load round trip.
+  for (const auto& [format, file] : {std::pair{ExportFormat::Movemaster, "p.txt"}, std::pair{ExportFormat::Csv, "p.csv"},
+                                     std::pair{ExportFormat::Json, "p.export.json"}}) {
+    const ExportResult e = controller.export_to((dir_ / file).string(), format);
+    EXPECT_TRUE(e.ok()) << e.failure;
+    EXPECT_TRUE(fs::exists(dir_ / file));
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "p.txt.meta.json"));
+  const std::string saved = (dir_ / "refined.json").string();
+  controller.save_program(saved);
+  TeachController other(test::default_scene_path());
+  other.load_program(saved);
+  EXPECT_FALSE(other.recording());
+  EXPECT_EQ(other.program().waypoints.size(), controller.program().waypoints.size());
+  EXPECT_TRUE(other.verify().ok());
+  EXPECT_THROW(other.load_program((dir_ / "missing.json").string()), InputError);
+
+  // The scene saves as read and opens again.
+  const std::string scene = (dir_ / "scene.json").string();
+  controller.save_scene(scene);
+  other.open_scene(scene);
+  EXPECT_EQ(other.scene().objects.size(), 2u);
+  EXPECT_TRUE(other.recording());
+  EXPECT_TRUE(other.program().waypoints.empty());
+}
+
+}  // namespace
+}  // namespace vdt::gui
