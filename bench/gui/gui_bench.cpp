@@ -1,0 +1,69 @@
+// Frame rate of the teaching window, `vdt gui`, at 1280 x 720 on the bundled
+// scenes: each iteration runs the window for a fixed number of frames (hand
+// sample through the session, draw list, shadow pass and scene, ImGui panels,
+// swap) and reads its --report-fps line. The peer in the same run is the
+// 60 fps budget: "budget_ratio" = fps / 60, > 1 is within it. Without a
+// DISPLAY the window runs under xvfb-run -a (Mesa llvmpipe on a machine
+// without GPU).
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+constexpr double kBudgetFps = 60.0;
+constexpr int kFrames = 180;
+
+const char* const kScenes[] = {"pick_and_place", "experiment1", "experiment2", "experiment3"};
+
+// Runs vdt gui and returns its JSON report.
+nlohmann::json run_gui(const std::string& args) {
+  const std::string prefix = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1600x1000x24' ";
+  const std::string cmd = prefix + VDT_CLI_PATH + " gui " + args + " 2>/dev/null";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot run " + cmd);
+  std::string out;
+  char buf[4096];
+  while (const size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) throw std::runtime_error(cmd + " failed (status " + std::to_string(status) + ")");
+  return nlohmann::json::parse(out);
+}
+
+// Args: scene index, shadow map side [texels] (0: no shadows), panels (1) or the bare view (0).
+void BM_GuiFrames(benchmark::State& state) {
+  const std::string scene = std::string(VDT_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
+  const std::string args = "--scene " + scene + " --size 1280x720 --frames " + std::to_string(kFrames) +
+                           " --report-fps --shadow-map " + std::to_string(state.range(1)) +
+                           (state.range(2) ? "" : " --hide-panels");
+  double fps_sum = 0;
+  int runs = 0;
+  std::string gl_renderer;
+  for (auto _ : state) {
+    const nlohmann::json report = run_gui(args);
+    fps_sum += report.at("mean_fps").get<double>();
+    gl_renderer = report.at("gl_renderer").get<std::string>();
+    ++runs;
+  }
+  const double fps = runs ? fps_sum / runs : 0;
+  state.counters["fps"] = fps;
+  state.counters["budget_ratio"] = fps / kBudgetFps;
+  state.SetLabel(std::string(kScenes[state.range(0)]) + (state.range(1) ? " shadows " : " no shadows ") +
+                 (state.range(2) ? "panels" : "bare") + " / " + gl_renderer);
+}
+
+BENCHMARK(BM_GuiFrames)
+    ->ArgsProduct({{0, 1, 2, 3}, {1024}, {1}})
+    ->Args({0, 0, 1})
+    ->Args({0, 0, 0})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
