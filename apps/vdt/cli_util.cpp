@@ -17,12 +17,16 @@ std::map<const CLI::App*, Action>& actions() {
 }
 }  // namespace
 
-void set_action(CLI::App* command, Action action) { actions()[command] = std::move(action); }
+void set_action(CLI::App* command, Action action) {
+  actions()[command] = std::move(action);
+}
 
 Action chosen_action(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) {
-    if (auto nested = chosen_action(*sub)) return nested;
-    if (auto it = actions().find(sub); it != actions().end()) return it->second;
+    if (auto nested = chosen_action(*sub))
+      return nested;
+    if (auto it = actions().find(sub); it != actions().end())
+      return it->second;
   }
   return nullptr;
 }
@@ -33,7 +37,8 @@ double parse_number(const std::string& text, const std::string& what) {
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
     throw InputError({"", 0, what}, "not a number: \"" + text + "\"");
-  if (!std::isfinite(v)) throw InputError({"", 0, what}, "not a finite number: \"" + text + "\"");
+  if (!std::isfinite(v))
+    throw InputError({"", 0, what}, "not a finite number: \"" + text + "\"");
   return v;
 }
 
@@ -42,6 +47,8 @@ double tidy(double value) {
   return r == 0 ? 0.0 : r;  // no "-0.0"
 }
 
-void print_json(const nlohmann::ordered_json& value) { std::cout << value.dump() << "\n"; }
+void print_json(const nlohmann::ordered_json& value) {
+  std::cout << value.dump() << "\n";
+}
 
 }  // namespace vdt::cli

@@ -3,8 +3,8 @@
 /// parsing of positional arguments, and JSON number formatting.
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace vdt::cli {

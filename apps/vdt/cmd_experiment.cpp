@@ -24,8 +24,11 @@ void add_experiment_commands(CLI::App& app) {
       "pictures of the first trial (DIR/story_*.png). Progress on stderr. Prints summary.json.\n"
       "Exits 0 when every trial met its goals, 1 otherwise, 2 on bad input.");
   cmd->add_option("experiment", o->experiment, "1, 2 or 3")->required()->check(CLI::Range(1, 3));
-  cmd->add_option("--trials", o->trials, "Trials (for each variant)")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o->seed, "Seed of the first trial (trial k uses seed + k)")->capture_default_str();
+  cmd->add_option("--trials", o->trials, "Trials (for each variant)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->seed, "Seed of the first trial (trial k uses seed + k)")
+      ->capture_default_str();
   cmd->add_option("--out", *out, "Output directory (default: out/experimentN)");
   cmd->add_option("--scene", o->scene_path, "Scene (default: scenes/experimentN.json)");
   cmd->add_flag("--no-pictures", *no_pictures, "Skip the storyboard");
@@ -33,7 +36,8 @@ void add_experiment_commands(CLI::App& app) {
                   "Operator's error of visual judgement, RMS per placement [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--tracker-noise-mm", o->operator_options.tracker_noise_mm, "Tracker noise, RMS [mm]")
+  cmd->add_option("--tracker-noise-mm", o->operator_options.tracker_noise_mm,
+                  "Tracker noise, RMS [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   set_action(cmd, [o, out, no_pictures]() {
@@ -45,7 +49,8 @@ void add_experiment_commands(CLI::App& app) {
     nlohmann::ordered_json brief = summary;
     brief.erase("results");
     print_json(brief);
-    std::fprintf(stderr, "results in %s (summary.md, summary.json, trialN/)\n", opt.out_dir.c_str());
+    std::fprintf(stderr, "results in %s (summary.md, summary.json, trialN/)\n",
+                 opt.out_dir.c_str());
     return summary["success"].get<int>() == opt.trials ? kExitOk : kExitFailed;
   });
 }

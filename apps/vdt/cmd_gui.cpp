@@ -23,21 +23,28 @@ void add_gui_commands(CLI::App& app) {
       "hand sample 1/60 s after the last (a simulated clock), through the teaching session\n"
       "with the One Euro filter on. Panels: robot state, program (record, refine, verify with\n"
       "replay, export, files, traces). docs/gui.md has the controls and the --script format.");
-  cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)")->capture_default_str();
-  cmd->add_option("--frames", o->frames, "Render this many frames, then exit (default: until closed)")
+  cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)")
+      ->capture_default_str();
+  cmd->add_option("--frames", o->frames,
+                  "Render this many frames, then exit (default: until closed)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--screenshot", o->screenshot, "Write the last frame (with --frames) as a PNG");
   cmd->add_option("--script", o->script, "Timed input events (JSON Lines, see docs/gui.md)");
-  cmd->add_flag("--report-fps", o->report_fps,
-                "At exit print {\"frames\", \"mean_fps\", \"width\", \"height\", ...} as JSON on stdout");
+  cmd->add_flag(
+      "--report-fps", o->report_fps,
+      "At exit print {\"frames\", \"mean_fps\", \"width\", \"height\", ...} as JSON on stdout");
   cmd->add_option("--save-program", o->save_program, "Save the program (vdt-program) at exit");
-  cmd->add_option("--trace", o->trace, "Record the live input to this hand-sensor trace (vdt-hand-trace)");
+  cmd->add_option("--trace", o->trace,
+                  "Record the live input to this hand-sensor trace (vdt-hand-trace)");
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT [pixels]")->capture_default_str();
-  cmd->add_option("--camera", o->camera, "Initial view: front | side | top | iso")->capture_default_str();
-  cmd->add_option("--shadow-map", o->shadow_map_size, "Shadow map side [texels]; 0 turns shadows off")
+  cmd->add_option("--camera", o->camera, "Initial view: front | side | top | iso")
+      ->capture_default_str();
+  cmd->add_option("--shadow-map", o->shadow_map_size,
+                  "Shadow map side [texels]; 0 turns shadows off")
       ->capture_default_str()
       ->check(CLI::Range(0, 8192));
-  cmd->add_option("--msaa", o->msaa_samples, "Window multisampling (1: none, for software rendering)")
+  cmd->add_option("--msaa", o->msaa_samples,
+                  "Window multisampling (1: none, for software rendering)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
   cmd->add_flag("--hide-panels", o->hide_panels, "Only the view, no panels");
@@ -46,12 +53,15 @@ void add_gui_commands(CLI::App& app) {
     const std::string& s = *size;
     const size_t x = s.find_first_of("xX");
     const auto side = [&](const std::string& part) {
-      if (part.empty() || part.size() > 5 || part.find_first_not_of("0123456789") != std::string::npos ||
-          std::stoi(part) < 16 || std::stoi(part) > 8192)
-        throw InputError({"", 0, "--size"}, "\"" + s + "\": expected WIDTHxHEIGHT, each 16..8192 pixels");
+      if (part.empty() || part.size() > 5 ||
+          part.find_first_not_of("0123456789") != std::string::npos || std::stoi(part) < 16 ||
+          std::stoi(part) > 8192)
+        throw InputError({"", 0, "--size"},
+                         "\"" + s + "\": expected WIDTHxHEIGHT, each 16..8192 pixels");
       return std::stoi(part);
     };
-    if (x == std::string::npos) side("");
+    if (x == std::string::npos)
+      side("");
     o->width = side(s.substr(0, x));
     o->height = side(s.substr(x + 1));
     return gui::run_gui(*o);

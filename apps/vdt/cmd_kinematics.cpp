@@ -37,8 +37,9 @@ void add_kinematics_commands(CLI::App& app) {
   // vdt fk J1 J2 J3 J4 J5
   auto fk_opts = std::make_shared<KinematicsOptions>();
   CLI::App* fk = app.add_subcommand(
-      "fk", "Forward kinematics: joint angles [deg] to the tool pose.\n"
-            "Prints {\"x\",\"y\",\"z\" [mm], \"pitch\",\"roll\" [deg]} of the fingertip centre.");
+      "fk",
+      "Forward kinematics: joint angles [deg] to the tool pose.\n"
+      "Prints {\"x\",\"y\",\"z\" [mm], \"pitch\",\"roll\" [deg]} of the fingertip centre.");
   fk->add_option("joints", fk_opts->values, "J1 J2 J3 J4 J5 [deg]")->expected(5)->required();
   add_common(fk, *fk_opts);
   set_action(fk, [fk_opts]() {
@@ -60,15 +61,17 @@ void add_kinematics_commands(CLI::App& app) {
   // vdt ik X Y Z PITCH ROLL
   auto ik_opts = std::make_shared<KinematicsOptions>();
   CLI::App* ik = app.add_subcommand(
-      "ik", "Inverse kinematics: tool pose (X Y Z [mm], PITCH ROLL [deg]) to joint angles.\n"
-            "Prints {\"joints\": [J1..J5]} [deg]; exits 3 with the reason on stderr when the\n"
-            "pose cannot be reached.");
+      "ik",
+      "Inverse kinematics: tool pose (X Y Z [mm], PITCH ROLL [deg]) to joint angles.\n"
+      "Prints {\"joints\": [J1..J5]} [deg]; exits 3 with the reason on stderr when the\n"
+      "pose cannot be reached.");
   ik->add_option("pose", ik_opts->values, "X Y Z [mm] PITCH ROLL [deg]")->expected(5)->required();
   add_common(ik, *ik_opts);
   set_action(ik, [ik_opts]() {
     static const char* names[] = {"X", "Y", "Z", "PITCH", "ROLL"};
     double v[5];
-    for (int i = 0; i < 5; ++i) v[i] = parse_number(ik_opts->values[i], names[i]);
+    for (int i = 0; i < 5; ++i)
+      v[i] = parse_number(ik_opts->values[i], names[i]);
     const RobotModel model = load(*ik_opts);
     Pose5 target;
     target.p_WT = Vector3d(mm_to_m(v[0]), mm_to_m(v[1]), mm_to_m(v[2]));
@@ -80,7 +83,8 @@ void add_kinematics_commands(CLI::App& app) {
       return kExitUnreachable;
     }
     nlohmann::ordered_json joints = nlohmann::ordered_json::array();
-    for (double q : res.q) joints.push_back(tidy(rad_to_deg(q)));
+    for (double q : res.q)
+      joints.push_back(tidy(rad_to_deg(q)));
     print_json({{"joints", joints}});
     return kExitOk;
   });

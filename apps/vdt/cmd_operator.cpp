@@ -33,14 +33,16 @@ int run_operator(const OperatorCliOptions& c) {
   std::ostringstream text;
   hand::TraceWriter writer(text);
   writer.write_header({experiment::operator_source(options), c.scene});
-  for (const hand::HandSample& s : plan.trace) writer.write(s);
+  for (const hand::HandSample& s : plan.trace)
+    writer.write(s);
   write_file_atomically(c.out, text.str());
 
   nlohmann::ordered_json offsets = nlohmann::ordered_json::array();
   for (const Eigen::Vector2d& e : plan.judgement_offsets)
     offsets.push_back({tidy(m_to_mm(e.x())), tidy(m_to_mm(e.y()))});
   nlohmann::ordered_json pitches = nlohmann::ordered_json::array();
-  for (double p : plan.pitches) pitches.push_back(tidy(rad_to_deg(p)));
+  for (double p : plan.pitches)
+    pitches.push_back(tidy(rad_to_deg(p)));
   print_json({{"task", plan.task},
               {"samples", plan.trace.size()},
               {"duration_s", plan.trace.empty() ? 0.0 : tidy(plan.trace.back().t)},
@@ -62,9 +64,13 @@ void add_operator_commands(CLI::App& app) {
       "seed gives the same bytes. Feed it to `vdt teach --filter`. Prints a JSON summary.");
   cmd->add_option("--scene", c->scene, "Scene file (JSON, format vdt-scene)")->required();
   cmd->add_option("--seed", c->o.seed, "Seed of every random draw")->required();
-  cmd->add_option("--out,-o", c->out, "Trace to write (JSON Lines, format vdt-hand-trace)")->required();
-  cmd->add_option("--rate-hz", c->o.rate_hz, "Sample rate [Hz]")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--tracker-noise-mm", c->o.tracker_noise_mm, "Tracker position noise, RMS per axis [mm]")
+  cmd->add_option("--out,-o", c->out, "Trace to write (JSON Lines, format vdt-hand-trace)")
+      ->required();
+  cmd->add_option("--rate-hz", c->o.rate_hz, "Sample rate [Hz]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tracker-noise-mm", c->o.tracker_noise_mm,
+                  "Tracker position noise, RMS per axis [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--tracker-noise-deg", c->o.tracker_noise_deg,
@@ -84,7 +90,8 @@ void add_operator_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-aim-past", c->no_aim_past,
                 "Aim a part that must touch faces at the faces themselves (by eye), not past them");
-  cmd->add_option("--grip-speed", c->o.grip_speed_mm_s, "Gripper speed the operator waits for [mm/s]")
+  cmd->add_option("--grip-speed", c->o.grip_speed_mm_s,
+                  "Gripper speed the operator waits for [mm/s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   set_action(cmd, [c]() { return run_operator(*c); });

@@ -42,7 +42,8 @@ auto in_file(const std::string& path, F&& body) {
   try {
     return body();
   } catch (const InputError& e) {
-    if (!e.where().file.empty()) throw;
+    if (!e.where().file.empty())
+      throw;
     throw InputError({path, e.where().line, e.where().field}, e.reason());
   }
 }
@@ -50,11 +51,13 @@ auto in_file(const std::string& path, F&& body) {
 // Reads a scene file as JSON; it must be an object with "format": "vdt-scene".
 nlohmann::json load_scene(const std::string& path) {
   Json scene = load_json_file(path);
-  if (!scene.is_object()) throw InputError({path}, "expected a scene object");
+  if (!scene.is_object())
+    throw InputError({path}, "expected a scene object");
   const auto it = scene.find("format");
   if (it == scene.end() || *it != "vdt-scene")
-    throw InputError({path, 0, "format"}, "expected \"vdt-scene\", got " +
-                                              (it == scene.end() ? std::string("nothing") : describe_json(*it)));
+    throw InputError({path, 0, "format"},
+                     "expected \"vdt-scene\", got " +
+                         (it == scene.end() ? std::string("nothing") : describe_json(*it)));
   return scene;
 }
 
@@ -117,17 +120,20 @@ void add_program_commands(CLI::App& app) {
       "Exits 2 naming the line on an unknown command, a malformed line, an undefined position\n"
       "or a pose out of reach.");
   imp->add_option("input", im->input, "Drive-unit program text")->required();
-  imp->add_option("-o,--output", im->output, "Program file to write (vdt-program JSON)")->required();
+  imp->add_option("-o,--output", im->output, "Program file to write (vdt-program JSON)")
+      ->required();
   imp->add_option("--scene", im->scene, "Scene file (vdt-scene JSON) to embed");
   imp->add_option("--tool-length", im->tool_length_mm,
                   "Tool length [mm] until the file's first TL (default: the robot description's)")
       ->check(CLI::PositiveNumber);
-  imp->add_option("--robot", im->robot, "Robot description: a name or a path")->capture_default_str();
+  imp->add_option("--robot", im->robot, "Robot description: a name or a path")
+      ->capture_default_str();
   set_action(imp, [im]() {
     ImportOptions options;
     options.robot = im->robot;
     options.tool_length = im->tool_length_mm > 0 ? mm_to_m(im->tool_length_mm) : -1;
-    if (!im->scene.empty()) options.scene = load_scene(im->scene);
+    if (!im->scene.empty())
+      options.scene = load_scene(im->scene);
     options.source = "vdt import " + im->input;
     const Program program = import_movemaster_file(im->input, options);
     save_program(im->output, program);

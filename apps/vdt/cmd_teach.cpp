@@ -34,7 +34,8 @@ nlohmann::ordered_json vec_json(const Vector3d& v, double scale) {
 int run_recover(const TeachCliOptions& o) {
   const JournalRecovery rec = recover_journal(o.recover);
   save_program(o.out, rec.program);
-  std::fprintf(stderr, "recovered %zu waypoints and %zu gripper events up to t = %.4f s from %s%s\n",
+  std::fprintf(stderr,
+               "recovered %zu waypoints and %zu gripper events up to t = %.4f s from %s%s\n",
                rec.program.waypoints.size(), rec.program.events.size(), rec.last_time,
                o.recover.c_str(), rec.truncated_last_line ? " (a torn last line was dropped)" : "");
   print_json({{"waypoints", rec.program.waypoints.size()},
@@ -47,7 +48,8 @@ int run_recover(const TeachCliOptions& o) {
 
 int run_teach(const TeachCliOptions& o) {
   if (o.scene.empty() || o.input.empty())
-    throw InputError({"", 0, "--scene/--input"}, "vdt teach needs --scene and --input (or --recover)");
+    throw InputError({"", 0, "--scene/--input"},
+                     "vdt teach needs --scene and --input (or --recover)");
   Scene scene = load_scene(o.scene);
   RobotModel robot = load_scene_robot(scene);
   TeachOptions options;
@@ -71,7 +73,8 @@ int run_teach(const TeachCliOptions& o) {
 
   // Steps, sample by sample, with progress on stderr for long traces.
   std::ifstream in(o.input, std::ios::binary);
-  if (!in) throw InputError({o.input}, "cannot open file");
+  if (!in)
+    throw InputError({o.input}, "cannot open file");
   hand::TraceReader reader(in, o.input, o.skip_bad_lines);
   size_t reported_skips = 0;
   while (auto sample = reader.next()) {
@@ -90,7 +93,8 @@ int run_teach(const TeachCliOptions& o) {
   program.source = header.source;
   save_program(o.out, program);
   journal.close();
-  if (o.journal.empty()) std::remove(journal_path.c_str());
+  if (o.journal.empty())
+    std::remove(journal_path.c_str());
 
   const TeachCounters& c = session.counters();
   nlohmann::ordered_json objects = nlohmann::ordered_json::object();
@@ -99,15 +103,16 @@ int run_teach(const TeachCliOptions& o) {
     objects[session.scene().objects[i].name] = {{"position", vec_json(p.position, kMmPerM)},
                                                 {"rpy", vec_json(p.rpy, 180.0 / kPi)}};
   }
-  print_json({{"samples", c.samples},
-              {"waypoints", c.waypoints},
-              {"grasps", c.grasps},
-              {"rejected",
-               {{"out_of_reach", c.out_of_reach}, {"joint_limit", c.joint_limit}, {"contact", c.contact}}},
-              {"objects", objects},
-              {"aux_captures", c.aux_captures},
-              {"dropouts", c.dropouts},
-              {"skipped_lines", reader.skipped().size()}});
+  print_json(
+      {{"samples", c.samples},
+       {"waypoints", c.waypoints},
+       {"grasps", c.grasps},
+       {"rejected",
+        {{"out_of_reach", c.out_of_reach}, {"joint_limit", c.joint_limit}, {"contact", c.contact}}},
+       {"objects", objects},
+       {"aux_captures", c.aux_captures},
+       {"dropouts", c.dropouts},
+       {"skipped_lines", reader.skipped().size()}});
   return kExitOk;
 }
 
@@ -125,8 +130,10 @@ void add_teach_commands(CLI::App& app) {
       "journal of a killed session back into a program.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)");
   cmd->add_option("--input", o->input, "Hand-sensor trace (JSON Lines, format vdt-hand-trace)");
-  cmd->add_option("--out,-o", o->out, "Program file to write (JSON, format vdt-program)")->required();
-  cmd->add_option("--recover", o->recover, "Recover the program from this journal instead of teaching");
+  cmd->add_option("--out,-o", o->out, "Program file to write (JSON, format vdt-program)")
+      ->required();
+  cmd->add_option("--recover", o->recover,
+                  "Recover the program from this journal instead of teaching");
   cmd->add_option("--journal", o->journal,
                   "Journal path (default: OUT.journal, removed after a successful run)");
   cmd->add_flag("--filter", o->filter,

@@ -38,7 +38,8 @@ int run_verify(const VerifyCliOptions& o) {
   const VerifyReport report = verify_program(program, scene, robot, options);
   const nlohmann::ordered_json json = report_to_json(report, scene);
   print_json(json);
-  if (!o.report.empty()) write_file_atomically(o.report, json.dump(2) + "\n");
+  if (!o.report.empty())
+    write_file_atomically(o.report, json.dump(2) + "\n");
   return report.ok() ? kExitOk : kExitFailed;
 }
 
@@ -55,12 +56,14 @@ void add_verify_commands(CLI::App& app) {
       "parts dropped or left floating, and the scene's goals. Prints a JSON report (mm, deg);\n"
       "exits 0 when everything passes, 1 when anything fails, 2 on bad input.");
   cmd->add_option("program", o->program, "Program file (vdt-program)")->required();
-  cmd->add_option("--scene", o->scene, "Scene to verify in (default: the one embedded in the program)");
+  cmd->add_option("--scene", o->scene,
+                  "Scene to verify in (default: the one embedded in the program)");
   cmd->add_option("--report", o->report, "Also write the report to this file");
   cmd->add_option("--max-step-mm", o->max_step_mm, "Largest TCP travel between checks [mm]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-joint-step-deg", o->max_joint_step_deg, "Largest joint change between checks [deg]")
+  cmd->add_option("--max-joint-step-deg", o->max_joint_step_deg,
+                  "Largest joint change between checks [deg]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance-mm", o->tolerance_mm,

@@ -14,8 +14,9 @@
 
 int main(int argc, char** argv) {
   using namespace vdt::cli;
-  CLI::App app{"vdt: teach a virtual Mitsubishi RV-M1 by grasping it, verify the taught "
-               "program, export it for the real robot.\nLengths in mm, angles in degrees."};
+  CLI::App app{
+      "vdt: teach a virtual Mitsubishi RV-M1 by grasping it, verify the taught "
+      "program, export it for the real robot.\nLengths in mm, angles in degrees."};
   app.set_version_flag("--version", std::string("vdt ") + VDT_VERSION);
   app.require_subcommand(1);
   add_kinematics_commands(app);

@@ -30,7 +30,8 @@ Program make_noisy_path(const RobotModel& model) {
     w.q = {0.8 * std::sin(0.05 * t), 0.6 + 0.3 * std::sin(0.031 * t + 1),
            -1.0 + 0.4 * std::sin(0.023 * t), -0.5 + 0.5 * std::sin(0.041 * t + 2),
            1.5 * std::sin(0.017 * t)};
-    for (double& q : w.q) q += noise(rng);
+    for (double& q : w.q)
+      q += noise(rng);
     w.pose = tool_pose5(model, w.q);
     w.opening = 0.03;
   }

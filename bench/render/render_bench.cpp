@@ -44,9 +44,15 @@ DrawList make_scene() {
       const Eigen::Vector3d at(-0.3 + 0.15 * column, 0.3 + 0.1 * row, 0.025);
       const Rgba color{0.2f + 0.15f * column, 0.3f + 0.1f * row, 0.7f, 1};
       switch ((row + column) % 3) {
-        case 0: list.add_box(vdt::make_pose(at, vdt::rot_z(0.2 * column)), {0.05, 0.05, 0.05}, color); break;
-        case 1: list.add_cylinder(vdt::make_pose(at), 0.025, 0.05, color); break;
-        default: list.add_sphere(at, 0.025, color); break;
+        case 0:
+          list.add_box(vdt::make_pose(at, vdt::rot_z(0.2 * column)), {0.05, 0.05, 0.05}, color);
+          break;
+        case 1:
+          list.add_cylinder(vdt::make_pose(at), 0.025, 0.05, color);
+          break;
+        default:
+          list.add_sphere(at, 0.025, color);
+          break;
       }
     }
   }
@@ -71,8 +77,8 @@ DrawList make_scene() {
 
 // Sets the frame-rate counters: fps and the ratio to the 60 fps budget.
 void report(benchmark::State& state) {
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["budget_ratio"] = benchmark::Counter(
       static_cast<double>(state.iterations()) / kBudgetFps, benchmark::Counter::kIsRate);
 }

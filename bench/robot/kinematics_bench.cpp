@@ -60,17 +60,19 @@ KDL::Frame to_kdl(const Isometry3d& X) {
 // through its origin, which KDL's Joint(origin, axis) expresses in the parent.
 KDL::Chain make_kdl_chain(const RobotModel& m) {
   std::vector<int> path;
-  for (int k = m.hand_index; k >= 0; k = m.components[k].parent) path.insert(path.begin(), k);
+  for (int k = m.hand_index; k >= 0; k = m.components[k].parent)
+    path.insert(path.begin(), k);
   KDL::Chain chain;
   for (int k : path) {
     const Component& c = m.components[k];
     const KDL::Frame f = to_kdl(c.X_PL0);
     if (c.joint == JointType::Revolute) {
       const Vector3d axis_P = c.X_PL0.linear() * c.axis;
-      chain.addSegment(KDL::Segment(
-          c.name, KDL::Joint(c.name, f.p, KDL::Vector(axis_P.x(), axis_P.y(), axis_P.z()),
-                             KDL::Joint::RotAxis),
-          f));
+      chain.addSegment(
+          KDL::Segment(c.name,
+                       KDL::Joint(c.name, f.p, KDL::Vector(axis_P.x(), axis_P.y(), axis_P.z()),
+                                  KDL::Joint::RotAxis),
+                       f));
     } else {
       chain.addSegment(KDL::Segment(c.name, KDL::Joint(KDL::Joint::None), f));
     }
@@ -104,9 +106,8 @@ void BM_IkClosedForm(benchmark::State& state) {
   }
   g_closed_form_success = 100.0 * solved / total;
   state.counters["success_pct"] = g_closed_form_success;
-  state.counters["ns_per_solve"] =
-      benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_solve"] = benchmark::Counter(
+      static_cast<double>(total), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_IkClosedForm);
 
@@ -140,11 +141,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      const double ns = r.GetAdjustedRealTime() *
-                        (r.time_unit == benchmark::kMicrosecond ? 1e3
-                         : r.time_unit == benchmark::kMillisecond ? 1e6 : 1.0);
-      if (r.run_name.function_name == "BM_IkClosedForm") g_closed_form_ns = ns;
-      if (r.run_name.function_name == "BM_IkKdlLma") g_kdl_ns = ns;
+      const double ns = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMicrosecond   ? 1e3
+                                                   : r.time_unit == benchmark::kMillisecond ? 1e6
+                                                                                            : 1.0);
+      if (r.run_name.function_name == "BM_IkClosedForm")
+        g_closed_form_ns = ns;
+      if (r.run_name.function_name == "BM_IkKdlLma")
+        g_kdl_ns = ns;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -161,7 +164,8 @@ int main(int argc, char** argv) {
         "\nclosed-form IK: %.1f ns a solve (goal < 200 ns), success %.1f %% of reachable targets\n"
         "KDL LMA:        %.1f ns a solve, success %.1f %%\n"
         "ratio KDL / closed form: %.0f (goal >= 500)\n",
-        g_closed_form_ns, g_closed_form_success, g_kdl_ns, g_kdl_success, g_kdl_ns / g_closed_form_ns);
+        g_closed_form_ns, g_closed_form_success, g_kdl_ns, g_kdl_success,
+        g_kdl_ns / g_closed_form_ns);
   }
   benchmark::Shutdown();
   return 0;

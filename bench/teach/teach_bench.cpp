@@ -28,7 +28,8 @@ Json twenty_objects_scene(const Joints& q0) {
                        {"position", {x, y, 0}}});
   }
   Json joints = Json::array();
-  for (double q : q0) joints.push_back(rad_to_deg(q));
+  for (double q : q0)
+    joints.push_back(rad_to_deg(q));
   return {{"format", "vdt-scene"},
           {"version", 1},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
@@ -57,8 +58,9 @@ void BM_TeachStep(benchmark::State& state) {
     t += kTrackerPeriod;
     s.t = t;
     const double a = 0.5 * t;
-    s.X_WP = make_pose(Vector3d(0.08 * std::sin(a), 0.04 * (1 - std::cos(a)), 0), Matrix3d::Identity()) *
-             X_WP0;
+    s.X_WP =
+        make_pose(Vector3d(0.08 * std::sin(a), 0.04 * (1 - std::cos(a)), 0), Matrix3d::Identity()) *
+        X_WP0;
     session.step(s);
     ++i;
   }
@@ -72,7 +74,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs)
-      if (r.aggregate_name == "median") median_us = r.GetAdjustedRealTime();
+      if (r.aggregate_name == "median")
+        median_us = r.GetAdjustedRealTime();
     ConsoleReporter::ReportRuns(runs);
   }
   double median_us = 0;
@@ -85,9 +88,10 @@ int main(int argc, char** argv) {
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   if (reporter.median_us > 0)
-    std::printf("\nteach step median %.2f us (goal < 20 us); %.0f steps fit in the 4.17 ms period "
-                "of a 240 Hz tracker (goal >= 200)\n",
-                reporter.median_us, kTrackerPeriod * 1e6 / reporter.median_us);
+    std::printf(
+        "\nteach step median %.2f us (goal < 20 us); %.0f steps fit in the 4.17 ms period "
+        "of a 240 Hz tracker (goal >= 200)\n",
+        reporter.median_us, kTrackerPeriod * 1e6 / reporter.median_us);
   benchmark::Shutdown();
   return 0;
 }

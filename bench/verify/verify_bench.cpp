@@ -19,9 +19,18 @@ Json experiment1_scene() {
           {"version", 1},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
           {"objects",
-           {{{"name", "object1"}, {"shape", "box"}, {"size", {30, 30, 30}}, {"position", {300, 200, 0}}},
-            {{"name", "object2"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {300, 300, 0}}},
-            {{"name", "object3"}, {"shape", "box"}, {"size", {15, 15, 15}}, {"position", {250, 250, 0}}}}}};
+           {{{"name", "object1"},
+             {"shape", "box"},
+             {"size", {30, 30, 30}},
+             {"position", {300, 200, 0}}},
+            {{"name", "object2"},
+             {"shape", "box"},
+             {"size", {20, 20, 20}},
+             {"position", {300, 300, 0}}},
+            {{"name", "object3"},
+             {"shape", "box"},
+             {"size", {15, 15, 15}},
+             {"position", {250, 250, 0}}}}}};
 }
 
 // A taught-looking path: the tool wanders over the cubes, 40-80 mm above
@@ -34,7 +43,8 @@ Program wandering_program(const RobotModel& robot, const Json& scene, int n) {
   Joints q{};
   for (int i = 0; i < n; ++i) {
     const double s = i * 0.004;
-    const Vector3d x(0.27 + 0.05 * std::sin(s), 0.25 + 0.06 * std::sin(0.7 * s), 0.09 + 0.02 * std::sin(1.3 * s));
+    const Vector3d x(0.27 + 0.05 * std::sin(s), 0.25 + 0.06 * std::sin(0.7 * s),
+                     0.09 + 0.02 * std::sin(1.3 * s));
     const IkResult ik = solve_ik(robot, Pose5{x, -kPi / 2, 0}, q);
     q = ik.q;
     Waypoint w;
@@ -61,8 +71,8 @@ void BM_VerifyProgram(benchmark::State& state) {
   }
   state.counters["configs_per_s"] =
       benchmark::Counter(static_cast<double>(configurations), benchmark::Counter::kIsRate);
-  state.counters["ratio_to_200k"] = benchmark::Counter(static_cast<double>(configurations) / 200000.0,
-                                                       benchmark::Counter::kIsRate);
+  state.counters["ratio_to_200k"] = benchmark::Counter(
+      static_cast<double>(configurations) / 200000.0, benchmark::Counter::kIsRate);
   state.counters["clean"] = ok ? 1 : 0;
 }
 BENCHMARK(BM_VerifyProgram)->Unit(benchmark::kMillisecond)->MinTime(2.0);

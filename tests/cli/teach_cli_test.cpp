@@ -37,24 +37,35 @@ CliRun run_vdt(const std::string& args, const fs::path& dir) {
 class TeachCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vdt_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("vdt_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     robot_ = load_robot_model("rv-m1");
     // Start pointing down above object2.
     const IkResult ik = solve_ik(robot_, Pose5{Vector3d(0.25, 0.25, 0.12), kDown, 0}, Joints{});
     q0_ = ik.q;
     Json joints = Json::array();
-    for (double q : q0_) joints.push_back(rad_to_deg(q));
-    const Json scene = {
-        {"format", "vdt-scene"},
-        {"version", 1},
-        {"units", {{"length", "mm"}, {"angle", "deg"}}},
-        {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
-        {"objects",
-         {{{"name", "object1"}, {"shape", "box"}, {"size", {30, 30, 30}}, {"position", {300, 200, 0}}},
-          {{"name", "object2"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {250, 250, 0}}}}},
-        {"goals", {{{"type", "on_top_of"}, {"object", "object2"}, {"support", "object1"}, {"tolerance", 1}}}}};
+    for (double q : q0_)
+      joints.push_back(rad_to_deg(q));
+    const Json scene = {{"format", "vdt-scene"},
+                        {"version", 1},
+                        {"units", {{"length", "mm"}, {"angle", "deg"}}},
+                        {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
+                        {"objects",
+                         {{{"name", "object1"},
+                           {"shape", "box"},
+                           {"size", {30, 30, 30}},
+                           {"position", {300, 200, 0}}},
+                          {{"name", "object2"},
+                           {"shape", "box"},
+                           {"size", {20, 20, 20}},
+                           {"position", {250, 250, 0}}}}},
+                        {"goals",
+                         {{{"type", "on_top_of"},
+                           {"object", "object2"},
+                           {"support", "object1"},
+                           {"tolerance", 1}}}}};
     std::ofstream(dir_ / "scene.json") << scene.dump(2);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -63,7 +74,8 @@ class TeachCli : public ::testing::Test {
     std::ofstream f(dir_ / name);
     hand::TraceWriter w(f);
     w.write_header();
-    for (const auto& s : trace.samples()) w.write(s);
+    for (const auto& s : trace.samples())
+      w.write(s);
   }
 
   test::TraceBuilder pick_and_place() {
@@ -115,7 +127,8 @@ TEST_F(TeachCli, AMalformedLineStopsWithItsLineNumberUnlessSkipped) {
   std::ifstream in(dir_ / "trace.jsonl");
   std::ofstream out(dir_ / "bad.jsonl");
   std::string line;
-  for (int n = 1; std::getline(in, line); ++n) out << (n == 5 ? std::string("{\"t\": oops}") : line) << "\n";
+  for (int n = 1; std::getline(in, line); ++n)
+    out << (n == 5 ? std::string("{\"t\": oops}") : line) << "\n";
   out.close();
   const std::string args = "teach --scene " + (dir_ / "scene.json").string() + " --input " +
                            (dir_ / "bad.jsonl").string() + " --out " + (dir_ / "p.json").string();
@@ -147,13 +160,15 @@ TEST_F(TeachCli, AKilledSessionIsRecoveredFromItsJournal) {
     _exit(127);
   }
   // Let it record for a while, then kill it without warning.
-  for (int i = 0; i < 200 && (!fs::exists(journal) || fs::file_size(journal) < 200000); ++i) usleep(20000);
+  for (int i = 0; i < 200 && (!fs::exists(journal) || fs::file_size(journal) < 200000); ++i)
+    usleep(20000);
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the session finished before it could be killed";
   ASSERT_FALSE(fs::exists(dir_ / "long.json"));
-  const CliRun rec = run_vdt("teach --recover " + journal + " --out " + (dir_ / "rec.json").string(), dir_);
+  const CliRun rec =
+      run_vdt("teach --recover " + journal + " --out " + (dir_ / "rec.json").string(), dir_);
   ASSERT_EQ(rec.code, 0) << rec.err;
   const Json summary = Json::parse(rec.out);
   EXPECT_GT(summary["waypoints"].get<int>(), 100);
@@ -166,8 +181,8 @@ TEST_F(TeachCli, AKilledSessionIsRecoveredFromItsJournal) {
 TEST_F(TeachCli, TeachRefineVerifyExportImportVerify) {
   write_trace(pick_and_place(), "trace.jsonl");
   const auto p = [&](const char* name) { return (dir_ / name).string(); };
-  ASSERT_EQ(run_vdt("teach --scene " + p("scene.json") + " --input " + p("trace.jsonl") + " --out " +
-                        p("taught.json"),
+  ASSERT_EQ(run_vdt("teach --scene " + p("scene.json") + " --input " + p("trace.jsonl") +
+                        " --out " + p("taught.json"),
                     dir_)
                 .code,
             0);
@@ -184,23 +199,27 @@ TEST_F(TeachCli, TeachRefineVerifyExportImportVerify) {
     EXPECT_TRUE(report["goals"][0]["met"].get<bool>());
     EXPECT_NEAR(report["objects"]["object2"]["position"][2].get<double>(), 30.0, 0.01);
   }
-  const CliRun ex = run_vdt("export " + p("refined.json") + " --format movemaster -o " + p("prog.txt"), dir_);
+  const CliRun ex =
+      run_vdt("export " + p("refined.json") + " --format movemaster -o " + p("prog.txt"), dir_);
   ASSERT_EQ(ex.code, 0) << ex.err;
   const std::string text = read_text_file(p("prog.txt"));
   EXPECT_EQ(text.rfind("NT\nTL 110\n", 0), 0u);
   EXPECT_NE(text.find("GC\n"), std::string::npos);
   EXPECT_NE(text.find("GO\n"), std::string::npos);
-  const CliRun im = run_vdt("import " + p("prog.txt") + " -o " + p("imported.json") + " --scene " +
-                                p("scene.json"),
-                            dir_);
+  const CliRun im = run_vdt(
+      "import " + p("prog.txt") + " -o " + p("imported.json") + " --scene " + p("scene.json"),
+      dir_);
   ASSERT_EQ(im.code, 0) << im.err;
   const CliRun v2 = run_vdt("verify " + p("imported.json"), dir_);
   EXPECT_EQ(v2.code, 0) << v2.out << v2.err;
   // A program that fails verification exits 1: the same program in a scene
   // with an obstacle on the way.
   Json scene = load_json_file(p("scene.json"));
-  scene["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {10, 80, 150}},
-                              {"position", {275, 180, 0}}, {"movable", false}});
+  scene["objects"].push_back({{"name", "wall"},
+                              {"shape", "box"},
+                              {"size", {10, 80, 150}},
+                              {"position", {275, 180, 0}},
+                              {"movable", false}});
   std::ofstream(dir_ / "walled.json") << scene.dump();
   const CliRun bad = run_vdt("verify --scene " + p("walled.json") + " " + p("refined.json"), dir_);
   EXPECT_EQ(bad.code, 1) << bad.out;

@@ -12,14 +12,16 @@ namespace vdt {
 namespace {
 
 TEST(AtomicFile, WritesAndReplacesWithoutLeavingTemporaries) {
-  const auto dir = std::filesystem::temp_directory_path() / ("vdt_atomic_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vdt_atomic_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "out.txt").string();
   write_file_atomically(path, "first");
   write_file_atomically(path, "second, longer");
   EXPECT_EQ(read_text_file(path), "second, longer");
   int files = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir))
+    ++files;
   EXPECT_EQ(files, 1);
   std::filesystem::remove_all(dir);
 }

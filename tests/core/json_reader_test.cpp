@@ -34,7 +34,9 @@ TEST(JsonReader, MessagesNameFileFieldAndValue) {
             "s.json: n.m: expected a positive number, got -2");
   EXPECT_EQ(error_of([&] { r.number("missing"); }), "s.json: missing: missing required field");
   EXPECT_EQ(error_of([&] { r.numbers("b", 2); }), "s.json: b: expected 2 numbers, got 3");
-  EXPECT_EQ(error_of([&] { r.choice("a", {"yes", "maybe"}); }),
+  EXPECT_EQ(error_of([&] {
+              r.choice("a", {"yes", "maybe"});
+            }),
             "s.json: a: unknown value \"no\", expected one of \"yes\", \"maybe\"");
 }
 

@@ -30,8 +30,8 @@ TEST(Pose, RpyIsAboutTheMovingAxes) {
   // Roll 90 then pitch 90 about the new y: x stays on the first roll axis' image.
   const Matrix3d R = rpy_to_matrix(Vector3d(kPi / 2, 0, 0));
   EXPECT_TRUE((R * Vector3d::UnitY()).isApprox(Vector3d::UnitZ(), 1e-15));
-  EXPECT_TRUE(rpy_to_matrix(Vector3d(0.1, 0.2, 0.3))
-                  .isApprox(rot_x(0.1) * rot_y(0.2) * rot_z(0.3), 1e-15));
+  EXPECT_TRUE(
+      rpy_to_matrix(Vector3d(0.1, 0.2, 0.3)).isApprox(rot_x(0.1) * rot_y(0.2) * rot_z(0.3), 1e-15));
 }
 
 TEST(Pose, GimbalLockStillRoundTrips) {

@@ -2,12 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <sys/wait.h>
 #include <sstream>
 
 #include "vdt/core/units.hpp"
@@ -37,7 +37,8 @@ std::string bytes(const std::vector<hand::HandSample>& trace, const OperatorOpti
   std::ostringstream out;
   hand::TraceWriter writer(out);
   writer.write_header({operator_source(o), "scene.json"});
-  for (const auto& s : trace) writer.write(s);
+  for (const auto& s : trace)
+    writer.write(s);
   return out.str();
 }
 
@@ -89,7 +90,8 @@ TEST(Operator, SameSeedSameBytesOtherSeedOtherBytes) {
   std::istringstream in(first);
   hand::TraceReader reader(in, "trace");
   int n = 0;
-  while (reader.next()) ++n;
+  while (reader.next())
+    ++n;
   EXPECT_GT(n, 1000);
   EXPECT_EQ(reader.header().scene, "scene.json");
 }
@@ -129,7 +131,8 @@ struct Deviation {
 Deviation deviation(const OperatorPlan& p) {
   Deviation d;
   for (size_t k = 1; k < p.plan.size(); ++k) {
-    if (!p.plan[k].X_WP.isApprox(p.plan[k - 1].X_WP, 0)) continue;
+    if (!p.plan[k].X_WP.isApprox(p.plan[k - 1].X_WP, 0))
+      continue;
     const Vector3d dp = p.trace[k].X_WP.translation() - p.plan[k].X_WP.translation();
     const Eigen::AngleAxisd aa(p.trace[k].X_WP.linear() * p.plan[k].X_WP.linear().transpose());
     const Vector3d dr = aa.angle() * aa.axis();
@@ -174,14 +177,16 @@ TEST(NoiseModel, TremorHasTheRmsAskedForInItsBand) {
   o.tracker_noise_deg = 0;
   const OperatorPlan p = plan_operator(l.scene, l.robot, o);
   const Deviation d = deviation(p);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.position_rms[a], 0.3 * kMm, 0.2 * 0.3 * kMm) << "axis " << a;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(d.position_rms[a], 0.3 * kMm, 0.2 * 0.3 * kMm) << "axis " << a;
   EXPECT_LT(d.rotation_rms.norm(), 1e-12);
   // In its band: zero crossings of one axis give a mean frequency within 8-12 Hz.
   int crossings = 0;
   double previous = 0;
   for (size_t k = 0; k < p.plan.size(); ++k) {
     const double x = p.trace[k].X_WP.translation().x() - p.plan[k].X_WP.translation().x();
-    if (k > 0 && (x > 0) != (previous > 0)) ++crossings;
+    if (k > 0 && (x > 0) != (previous > 0))
+      ++crossings;
     previous = x;
   }
   const double frequency = 0.5 * crossings / p.plan.back().t;
@@ -249,20 +254,23 @@ TEST(Operator, RefusesScenesItCannotPlan) {
     operate(far, l.robot, {});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("reaches object \"object2\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reaches object \"object2\""), std::string::npos)
+        << e.what();
   }
   OperatorOptions bad;
   bad.tracker_noise_mm = -1;
   EXPECT_THROW(operate(l.scene, l.robot, bad), InputError);
 }
 
-// ---------------------------------------------------------------- acceptance: the three experiments
+// ---------------------------------------------------------------- acceptance: the three
+// experiments
 
 std::unique_ptr<TeachSession> teach(const Loaded& l, const std::vector<hand::HandSample>& trace,
                                     TeachOptions options = {}) {
   options.filter = true;
   auto session = std::make_unique<TeachSession>(l.robot, l.scene, options);
-  for (const auto& s : trace) session->step(s);
+  for (const auto& s : trace)
+    session->step(s);
   return session;
 }
 
@@ -283,12 +291,13 @@ TEST(Experiment1, StacksBothCubesAtTwoSeeds) {
     const auto session = teach(l, plan.trace);
     const auto [off2, dz2] = on_top(*session, 1, 0);
     const auto [off3, dz3] = on_top(*session, 2, 1);
-    std::printf("experiment 1 seed %llu: object2 on object1 %.3f mm off centre (dz %.4f mm), "
-                "object3 on object2 %.3f mm (dz %.4f mm); pitches %.0f, %.0f deg; grasps %d, "
-                "contact %d, out of reach %d\n",
-                static_cast<unsigned long long>(seed), off2 / kMm, dz2 / kMm, off3 / kMm, dz3 / kMm,
-                rad_to_deg(plan.pitches[0]), rad_to_deg(plan.pitches[1]), session->counters().grasps,
-                session->counters().contact, session->counters().out_of_reach);
+    std::printf(
+        "experiment 1 seed %llu: object2 on object1 %.3f mm off centre (dz %.4f mm), "
+        "object3 on object2 %.3f mm (dz %.4f mm); pitches %.0f, %.0f deg; grasps %d, "
+        "contact %d, out of reach %d\n",
+        static_cast<unsigned long long>(seed), off2 / kMm, dz2 / kMm, off3 / kMm, dz3 / kMm,
+        rad_to_deg(plan.pitches[0]), rad_to_deg(plan.pitches[1]), session->counters().grasps,
+        session->counters().contact, session->counters().out_of_reach);
     EXPECT_EQ(session->counters().grasps, 2) << seed;
     // Resting on the top face: the bottom centre is on it up to the slight tilt
     // the orientation noise leaves at the release (0.1 deg lifts a corner 0.02 mm).
@@ -330,10 +339,11 @@ TEST(Experiment2, WithContactsThePoleEndsTouchingBothPlates) {
     const auto off = teach(l, trace, off_options);
     const double on4 = gap(*on, 0, 1), on5 = gap(*on, 0, 2);
     const double off4 = gap(*off, 0, 1), off5 = gap(*off, 0, 2);
-    std::printf("experiment 2 seed %llu: contacts on: gaps %.4f / %.4f mm (contact cuts %d); "
-                "contacts off: %.3f / %.3f mm\n",
-                static_cast<unsigned long long>(seed), on4 / kMm, on5 / kMm, on->counters().contact,
-                off4 / kMm, off5 / kMm);
+    std::printf(
+        "experiment 2 seed %llu: contacts on: gaps %.4f / %.4f mm (contact cuts %d); "
+        "contacts off: %.3f / %.3f mm\n",
+        static_cast<unsigned long long>(seed), on4 / kMm, on5 / kMm, on->counters().contact,
+        off4 / kMm, off5 / kMm);
     EXPECT_EQ(on->counters().grasps, 1);
     EXPECT_GE(on4, 0);
     EXPECT_GE(on5, 0);
@@ -399,12 +409,13 @@ TEST(Experiment3, WithAuxLinesTheCylinderGoesToTheBottomCoaxialWithoutMostlyNot)
     const auto without = teach(l, plan.trace, no_aux);
     const Insertion a = insertion(*with), b = insertion(*without);
     const double aim = plan.judgement_offsets.back().norm();
-    std::printf("experiment 3 seed %llu (%zu aims, last %.2f mm off): aux lines: %.4f mm above the "
-                "bottom, %.4f mm off axis, %d captures; without: %.2f mm above the bottom, %.3f mm "
-                "off axis, gap to the block %.5f mm\n",
-                static_cast<unsigned long long>(seed), plan.judgement_offsets.size() - 1, aim / kMm,
-                a.depth_error / kMm, a.off_axis / kMm, a.captures, b.depth_error / kMm,
-                b.off_axis / kMm, gap(*without, 0, 1) / kMm);
+    std::printf(
+        "experiment 3 seed %llu (%zu aims, last %.2f mm off): aux lines: %.4f mm above the "
+        "bottom, %.4f mm off axis, %d captures; without: %.2f mm above the bottom, %.3f mm "
+        "off axis, gap to the block %.5f mm\n",
+        static_cast<unsigned long long>(seed), plan.judgement_offsets.size() - 1, aim / kMm,
+        a.depth_error / kMm, a.off_axis / kMm, a.captures, b.depth_error / kMm, b.off_axis / kMm,
+        gap(*without, 0, 1) / kMm);
     // With the lines: at the bottom, coaxial.
     EXPECT_GE(a.captures, 1) << seed;
     EXPECT_NEAR(a.depth_error, 0, 1e-5) << seed;

@@ -31,7 +31,8 @@ class Runner : public ::testing::Test {
     o.trials = 2;
     o.seed = 1;
     o.out_dir = (dir_ / sub).string();
-    o.scene_path = std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/experiment" + std::to_string(n) + ".json";
+    o.scene_path =
+        std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/experiment" + std::to_string(n) + ".json";
     o.pictures = pictures;
     return run_experiment(o);
   }
@@ -48,9 +49,9 @@ TEST_F(Runner, Experiment1StacksBothCubesAndDrawsTheStoryboard) {
     EXPECT_TRUE(r["success"].get<bool>());
     EXPECT_LT(r["refine"]["points_after"].get<int>(), r["refine"]["points_before"].get<int>());
   }
-  for (const char* f : {"summary.json", "summary.md", "trial1/trace.jsonl", "trial1/program.json",
-                        "trial1/refined.json", "trial1/verify.json", "trial1/program.txt",
-                        "trial2/program.txt"})
+  for (const char* f :
+       {"summary.json", "summary.md", "trial1/trace.jsonl", "trial1/program.json",
+        "trial1/refined.json", "trial1/verify.json", "trial1/program.txt", "trial2/program.txt"})
     EXPECT_TRUE(fs::exists(dir_ / "e1" / f)) << f;
   // The storyboard: initial, per cube picked / being placed / placed, goal.
   EXPECT_GE(s["pictures"].size(), 8u);
@@ -69,7 +70,8 @@ TEST_F(Runner, Experiment2WithContactsTouchesBothPlatesAndByEyeDoesNot) {
   const auto& gap = s["gap_mm"];
   for (const char* plate : {"object4", "object5"}) {
     EXPECT_LE(gap["contact"][plate]["mean"].get<double>(), 0.1) << plate;
-    EXPECT_GT(gap["vision_only"][plate]["mean"].get<double>(), gap["contact"][plate]["mean"].get<double>());
+    EXPECT_GT(gap["vision_only"][plate]["mean"].get<double>(),
+              gap["contact"][plate]["mean"].get<double>());
   }
   EXPECT_DOUBLE_EQ(gap["paper"]["object4"].get<double>(), 3.2);
   EXPECT_DOUBLE_EQ(gap["paper"]["object5"].get<double>(), 2.1);
@@ -85,8 +87,10 @@ TEST_F(Runner, Experiment3InsertsWithAuxiliaryLines) {
 TEST_F(Runner, TheSameSeedGivesTheSameTracesAndPrograms) {
   run(1, "a");
   run(1, "b");
-  for (const char* f : {"trial1/trace.jsonl", "trial1/program.json", "trial2/refined.json", "trial2/program.txt"})
-    EXPECT_EQ(read_text_file((dir_ / "a" / f).string()), read_text_file((dir_ / "b" / f).string())) << f;
+  for (const char* f :
+       {"trial1/trace.jsonl", "trial1/program.json", "trial2/refined.json", "trial2/program.txt"})
+    EXPECT_EQ(read_text_file((dir_ / "a" / f).string()), read_text_file((dir_ / "b" / f).string()))
+        << f;
 }
 
 TEST_F(Runner, BadOptionsAreRefused) {

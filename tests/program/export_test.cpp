@@ -26,7 +26,8 @@ class Export : public ::testing::Test {
   // VDT_UPDATE_GOLDEN=1 in the environment it rewrites the golden file instead.
   static void expect_golden(const std::string& name, const std::string& text) {
     const std::string path = test::data_path(name);
-    if (std::getenv("VDT_UPDATE_GOLDEN")) write_text(path, text);
+    if (std::getenv("VDT_UPDATE_GOLDEN"))
+      write_text(path, text);
     EXPECT_EQ(text, read_text(path)) << name << " differs; regenerate with VDT_UPDATE_GOLDEN=1";
   }
 
@@ -130,8 +131,10 @@ class ExportCli : public Export {
   // Runs vdt with `args`; returns the exit code and fills `output` (stdout and stderr).
   static int vdt(const std::string& args, std::string* output = nullptr) {
     const std::string log = temp_path("cli.log");
-    const int status = std::system((std::string(VDT_CLI_PATH) + " " + args + " > " + log + " 2>&1").c_str());
-    if (output) *output = read_text(log);
+    const int status =
+        std::system((std::string(VDT_CLI_PATH) + " " + args + " > " + log + " 2>&1").c_str());
+    if (output)
+      *output = read_text(log);
     return WEXITSTATUS(status);
   }
 };
@@ -154,7 +157,8 @@ TEST_F(ExportCli, ExportImportRefine) {
   EXPECT_EQ(read_text(out + ".2"), read_text(out));
 
   // Refine prints one JSON line.
-  ASSERT_EQ(vdt("refine " + prog + " -o " + temp_path("cli_refined.json") + " --tolerance-mm 2", &log), 0)
+  ASSERT_EQ(
+      vdt("refine " + prog + " -o " + temp_path("cli_refined.json") + " --tolerance-mm 2", &log), 0)
       << log;
   const auto j = nlohmann::json::parse(log);
   EXPECT_EQ(j["points_before"], 7);
@@ -197,8 +201,8 @@ TEST_F(ExportCli, UnreachableExitsThree) {
   p.waypoints.resize(1);
   bool found = false;
   for (double j2 = 0; j2 < 10 && !found; j2 += 0.0137) {
-    p.waypoints[0] = test::make_waypoint(model, 0, test::joints_deg(0, j2, 0, 0, 0), 30, "",
-                                         Motion::Joint);
+    p.waypoints[0] =
+        test::make_waypoint(model, 0, test::joints_deg(0, j2, 0, 0, 0), 30, "", Motion::Joint);
     found = !export_program(p, model, {}).ok();
   }
   ASSERT_TRUE(found);

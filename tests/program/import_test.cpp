@@ -86,7 +86,8 @@ TEST_F(Import, SimulatesTheDriveUnit) {
   // MO 3 returns to the pose stored by HE 3.
   EXPECT_LT((p.waypoints[5].pose.p_WT - p.waypoints[2].pose.p_WT).norm(), 1e-9);
   // OG: the origin, joints all zero.
-  for (double q : p.waypoints[6].q) EXPECT_EQ(q, 0);
+  for (double q : p.waypoints[6].q)
+    EXPECT_EQ(q, 0);
   ASSERT_EQ(p.events.size(), 2u);
   EXPECT_EQ(p.events[0].waypoint, 1);
   EXPECT_EQ(p.events[0].action, GripperAction::Close);
@@ -95,7 +96,8 @@ TEST_F(Import, SimulatesTheDriveUnit) {
   // The hand's opening follows GC / GO; times never decrease.
   EXPECT_EQ(p.waypoints[1].opening, model.max_opening);
   EXPECT_EQ(p.waypoints[2].opening, 0);
-  for (size_t i = 1; i < p.waypoints.size(); ++i) EXPECT_GT(p.waypoints[i].t, p.waypoints[i - 1].t);
+  for (size_t i = 1; i < p.waypoints.size(); ++i)
+    EXPECT_GT(p.waypoints[i].t, p.waypoints[i - 1].t);
   EXPECT_GE(p.events[0].t, p.waypoints[1].t);
   EXPECT_LE(p.events[0].t, p.waypoints[2].t);
 }
@@ -104,7 +106,8 @@ TEST_F(Import, LineEndingsAndOptions) {
   const std::string lf = "NT\nPD 1, 0, 320, 180, -90, 0\nMO 1\n";
   const std::string crlf = "NT\r\nPD 1, 0, 320, 180, -90, 0\r\nMO 1\r\n";
   const std::string cr = "NT\rPD 1, 0, 320, 180, -90, 0\rMO 1\r";
-  for (const std::string& t : {lf, crlf, cr}) EXPECT_EQ(import_movemaster(t, "x").waypoints.size(), 1u);
+  for (const std::string& t : {lf, crlf, cr})
+    EXPECT_EQ(import_movemaster(t, "x").waypoints.size(), 1u);
   // The error's line number counts CR LF as one line end.
   EXPECT_NE(import_error("NT\r\n\r\nMO 2\r\n").find("prog.txt:3:"), std::string::npos);
   ImportOptions o;
@@ -130,8 +133,10 @@ TEST_F(Import, MalformedLinesNameTheLine) {
       {"NT\nMC 1, 2\n", "prog.txt:2: unknown or unsupported command \"MC\""},
       {pd + "mo 1\n", "prog.txt:2: command \"mo\" must be upper case (MO)"},
       {"NT\nMO 5\n", "prog.txt:2: position 5 is not defined"},
-      {"PD 1, 0, 900, 200, -90, 0\nMO 1\n", "prog.txt:2: position 1 (0.0, 900.0, 200.0, -90.0, 0.0) is out of reach"},
-      {"PD 1, 0, 400.25, 200, -90, 0\n", "prog.txt:1: y: \"400.25\" is not a number with at most one decimal"},
+      {"PD 1, 0, 900, 200, -90, 0\nMO 1\n",
+       "prog.txt:2: position 1 (0.0, 900.0, 200.0, -90.0, 0.0) is out of reach"},
+      {"PD 1, 0, 400.25, 200, -90, 0\n",
+       "prog.txt:1: y: \"400.25\" is not a number with at most one decimal"},
       {"PD 1, 0, 4e2, 200, -90, 0\n", "prog.txt:1: y: \"4e2\""},
       {"PD 1, 0, 400, 200, -90\n", "prog.txt:1: PD takes 6 arguments, got 5"},
       {"PD 630, 0, 400, 200, -90, 0\n", "prog.txt:1: position number 630 outside 1..629"},
@@ -150,7 +155,8 @@ TEST_F(Import, MalformedLinesNameTheLine) {
   };
   for (const Case& c : cases) {
     const std::string msg = import_error(c.text);
-    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nexpected: " << c.expected;
+    EXPECT_NE(msg.find(c.expected), std::string::npos)
+        << "got: " << msg << "\nexpected: " << c.expected;
   }
 }
 

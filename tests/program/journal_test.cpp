@@ -79,7 +79,8 @@ TEST_F(Journal, CorruptionBeforeTheEndIsRefusedWithItsLine) {
   std::string text = read_text(path);
   // Damage line 3 (the second waypoint).
   size_t pos = 0;
-  for (int i = 0; i < 2; ++i) pos = text.find('\n', pos) + 1;
+  for (int i = 0; i < 2; ++i)
+    pos = text.find('\n', pos) + 1;
   text.insert(pos, "#");
   EXPECT_NE(recover_error(text).find("bad.jsonl:3: invalid JSON"), std::string::npos)
       << recover_error(text);
@@ -88,15 +89,16 @@ TEST_F(Journal, CorruptionBeforeTheEndIsRefusedWithItsLine) {
 TEST_F(Journal, InvalidLinesAreRefused) {
   const std::string header = read_text(write_journal("h.jsonl"));
   const std::string first_line = header.substr(0, header.find('\n') + 1);
-  const std::string second_line =
-      header.substr(first_line.size(), header.find('\n', first_line.size()) + 1 - first_line.size());
+  const std::string second_line = header.substr(
+      first_line.size(), header.find('\n', first_line.size()) + 1 - first_line.size());
   struct Case {
     std::string text, expected;
   };
   const Case cases[] = {
       {"", "bad.jsonl: empty journal"},
       {first_line.substr(0, 20), "bad.jsonl:1: torn header line"},
-      {first_line + second_line + "{\"event\":{\"t\":1,\"waypoint\":3,\"action\":\"close\",\"object\":null}}\n",
+      {first_line + second_line +
+           "{\"event\":{\"t\":1,\"waypoint\":3,\"action\":\"close\",\"object\":null}}\n",
        "bad.jsonl:3: event.waypoint: waypoint index 3 not yet written"},
       {first_line + "{\"waypoint\":{}, \"event\":{}}\n", "bad.jsonl:2: expected {\"waypoint\""},
       {first_line + "{\"step\":{}}\n", "bad.jsonl:2: expected"},
@@ -106,7 +108,8 @@ TEST_F(Journal, InvalidLinesAreRefused) {
   };
   for (const Case& c : cases) {
     const std::string msg = recover_error(c.text);
-    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nexpected: " << c.expected;
+    EXPECT_NE(msg.find(c.expected), std::string::npos)
+        << "got: " << msg << "\nexpected: " << c.expected;
   }
 }
 
@@ -125,7 +128,8 @@ TEST_F(Journal, SurvivesKillNine) {
     for (int i = 0; i < 1000; ++i) {
       wp.t = 0.01 * i;
       w.append_waypoint(wp);
-      if (i % 100 == 50) w.append_event({wp.t, i, GripperAction::Close, "cube"});
+      if (i % 100 == 50)
+        w.append_event({wp.t, i, GripperAction::Close, "cube"});
       ::usleep(500);
     }
     ::_exit(0);
@@ -134,7 +138,8 @@ TEST_F(Journal, SurvivesKillNine) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (std::chrono::steady_clock::now() < deadline) {
     std::error_code ec;
-    if (std::filesystem::file_size(path, ec) > 40'000 && !ec) break;
+    if (std::filesystem::file_size(path, ec) > 40'000 && !ec)
+      break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ::kill(child, SIGKILL);

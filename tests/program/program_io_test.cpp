@@ -37,7 +37,8 @@ class ProgramIo : public ::testing::Test {
     std::string text = program_to_json(pick_and_place(model)).dump();
     const auto pos = text.find(from);
     EXPECT_NE(pos, std::string::npos) << from;
-    if (pos != std::string::npos) text.replace(pos, from.size(), to);
+    if (pos != std::string::npos)
+      text.replace(pos, from.size(), to);
     return text;
   }
 };
@@ -59,7 +60,8 @@ TEST_F(ProgramIo, SaveLoadSaveIsByteIdentical) {
   EXPECT_EQ(loaded.scene, p.scene);
   for (size_t i = 0; i < p.waypoints.size(); ++i) {
     const Waypoint &w0 = p.waypoints[i], &w1 = loaded.waypoints[i];
-    for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(w0.q[j], w1.q[j], 1e-12);
+    for (int j = 0; j < kNumJoints; ++j)
+      EXPECT_NEAR(w0.q[j], w1.q[j], 1e-12);
     EXPECT_NEAR((w0.pose.p_WT - w1.pose.p_WT).norm(), 0, 1e-12);
     EXPECT_NEAR(w0.t, w1.t, 1e-9);
     EXPECT_NEAR(w0.opening, w1.opening, 1e-12);
@@ -91,7 +93,8 @@ TEST_F(ProgramIo, RandomJointsRoundTrip) {
   save_program(b, loaded);
   EXPECT_EQ(read_text(a), read_text(b));
   for (size_t i = 0; i < p.waypoints.size(); ++i)
-    for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(p.waypoints[i].q[j], loaded.waypoints[i].q[j], 1e-12);
+    for (int j = 0; j < kNumJoints; ++j)
+      EXPECT_NEAR(p.waypoints[i].q[j], loaded.waypoints[i].q[j], 1e-12);
 }
 
 TEST_F(ProgramIo, SameProgramSameBytes) {
@@ -105,7 +108,8 @@ TEST_F(ProgramIo, GoldenProgramFile) {
   const std::string out = temp_path("golden_program.json");
   save_program(out, pick_and_place(model));
   const std::string golden = test::data_path("program.golden");
-  if (std::getenv("VDT_UPDATE_GOLDEN")) write_text(golden, read_text(out));
+  if (std::getenv("VDT_UPDATE_GOLDEN"))
+    write_text(golden, read_text(out));
   EXPECT_EQ(read_text(out), read_text(golden)) << "regenerate with VDT_UPDATE_GOLDEN=1";
 }
 
@@ -124,10 +128,13 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
       {mutated("\"source\"", "\"extra\":1,\"source\""), "prog.json: extra: unknown field"},
       {mutated("\"vdt-program\"", "\"vdt-scene\""), "prog.json: format: expected \"vdt-program\""},
       {mutated("\"version\":1", "\"version\":2"), "prog.json: version: unsupported version 2"},
-      {mutated("\"length\":\"mm\"", "\"length\":\"m\""), "prog.json: units.length: unsupported unit"},
+      {mutated("\"length\":\"mm\"", "\"length\":\"m\""),
+       "prog.json: units.length: unsupported unit"},
       {mutated("\"time\":\"s\"", "\"time\":\"ms\""), "prog.json: units.time"},
-      {mutated("\"tool_length\":110.0", "\"tool_length\":-1"), "prog.json: robot.tool_length: expected a positive"},
-      {mutated("\"name\":\"rv-m1\"", "\"name\":\"no-such-robot\""), "prog.json: robot.name: cannot load"},
+      {mutated("\"tool_length\":110.0", "\"tool_length\":-1"),
+       "prog.json: robot.tool_length: expected a positive"},
+      {mutated("\"name\":\"rv-m1\"", "\"name\":\"no-such-robot\""),
+       "prog.json: robot.name: cannot load"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,\"x\",0.0]"),
        "prog.json: waypoints[0].joints[3]: expected a number"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,1e999,0.0]"),
@@ -138,18 +145,23 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
        "prog.json: waypoints[0].tcp.position:"},
       {mutated("\"pitch\":-90", "\"pitch\":-89.0"), "prog.json: waypoints[0].tcp.pitch:"},
       {mutated("\"t\":1,", "\"t\":-1,"), "prog.json: waypoints[1].t: time -1"},
-      {mutated("\"motion\":\"joint\"", "\"motion\":\"fly\""), "prog.json: waypoints[0].motion: unknown value \"fly\""},
+      {mutated("\"motion\":\"joint\"", "\"motion\":\"fly\""),
+       "prog.json: waypoints[0].motion: unknown value \"fly\""},
       {mutated("\"held\":null", "\"held\":\"\""), "prog.json: waypoints[0].held: empty name"},
-      {mutated("\"opening\":30", "\"opening\":true"), "prog.json: waypoints[0].opening: expected a number"},
-      {mutated("\"tcp\":{", "\"tcp\":{\"yaw\":0,"), "prog.json: waypoints[0].tcp.yaw: unknown field"},
-      {mutated("\"waypoint\":4", "\"waypoint\":7"), "prog.json: events[1].waypoint: waypoint index 7 outside [0, 6]"},
+      {mutated("\"opening\":30", "\"opening\":true"),
+       "prog.json: waypoints[0].opening: expected a number"},
+      {mutated("\"tcp\":{", "\"tcp\":{\"yaw\":0,"),
+       "prog.json: waypoints[0].tcp.yaw: unknown field"},
+      {mutated("\"waypoint\":4", "\"waypoint\":7"),
+       "prog.json: events[1].waypoint: waypoint index 7 outside [0, 6]"},
       {mutated("\"action\":\"close\"", "\"action\":\"squeeze\""), "prog.json: events[0].action"},
       {mutated("\"scene\":{", "\"scene\":[{"), "invalid JSON"},
       {"{\"format\": \"vdt-program\",\n \"version\": 1,\n oops}", "prog.json:3: invalid JSON"},
   };
   for (const Case& c : cases) {
     const std::string msg = load_error(c.text);
-    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nexpected: " << c.expected;
+    EXPECT_NE(msg.find(c.expected), std::string::npos)
+        << "got: " << msg << "\nexpected: " << c.expected;
   }
 }
 

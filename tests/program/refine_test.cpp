@@ -37,7 +37,8 @@ class Refine : public ::testing::Test {
         for (int s = 1; s < steps; ++s) {
           const double u = static_cast<double>(s) / steps;
           Joints q;
-          for (int j = 0; j < kNumJoints; ++j) q[j] = a.q[j] + u * (b.q[j] - a.q[j]) + noise(rng);
+          for (int j = 0; j < kNumJoints; ++j)
+            q[j] = a.q[j] + u * (b.q[j] - a.q[j]) + noise(rng);
           p.waypoints.push_back(make_waypoint(model, p.waypoints.back().t + 0.001, q,
                                               m_to_mm(b.opening), b.held, b.motion));
         }
@@ -64,23 +65,27 @@ class Refine : public ::testing::Test {
   void expect_within_tolerance(const Program& before, const RefineResult& r,
                                const RefineOptions& o) {
     std::map<double, int> kept;  // t -> index in the refined program
-    for (size_t i = 0; i < r.program.waypoints.size(); ++i) kept[r.program.waypoints[i].t] = static_cast<int>(i);
+    for (size_t i = 0; i < r.program.waypoints.size(); ++i)
+      kept[r.program.waypoints[i].t] = static_cast<int>(i);
     double worst_pos = 0, worst_ang = 0;
     for (const Waypoint& w : before.waypoints) {
-      if (kept.count(w.t)) continue;
+      if (kept.count(w.t))
+        continue;
       const auto next = kept.upper_bound(w.t);
       ASSERT_NE(next, kept.end());
       ASSERT_NE(next, kept.begin());
       const Waypoint& b = r.program.waypoints[next->second];
       const Waypoint& a = r.program.waypoints[std::prev(next)->second];
       const Vector3d d = b.pose.p_WT - a.pose.p_WT;
-      const double u = d.squaredNorm() > 1e-24
-                           ? std::clamp((w.pose.p_WT - a.pose.p_WT).dot(d) / d.squaredNorm(), 0.0, 1.0)
-                           : 0.5;
+      const double u =
+          d.squaredNorm() > 1e-24
+              ? std::clamp((w.pose.p_WT - a.pose.p_WT).dot(d) / d.squaredNorm(), 0.0, 1.0)
+              : 0.5;
       const double pos = (w.pose.p_WT - (a.pose.p_WT + u * d)).norm();
       const double ang = rotation(w).angularDistance(rotation(a).slerp(u, rotation(b)));
       worst_pos = std::max(worst_pos, pos);
-      if (d.squaredNorm() > 1e-24) worst_ang = std::max(worst_ang, ang);
+      if (d.squaredNorm() > 1e-24)
+        worst_ang = std::max(worst_ang, ang);
     }
     EXPECT_LE(worst_pos, o.tolerance_m + 1e-12);
     EXPECT_LE(worst_ang, o.tolerance_rad + 1e-9);
@@ -130,7 +135,8 @@ TEST_F(Refine, KeepsEventsAndStateChanges) {
   EXPECT_EQ(r.program.waypoints.front().t, p.waypoints.front().t);
   EXPECT_EQ(r.program.waypoints.back().t, p.waypoints.back().t);
   std::map<double, int> kept;
-  for (const Waypoint& w : r.program.waypoints) kept[w.t] = 1;
+  for (const Waypoint& w : r.program.waypoints)
+    kept[w.t] = 1;
   for (size_t i = 1; i < p.waypoints.size(); ++i) {
     const Waypoint &a = p.waypoints[i - 1], &b = p.waypoints[i];
     if (a.held != b.held || a.opening != b.opening || a.motion != b.motion) {

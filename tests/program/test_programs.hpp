@@ -37,7 +37,10 @@ inline Program pick_and_place(const RobotModel& model) {
   p.robot_hash = model.content_hash;
   p.tool_length = model.dims.tool_length;
   p.source = "test: pick and place";
-  p.scene = {{"format", "vdt-scene"}, {"version", 1}, {"objects", nlohmann::json::array()}};
+  p.scene = {{"format", "vdt-scene"},
+             {"version", 1},
+             {"units", {{"length", "mm"}, {"angle", "deg"}}},
+             {"objects", nlohmann::json::array()}};
   const Motion J = Motion::Joint, S = Motion::Straight;
   p.waypoints = {
       make_waypoint(model, 0.0, joints_deg(0, 40, -80, -50, 0), 30, "", J),
@@ -54,8 +57,8 @@ inline Program pick_and_place(const RobotModel& model) {
 
 /// A fresh path in the temporary directory, unique to this process.
 inline std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vdt_program_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vdt_program_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -75,11 +75,10 @@ TEST(Camera, PresetsFrameRandomBoxesTightly) {
     const Eigen::Vector3d c(centre(rng), centre(rng), 0.5 + centre(rng));
     const Eigen::Vector3d half(size(rng), size(rng), size(rng));
     const Eigen::AlignedBox3d box_W(c - 0.5 * half, c + 0.5 * half);
-    for (const auto view : {CameraView::kFront, CameraView::kSide, CameraView::kTop,
-                            CameraView::kIso}) {
+    for (const auto view :
+         {CameraView::kFront, CameraView::kSide, CameraView::kTop, CameraView::kIso}) {
       for (const auto& [width, height] : sizes) {
-        const Camera camera =
-            camera_preset(view, box_W, static_cast<double>(width) / height, 0.9);
+        const Camera camera = camera_preset(view, box_W, static_cast<double>(width) / height, 0.9);
         const double extent = framed_extent(camera, box_W, width, height);
         SCOPED_TRACE("trial " + std::to_string(trial) + " view " +
                      std::to_string(static_cast<int>(view)) + " " + std::to_string(width));
@@ -90,8 +89,8 @@ TEST(Camera, PresetsFrameRandomBoxesTightly) {
         const Eigen::Matrix4d V = camera.view_matrix();
         for (int corner = 0; corner < 8; ++corner) {
           const double depth =
-              -(V * box_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner))
-                        .homogeneous())
+              -(V *
+                box_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)).homogeneous())
                    .z();
           EXPECT_GT(depth, camera.near);
           EXPECT_LT(depth, camera.far);
@@ -102,8 +101,7 @@ TEST(Camera, PresetsFrameRandomBoxesTightly) {
 }
 
 TEST(Camera, PresetsLookFromTheDocumentedSides) {
-  const Eigen::AlignedBox3d box_W(Eigen::Vector3d(-0.3, -0.1, 0.0),
-                                  Eigen::Vector3d(0.3, 0.6, 0.5));
+  const Eigen::AlignedBox3d box_W(Eigen::Vector3d(-0.3, -0.1, 0.0), Eigen::Vector3d(0.3, 0.6, 0.5));
   const Eigen::Vector3d c = box_W.center();
   const int w = 640;
   const int h = 480;
@@ -153,9 +151,18 @@ TEST(Camera, ParsesMillimetreCoordinates) {
 }
 
 TEST(Camera, RefusesBadCoordinateTextWithAClearMessage) {
-  const char* bad[] = {"",          "1,2,3",       "1,2,3,4,5,6,7", "a,b,c,d,e,f",
-                       "1,2,3,4,5,", "1,,3,4,5,6", "1,2,3,1,2,3",   "nan,0,0,0,0,0",
-                       "1,2,3,4,5,6x", "1;2;3;4;5;6", "inf,0,0,0,0,1", "1 2,3,4,5,6,7"};
+  const char* bad[] = {"",
+                       "1,2,3",
+                       "1,2,3,4,5,6,7",
+                       "a,b,c,d,e,f",
+                       "1,2,3,4,5,",
+                       "1,,3,4,5,6",
+                       "1,2,3,1,2,3",
+                       "nan,0,0,0,0,0",
+                       "1,2,3,4,5,6x",
+                       "1;2;3;4;5;6",
+                       "inf,0,0,0,0,1",
+                       "1 2,3,4,5,6,7"};
   for (const char* text : bad) {
     SCOPED_TRACE(text);
     try {
@@ -176,10 +183,10 @@ TEST(Camera, RefusesBadCoordinateTextWithAClearMessage) {
 
 TEST(Camera, ParseCameraTakesEitherForm) {
   const Eigen::AlignedBox3d box_W(Eigen::Vector3d(-0.2, 0.0, 0.0), Eigen::Vector3d(0.2, 0.5, 0.4));
-  EXPECT_TRUE(parse_camera("top", box_W, 1.5).eye.isApprox(
-      camera_preset(CameraView::kTop, box_W, 1.5).eye));
-  EXPECT_TRUE(parse_camera(" 0,-1000,500,0,0,0", box_W, 1.5)
-                  .eye.isApprox(Eigen::Vector3d(0.0, -1.0, 0.5)));
+  EXPECT_TRUE(parse_camera("top", box_W, 1.5)
+                  .eye.isApprox(camera_preset(CameraView::kTop, box_W, 1.5).eye));
+  EXPECT_TRUE(
+      parse_camera(" 0,-1000,500,0,0,0", box_W, 1.5).eye.isApprox(Eigen::Vector3d(0.0, -1.0, 0.5)));
   EXPECT_THROW(parse_camera("diagonal", box_W, 1.5), InputError);
 }
 

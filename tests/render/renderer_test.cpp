@@ -52,8 +52,7 @@ class RendererTest : public ::testing::Test {
     DrawList list;
     list.table = TablePlane{};
     if (with_box) {
-      list.add_box(make_pose(Eigen::Vector3d(0.0, 0.0, 0.1)), Eigen::Vector3d::Constant(0.2),
-                   kRed);
+      list.add_box(make_pose(Eigen::Vector3d(0.0, 0.0, 0.1)), Eigen::Vector3d::Constant(0.2), kRed);
     }
     return list;
   }
@@ -72,7 +71,9 @@ class RendererTest : public ::testing::Test {
     const int y = std::clamp(static_cast<int>(pixel->y()), 0, image.height - 1);
     return image.pixel(x, y);
   }
-  static int luminance(const std::uint8_t* p) { return (299 * p[0] + 587 * p[1] + 114 * p[2]) / 1000; }
+  static int luminance(const std::uint8_t* p) {
+    return (299 * p[0] + 587 * p[1] + 114 * p[2]) / 1000;
+  }
 
   static HeadlessContext* context_;
   static Renderer* renderer_;
@@ -94,7 +95,8 @@ TEST_F(RendererTest, RedBoxOnGreyTable) {
   ASSERT_EQ(image.rgba.size(), static_cast<std::size_t>(kWidth * kHeight * 4));
 
   // The box's centre and the middle of its top face are red.
-  for (const Eigen::Vector3d& p_WQ : {Eigen::Vector3d(0.0, 0.0, 0.1), Eigen::Vector3d(0.0, 0.0, 0.2)}) {
+  for (const Eigen::Vector3d& p_WQ :
+       {Eigen::Vector3d(0.0, 0.0, 0.1), Eigen::Vector3d(0.0, 0.0, 0.2)}) {
     const std::uint8_t* p = pixel_at(image, p_WQ);
     EXPECT_GT(p[0], 100) << "at " << p_WQ.transpose();
     EXPECT_GT(p[0], 2 * p[1]);
@@ -274,8 +276,9 @@ TEST_F(RendererTest, RendersIntoTheCurrentFramebufferLikeIntoAnImage) {
   // glReadPixels gives the bottom row first.
   int differing_rows = 0;
   for (int y = 0; y < kHeight; ++y) {
-    differing_rows += !std::equal(image.pixel(0, y), image.pixel(0, y) + kWidth * 4,
-                                  pixels.data() + static_cast<std::size_t>(kHeight - 1 - y) * kWidth * 4);
+    differing_rows +=
+        !std::equal(image.pixel(0, y), image.pixel(0, y) + kWidth * 4,
+                    pixels.data() + static_cast<std::size_t>(kHeight - 1 - y) * kWidth * 4);
   }
   EXPECT_EQ(differing_rows, 0);
 }

@@ -31,12 +31,9 @@ TEST_F(Kinematics, ForwardMatchesHandWorkedPoses) {
     Vector3d p_mm;
   };
   const Case cases[] = {
-      {deg(0, 0, 0, 0, 0), {0, 592, 300}},
-      {deg(90, 0, 0, 0, 0), {-592, 0, 300}},
-      {deg(-90, 0, 0, 0, 0), {592, 0, 300}},
-      {deg(0, 90, -90, 0, 0), {0, 342, 550}},
-      {deg(0, 0, 0, -90, 0), {0, 410, 118}},
-      {deg(0, 90, 0, 0, 0), {0, 0, 892}},
+      {deg(0, 0, 0, 0, 0), {0, 592, 300}},       {deg(90, 0, 0, 0, 0), {-592, 0, 300}},
+      {deg(-90, 0, 0, 0, 0), {592, 0, 300}},     {deg(0, 90, -90, 0, 0), {0, 342, 550}},
+      {deg(0, 0, 0, -90, 0), {0, 410, 118}},     {deg(0, 90, 0, 0, 0), {0, 0, 892}},
       {deg(0, 90, -90, -90, 33), {0, 160, 368}},
   };
   for (const Case& c : cases) {
@@ -95,7 +92,8 @@ TEST_F(Kinematics, InverseAfterForwardOnSeededRandomJoints) {
     ASSERT_LT((X.translation() - X_goal.translation()).norm(), 1e-9);
     ASSERT_LT(rotation_angle_between(X.linear(), X_goal.linear()), 1e-9);
     // Seeded with the true joints, it returns them (the elbow-up branch is unique).
-    for (int j = 0; j < kNumJoints; ++j) ASSERT_NEAR(wrap_angle(res.q[j] - q[j]), 0, 1e-7);
+    for (int j = 0; j < kNumJoints; ++j)
+      ASSERT_NEAR(wrap_angle(res.q[j] - q[j]), 0, 1e-7);
   }
   EXPECT_EQ(solved, 100000);
 }

@@ -13,9 +13,10 @@ const std::string kPath = std::string(VDT_SOURCE_DATA_DIR) + "/robots/rv-m1.json
 TEST(RobotModel, LoadsTheNineComponentsByName) {
   const RobotModel m = load_robot_model("rv-m1");
   ASSERT_EQ(m.components.size(), 9u);
-  const char* names[] = {"base",    "waist", "body", "upper_arm",   "forearm",
-                         "wrist",   "hand",  "finger_left", "finger_right"};
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.components[i].name, names[i]);
+  const char* names[] = {"base",  "waist", "body",        "upper_arm",   "forearm",
+                         "wrist", "hand",  "finger_left", "finger_right"};
+  for (int i = 0; i < 9; ++i)
+    EXPECT_EQ(m.components[i].name, names[i]);
   EXPECT_EQ(m.name, "rv-m1");
   EXPECT_EQ(m.hand_index, 6);
   EXPECT_EQ(m.finger_index[0], 7);
@@ -60,8 +61,9 @@ std::string error_after(const std::function<void(Json&)>& edit) {
 }
 
 TEST(RobotModel, BadFilesAreRefusedWithFieldAndValue) {
-  EXPECT_EQ(error_after([](Json& j) { j["components"][3]["geometry"][0]["size"][1] = -5; }),
-            "edited.json: components[3].geometry[0].size: box sizes must be positive, got -5.000000");
+  EXPECT_EQ(
+      error_after([](Json& j) { j["components"][3]["geometry"][0]["size"][1] = -5; }),
+      "edited.json: components[3].geometry[0].size: box sizes must be positive, got -5.000000");
   EXPECT_EQ(error_after([](Json& j) { j["components"][2]["colour"] = 1; }),
             "edited.json: components[2].colour: unknown field");
   EXPECT_EQ(error_after([](Json& j) { j["units"]["length"] = "inch"; }),
@@ -69,15 +71,21 @@ TEST(RobotModel, BadFilesAreRefusedWithFieldAndValue) {
   EXPECT_EQ(error_after([](Json& j) { j["components"][4]["parent"] = "elbow"; }),
             "edited.json: components[4].parent: unknown parent \"elbow\" (parents must come "
             "before children)");
-  EXPECT_EQ(error_after([](Json& j) { j["components"][4]["joint"]["range"] = {10, -10}; }),
+  EXPECT_EQ(error_after([](Json& j) {
+              j["components"][4]["joint"]["range"] = {10, -10};
+            }),
             "edited.json: components[4].joint.range: lower limit 10.000000 must be below upper "
             "-10.000000");
   EXPECT_EQ(error_after([](Json& j) { j["components"][4]["joint"]["name"] = "J2"; }),
             "edited.json: components[4].joint.name: joint J2 appears twice");
-  EXPECT_EQ(error_after([](Json& j) { j["components"][5]["origin"]["xyz"] = {160, 0, 5}; }),
+  EXPECT_EQ(error_after([](Json& j) {
+              j["components"][5]["origin"]["xyz"] = {160, 0, 5};
+            }),
             "edited.json: components: not the RV-M1 kinematic structure: J4 must lie straight "
             "out along the arm from J3, offset (0, 160, 5) mm");
-  EXPECT_EQ(error_after([](Json& j) { j["components"][1]["joint"]["axis"] = {0, 1, 0}; }),
+  EXPECT_EQ(error_after([](Json& j) {
+              j["components"][1]["joint"]["axis"] = {0, 1, 0};
+            }),
             "edited.json: components: not the RV-M1 kinematic structure: J1 must turn about +Z");
   EXPECT_EQ(error_after([](Json& j) { j["gripper"]["max_opening"] = "wide"; }),
             "edited.json: gripper.max_opening: expected a number, got \"wide\"");

@@ -41,9 +41,9 @@ TEST(SegmentDistance, HandComputedCases) {
   EXPECT_NEAR(s, 1.0, 1e-12);
   EXPECT_NEAR(t, 0.5, 1e-12);
   // Degenerate: two points 3-4-5.
-  EXPECT_NEAR(segment_distance(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(3, 4, 0),
-                               Vector3d(3, 4, 0)),
-              5.0, 1e-12);
+  EXPECT_NEAR(
+      segment_distance(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(3, 4, 0), Vector3d(3, 4, 0)),
+      5.0, 1e-12);
   // A point against a segment: perpendicular foot inside.
   EXPECT_NEAR(segment_distance(Vector3d(1, 2, 0), Vector3d(1, 2, 0), Vector3d(0, 0, 0),
                                Vector3d(4, 0, 0), &s, &t),
@@ -98,12 +98,15 @@ Scene hole_scene(const Isometry3d& X_WH = make_pose(kHoleAt)) {
 
 std::vector<Isometry3d> poses(const Scene& s) {
   std::vector<Isometry3d> out;
-  for (const SceneObject& o : s.objects) out.push_back(o.X_WO);
+  for (const SceneObject& o : s.objects)
+    out.push_back(o.X_WO);
   return out;
 }
 
 // Distance of point p from the vertical line through the hole.
-double off_axis(const Vector3d& p) { return (p.head<2>() - kHoleAt.head<2>()).norm(); }
+double off_axis(const Vector3d& p) {
+  return (p.head<2>() - kHoleAt.head<2>()).norm();
+}
 
 // ---------------------------------------------------------------- object_aux_lines
 
@@ -140,7 +143,8 @@ TEST(ObjectAuxLines, CylinderHoleAndNone) {
 TEST(AuxLineConstraint, CapturesWithin3mmAndNearlyParallel) {
   const Scene s = hole_scene();
   AuxLineConstraint aux(s, AuxLineOptions{});
-  const Isometry3d X = make_pose(Vector3d(0.002, 0.3, 0.13));  // 2 mm beside the axis, above the block
+  const Isometry3d X =
+      make_pose(Vector3d(0.002, 0.3, 0.13));  // 2 mm beside the axis, above the block
   bool captured = false;
   aux.constrain(1, X, X, poses(s), &captured);
   EXPECT_TRUE(captured);
@@ -268,7 +272,8 @@ Json scene_json(const Json& objects, const Vector3d& start) {
   const IkResult ik = solve_ik(robot, Pose5{start, kDown, 0}, Joints{});
   EXPECT_TRUE(ik.ok()) << ik.message(robot);
   Json joints = Json::array();
-  for (double q : ik.q) joints.push_back(rad_to_deg(q));
+  for (double q : ik.q)
+    joints.push_back(rad_to_deg(q));
   return {{"format", "vdt-scene"},
           {"version", 1},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
@@ -283,11 +288,19 @@ struct InsertionResult {
 };
 
 InsertionResult insert(const std::string& aux_lines) {
-  const Json objects = {
-      {{"name", "shaft"}, {"shape", "cylinder"}, {"radius", 14}, {"length", 30},
-       {"position", {150, 250, 0}}, {"aux_lines", aux_lines}},
-      {{"name", "block"}, {"shape", "block_with_hole"}, {"size", {80, 80, 120}},
-       {"hole_radius", 14.5}, {"hole_depth", 100}, {"position", {0, 300, 0}}, {"movable", false}}};
+  const Json objects = {{{"name", "shaft"},
+                         {"shape", "cylinder"},
+                         {"radius", 14},
+                         {"length", 30},
+                         {"position", {150, 250, 0}},
+                         {"aux_lines", aux_lines}},
+                        {{"name", "block"},
+                         {"shape", "block_with_hole"},
+                         {"size", {80, 80, 120}},
+                         {"hole_radius", 14.5},
+                         {"hole_depth", 100},
+                         {"position", {0, 300, 0}},
+                         {"movable", false}}};
   Scene scene = parse_scene(scene_json(objects, Vector3d(0.15, 0.25, 0.12)), "aux-scene.json");
   RobotModel robot = load_scene_robot(scene);
   TeachSession session(std::move(robot), std::move(scene), TeachOptions{});
@@ -309,7 +322,8 @@ InsertionResult insert(const std::string& aux_lines) {
       .hold(1.0, 1.0)
       .move_to(Vector3d(0.0015, 0.30, 0.22), kDown, 0, 1.0, 1.0)
       .hold(0.1, 0.0);
-  for (const auto& sample : trace.samples()) session.step(sample);
+  for (const auto& sample : trace.samples())
+    session.step(sample);
   EXPECT_EQ(session.counters().grasps, 1);
   EXPECT_EQ(session.state().gripper.held, -1);
   return {session.object_pose(0), session.counters().aux_captures, session.counters().contact};

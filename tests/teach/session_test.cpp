@@ -20,7 +20,8 @@ Json scene_json(const Json& objects, const Vector3d& start = Vector3d(0.25, 0.25
   const IkResult ik = solve_ik(robot, Pose5{start, kDown, 0}, Joints{});
   EXPECT_TRUE(ik.ok()) << ik.message(robot);
   Json joints = Json::array();
-  for (double q : ik.q) joints.push_back(rad_to_deg(q));
+  for (double q : ik.q)
+    joints.push_back(rad_to_deg(q));
   return {{"format", "vdt-scene"},
           {"version", 1},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
@@ -40,7 +41,8 @@ class Session : public ::testing::Test {
     return std::make_unique<TeachSession>(std::move(robot), std::move(s), options);
   }
   static void run(TeachSession& session, const TraceBuilder& trace) {
-    for (const auto& sample : trace.samples()) session.step(sample);
+    for (const auto& sample : trace.samples())
+      session.step(sample);
   }
 };
 
@@ -55,7 +57,8 @@ TEST_F(Session, BindsOnGraspWithoutAJumpAndFollowsThePalm) {
   // Grasp: bound, and the arm has not moved.
   TraceBuilder t2 = trace;
   t2.hold(0.05, 1.0);
-  for (size_t i = trace.samples().size(); i < t2.samples().size(); ++i) session->step(t2.samples()[i]);
+  for (size_t i = trace.samples().size(); i < t2.samples().size(); ++i)
+    session->step(t2.samples()[i]);
   EXPECT_TRUE(session->state().bound);
   EXPECT_EQ(session->counters().bindings, 1);
   EXPECT_LT((session->frames().X_WT.translation() - X0.translation()).norm(), 1e-12);
@@ -65,9 +68,11 @@ TEST_F(Session, BindsOnGraspWithoutAJumpAndFollowsThePalm) {
   // Moving the palm 20 mm along +x moves the TCP 20 mm along +x.
   const size_t before = t2.samples().size();
   t2.move_to(make_pose(X0.translation() + Vector3d(0.02, 0, 0), X0.linear()), 0.5, 1.0);
-  for (size_t i = before; i < t2.samples().size(); ++i) session->step(t2.samples()[i]);
-  EXPECT_LT((session->frames().X_WT.translation() - (X0.translation() + Vector3d(0.02, 0, 0))).norm(),
-            1e-9);
+  for (size_t i = before; i < t2.samples().size(); ++i)
+    session->step(t2.samples()[i]);
+  EXPECT_LT(
+      (session->frames().X_WT.translation() - (X0.translation() + Vector3d(0.02, 0, 0))).norm(),
+      1e-9);
   EXPECT_GT(session->counters().waypoints, 50);
 }
 
@@ -92,7 +97,8 @@ TEST_F(Session, HoldsTheLastValidPoseOnAnUnreachableGoalAndUnbindsOnOpen) {
   // 700 mm out: out of reach; the arm holds.
   TraceBuilder far = trace;
   far.move_to(Vector3d(0.5, 0.5, 0.12), kDown, 0, 0.2, 1.0);
-  for (size_t i = trace.samples().size(); i < far.samples().size(); ++i) session->step(far.samples()[i]);
+  for (size_t i = trace.samples().size(); i < far.samples().size(); ++i)
+    session->step(far.samples()[i]);
   EXPECT_GT(session->counters().out_of_reach, 0);
   // It followed the goal as far as it could reach, then held still.
   const Joints q_held = session->state().q;
@@ -102,20 +108,29 @@ TEST_F(Session, HoldsTheLastValidPoseOnAnUnreachableGoalAndUnbindsOnOpen) {
   // Open the hand: unbound; moving the palm moves nothing.
   TraceBuilder open = far;
   open.hold(0.05, 0.0).move_to(Vector3d(0.2, 0.2, 0.1), kDown, 0, 0.2, 0.0);
-  for (size_t i = far.samples().size(); i < open.samples().size(); ++i) session->step(open.samples()[i]);
+  for (size_t i = far.samples().size(); i < open.samples().size(); ++i)
+    session->step(open.samples()[i]);
   EXPECT_FALSE(session->state().bound);
   EXPECT_EQ(session->state().q, q_held);
 }
 
 TEST_F(Session, GripperStopsOnABoxAndOnACylinder) {
-  for (const Json& object :
-       {Json{{"name", "cube"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {250, 250, 0}},
-             {"rpy", {0, 0, 45}}},
-        Json{{"name", "cyl"}, {"shape", "cylinder"}, {"radius", 12}, {"length", 30},
-             {"position", {250, 250, 0}}}}) {
+  for (const Json& object : {Json{{"name", "cube"},
+                                  {"shape", "box"},
+                                  {"size", {20, 20, 20}},
+                                  {"position", {250, 250, 0}},
+                                  {"rpy", {0, 0, 45}}},
+                             Json{{"name", "cyl"},
+                                  {"shape", "cylinder"},
+                                  {"radius", 12},
+                                  {"length", 30},
+                                  {"position", {250, 250, 0}}}}) {
     auto session = make(scene_json(Json::array({object})));
     TraceBuilder trace(session->robot(), session->state().q);
-    trace.hold(0.05, 1.0).move_to(Vector3d(0.25, 0.25, 0.005), kDown, 0, 1.0, 1.0).key(true, 1.0).hold(1.5, 1.0);
+    trace.hold(0.05, 1.0)
+        .move_to(Vector3d(0.25, 0.25, 0.005), kDown, 0, 1.0, 1.0)
+        .key(true, 1.0)
+        .hold(1.5, 1.0);
     run(*session, trace);
     const GripperState& g = session->state().gripper;
     const double half = object["shape"] == "box" ? 0.010 : 0.012;
@@ -171,7 +186,8 @@ TEST_F(Session, PickCarryReleaseAndSettleOnAnotherObject) {
   EXPECT_EQ(session->program().events[1].object, "object2");
   // While carried, the waypoints say what is held.
   int held = 0;
-  for (const Waypoint& w : session->program().waypoints) held += w.held == "object2";
+  for (const Waypoint& w : session->program().waypoints)
+    held += w.held == "object2";
   EXPECT_GT(held, 100);
   // object1 never moved.
   EXPECT_LT((session->object_pose(0).translation() - Vector3d(0.3, 0.2, 0)).norm(), 1e-12);
@@ -192,8 +208,11 @@ TEST_F(Session, TheSameTraceGivesTheSameResult) {
 TEST_F(Session, AHeldPartCannotPassThroughAnObjectAndSlidesAlongIt) {
   // Carry the cube towards a wall that stands in the way, then along it.
   Json objects = {cube("object2", 20, 150, 250),
-                  {{"name", "wall"}, {"shape", "box"}, {"size", {10, 120, 18}},
-                   {"position", {200, 250, 0}}, {"movable", false}}};
+                  {{"name", "wall"},
+                   {"shape", "box"},
+                   {"size", {10, 120, 18}},
+                   {"position", {200, 250, 0}},
+                   {"movable", false}}};
   auto session = make(scene_json(objects, Vector3d(0.15, 0.25, 0.12)));
   TraceBuilder trace(session->robot(), session->state().q);
   trace.hold(0.05, 1.0)
@@ -219,9 +238,15 @@ TEST_F(Session, AHeldBoxPushedIntoACornerEndsTouchingBothPlates) {
   // Two plates standing at right angles form a corner; the pole is pushed past it.
   Json objects = {
       {{"name", "object6"}, {"shape", "box"}, {"size", {20, 20, 80}}, {"position", {120, 220, 0}}},
-      {{"name", "object4"}, {"shape", "box"}, {"size", {100, 10, 30}}, {"position", {180, 290, 0}},
+      {{"name", "object4"},
+       {"shape", "box"},
+       {"size", {100, 10, 30}},
+       {"position", {180, 290, 0}},
        {"movable", false}},
-      {{"name", "object5"}, {"shape", "box"}, {"size", {10, 100, 30}}, {"position", {235, 235, 0}},
+      {{"name", "object5"},
+       {"shape", "box"},
+       {"size", {10, 100, 30}},
+       {"position", {235, 235, 0}},
        {"movable", false}}};
   auto session = make(scene_json(objects, Vector3d(0.12, 0.22, 0.12)));
   TraceBuilder trace(session->robot(), session->state().q);
@@ -252,7 +277,8 @@ TEST_F(Session, ShortDropoutsKeepTheBindingLongOnesReleaseIt) {
   EXPECT_GT(session->counters().dropouts, 20);
   TraceBuilder t2 = trace;
   t2.dropout(0.8);
-  for (size_t i = trace.samples().size(); i < t2.samples().size(); ++i) session->step(t2.samples()[i]);
+  for (size_t i = trace.samples().size(); i < t2.samples().size(); ++i)
+    session->step(t2.samples()[i]);
   EXPECT_FALSE(session->state().bound);
 }
 
@@ -261,7 +287,8 @@ TEST_F(Session, ScenesOverlappingAtTheStartAreRefused) {
     make(scene_json({cube("a", 30, 300, 200), cube("b", 30, 310, 210)}));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("test-scene.json: objects[1]: \"b\" overlaps \"a\" by", 0), 0u)
+    EXPECT_EQ(
+        std::string(e.what()).rfind("test-scene.json: objects[1]: \"b\" overlaps \"a\" by", 0), 0u)
         << e.what();
   }
   try {

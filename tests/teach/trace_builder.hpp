@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "vdt/hand/trace.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/hand/trace.hpp"
 #include "vdt/robot/kinematics.hpp"
 
 namespace vdt::test {
@@ -33,7 +33,8 @@ class TraceBuilder {
       const double s = static_cast<double>(i) / n;
       Isometry3d X = Isometry3d::Identity();
       X.translation() = from.translation() + s * (X_WT.translation() - from.translation());
-      X.linear() = Quaterniond(from.linear()).slerp(s, Quaterniond(X_WT.linear())).toRotationMatrix();
+      X.linear() =
+          Quaterniond(from.linear()).slerp(s, Quaterniond(X_WT.linear())).toRotationMatrix();
       push(X, flex);
     }
     X_WT_ = X_WT;
@@ -78,7 +79,8 @@ class TraceBuilder {
     s.t = next_t();
     s.X_WP = X_WT * X_PT_.inverse();
     s.flex_count = 5;
-    for (int i = 0; i < 5; ++i) s.flex[i] = flex;
+    for (int i = 0; i < 5; ++i)
+      s.flex[i] = flex;
     samples_.push_back(s);
   }
 

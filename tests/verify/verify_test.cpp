@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "teach/trace_builder.hpp"
-#include "vdt/program/refine.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
 
 namespace vdt {
@@ -18,16 +18,26 @@ class Verify : public ::testing::Test {
     robot = load_robot_model("rv-m1");
     q0 = ik(Vector3d(0.25, 0.25, 0.12));
     Json joints = Json::array();
-    for (double q : q0) joints.push_back(rad_to_deg(q));
-    scene_json = {
-        {"format", "vdt-scene"},
-        {"version", 1},
-        {"units", {{"length", "mm"}, {"angle", "deg"}}},
-        {"robot", {{"model", "rv-m1"}, {"joints", joints}}},
-        {"objects",
-         {{{"name", "object1"}, {"shape", "box"}, {"size", {30, 30, 30}}, {"position", {300, 200, 0}}},
-          {{"name", "object2"}, {"shape", "box"}, {"size", {20, 20, 20}}, {"position", {250, 250, 0}}}}},
-        {"goals", {{{"type", "on_top_of"}, {"object", "object2"}, {"support", "object1"}, {"tolerance", 1}}}}};
+    for (double q : q0)
+      joints.push_back(rad_to_deg(q));
+    scene_json = {{"format", "vdt-scene"},
+                  {"version", 1},
+                  {"units", {{"length", "mm"}, {"angle", "deg"}}},
+                  {"robot", {{"model", "rv-m1"}, {"joints", joints}}},
+                  {"objects",
+                   {{{"name", "object1"},
+                     {"shape", "box"},
+                     {"size", {30, 30, 30}},
+                     {"position", {300, 200, 0}}},
+                    {{"name", "object2"},
+                     {"shape", "box"},
+                     {"size", {20, 20, 20}},
+                     {"position", {250, 250, 0}}}}},
+                  {"goals",
+                   {{{"type", "on_top_of"},
+                     {"object", "object2"},
+                     {"support", "object1"},
+                     {"tolerance", 1}}}}};
     scene = parse_scene(scene_json, "verify-scene.json");
   }
 
@@ -66,8 +76,12 @@ class Verify : public ::testing::Test {
 };
 
 TEST_F(Verify, AGoodPickAndPlacePasses) {
-  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.25, 0.25, 0.1},
-                               {0.30, 0.20, 0.1}, {0.30, 0.20, 0.036}, {0.30, 0.20, 0.12}});
+  Program p = program_through({{0.25, 0.25, 0.12},
+                               {0.25, 0.25, 0.005},
+                               {0.25, 0.25, 0.1},
+                               {0.30, 0.20, 0.1},
+                               {0.30, 0.20, 0.036},
+                               {0.30, 0.20, 0.12}});
   event(p, 1, GripperAction::Close, "object2");
   event(p, 4, GripperAction::Open, "object2");
   const VerifyReport r = verify_program(p, scene, robot);
@@ -86,8 +100,8 @@ TEST_F(Verify, AGoodPickAndPlacePasses) {
 TEST_F(Verify, ACollisionIsReportedWithPartsAndDepth) {
   // Pick object2, then carry it low through object1.
   // (3 mm above the table: joint interpolation sags a little below the chord.)
-  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.25, 0.25, 0.008},
-                               {0.30, 0.20, 0.008}});
+  Program p = program_through(
+      {{0.25, 0.25, 0.12}, {0.25, 0.25, 0.005}, {0.25, 0.25, 0.008}, {0.30, 0.20, 0.008}});
   event(p, 1, GripperAction::Close, "object2");
   const VerifyReport r = verify_program(p, scene, robot);
   ASSERT_FALSE(r.ok());
@@ -161,7 +175,8 @@ TEST_F(Verify, AGraspOfNothingAndAnUnmetGoalFail) {
   const VerifyReport r = verify_program(p, scene, robot);
   ASSERT_FALSE(r.ok());
   bool grasp = false;
-  for (const auto& pr : r.problems) grasp = grasp || pr.kind == "grasp";
+  for (const auto& pr : r.problems)
+    grasp = grasp || pr.kind == "grasp";
   EXPECT_TRUE(grasp);
   EXPECT_FALSE(r.goals[0].met);
   EXPECT_GT(r.goals[0].error, 0.05);
@@ -179,11 +194,13 @@ TEST_F(Verify, ReplayingWhatTeachingRecordedReproducesItsFinalPoses) {
       .move_to(Vector3d(0.30, 0.20, 0.037), kDown, 0, 1.0, 1.0)
       .key(false, 1.0)
       .move_to(Vector3d(0.30, 0.20, 0.12), kDown, 0, 1.0, 1.0);
-  for (const auto& s : trace.samples()) session.step(s);
+  for (const auto& s : trace.samples())
+    session.step(s);
   const VerifyReport r = verify_program(session.program(), scene, robot);
   EXPECT_TRUE(r.ok()) << report_to_json(r, scene).dump(2);
   for (size_t i = 0; i < scene.objects.size(); ++i)
-    EXPECT_LT((r.final_object_poses[i].translation() - session.object_pose(static_cast<int>(i)).translation())
+    EXPECT_LT((r.final_object_poses[i].translation() -
+               session.object_pose(static_cast<int>(i)).translation())
                   .norm(),
               1e-4);
 }
@@ -191,8 +208,11 @@ TEST_F(Verify, ReplayingWhatTeachingRecordedReproducesItsFinalPoses) {
 TEST_F(Verify, RefinementKeepsAPointWhoseShortcutWouldCollide) {
   // Over a wall and down the other side; a huge tolerance would cut the corner.
   Json j = scene_json;
-  j["objects"].push_back({{"name", "wall"}, {"shape", "box"}, {"size", {80, 10, 60}},
-                          {"position", {150, 300, 0}}, {"movable", false}});
+  j["objects"].push_back({{"name", "wall"},
+                          {"shape", "box"},
+                          {"size", {80, 10, 60}},
+                          {"position", {150, 300, 0}},
+                          {"movable", false}});
   const Scene s = parse_scene(j, "wall.json");
   Program p = program_through(
       {{0.15, 0.25, 0.03}, {0.15, 0.25, 0.16}, {0.15, 0.35, 0.16}, {0.15, 0.35, 0.03}});
@@ -211,10 +231,23 @@ TEST_F(Verify, TouchingAndInsideGoals) {
   Json j = scene_json;
   j["objects"] = {
       {{"name", "pole"}, {"shape", "box"}, {"size", {20, 20, 40}}, {"position", {200, 245, 0}}},
-      {{"name", "plate"}, {"shape", "box"}, {"size", {100, 10, 30}}, {"position", {200, 260, 0}}, {"movable", false}},
-      {{"name", "shaft"}, {"shape", "cylinder"}, {"radius", 14}, {"length", 30}, {"position", {0, 300, 20}}},
-      {{"name", "block"}, {"shape", "block_with_hole"}, {"size", {80, 80, 120}}, {"hole_radius", 14.5},
-       {"hole_depth", 100}, {"position", {0, 300, 0}}, {"movable", false}}};
+      {{"name", "plate"},
+       {"shape", "box"},
+       {"size", {100, 10, 30}},
+       {"position", {200, 260, 0}},
+       {"movable", false}},
+      {{"name", "shaft"},
+       {"shape", "cylinder"},
+       {"radius", 14},
+       {"length", 30},
+       {"position", {0, 300, 20}}},
+      {{"name", "block"},
+       {"shape", "block_with_hole"},
+       {"size", {80, 80, 120}},
+       {"hole_radius", 14.5},
+       {"hole_depth", 100},
+       {"position", {0, 300, 0}},
+       {"movable", false}}};
   j["goals"] = {{{"type", "touching"}, {"object", "pole"}, {"with", {"plate"}}, {"tolerance", 0.1}},
                 {{"type", "inside"}, {"object", "shaft"}, {"hole", "block"}, {"tolerance", 0.1}}};
   const Scene s = parse_scene(j, "goals.json");

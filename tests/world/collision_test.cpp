@@ -46,7 +46,8 @@ class Collision : public ::testing::Test {
 };
 
 TEST_F(Collision, BoxesCollideSymmetricallyAndMeasureDistance) {
-  CollisionWorld w(robot, {box("a", {20, 20, 20}, {300, 0, 0}), box("b", {20, 20, 20}, {330, 0, 0})});
+  CollisionWorld w(robot,
+                   {box("a", {20, 20, 20}, {300, 0, 0}), box("b", {20, 20, 20}, {330, 0, 0})});
   const int a = w.object_body(0), b = w.object_body(1);
   EXPECT_FALSE(w.collide(a, b));
   EXPECT_NEAR(w.distance(a, b), 0.010, 1e-9);
@@ -59,17 +60,18 @@ TEST_F(Collision, BoxesCollideSymmetricallyAndMeasureDistance) {
 }
 
 TEST_F(Collision, TableClearanceOfTiltedShapes) {
-  CollisionWorld w(robot, {box("a", {20, 20, 20}, {300, 0, 0}), cylinder("c", 10, 40, {0, 300, 0})});
+  CollisionWorld w(robot,
+                   {box("a", {20, 20, 20}, {300, 0, 0}), cylinder("c", 10, 40, {0, 300, 0})});
   EXPECT_NEAR(w.table_clearance(w.object_body(0)), 0, 1e-12);
   EXPECT_FALSE(w.collide(w.object_body(0), kTable));
   // Turn the box 45 deg about x about its centre: its lowest edge dips by 10(sqrt2 - 1) mm.
-  w.set_pose(w.object_body(0), make_pose(Vector3d(0.3, 0, 0.01), rot_x(kPi / 4)) *
-                                    make_pose(Vector3d(0, 0, -0.01)));
+  w.set_pose(w.object_body(0),
+             make_pose(Vector3d(0.3, 0, 0.01), rot_x(kPi / 4)) * make_pose(Vector3d(0, 0, -0.01)));
   EXPECT_NEAR(w.table_clearance(w.object_body(0)), -0.01 * (std::sqrt(2.0) - 1), 1e-12);
   EXPECT_TRUE(w.collide(w.object_body(0), kTable));
   // A cylinder lying on its side at height r touches the table.
-  w.set_pose(w.object_body(1), make_pose(Vector3d(0, 0.3, 0.01), rot_x(kPi / 2)) *
-                                    make_pose(Vector3d(0, 0, -0.02)));
+  w.set_pose(w.object_body(1),
+             make_pose(Vector3d(0, 0.3, 0.01), rot_x(kPi / 2)) * make_pose(Vector3d(0, 0, -0.02)));
   EXPECT_NEAR(w.table_clearance(w.object_body(1)), 0.0, 1e-12);
 }
 
@@ -103,7 +105,8 @@ TEST_F(Collision, QueriesAreSymmetricOnSeededRandomPoses) {
   for (int i = 0; i < 500; ++i) {
     const int a = w.object_body(static_cast<int>(rng() % 3));
     int b = w.object_body(static_cast<int>(rng() % 3));
-    if (a == b) continue;
+    if (a == b)
+      continue;
     w.set_pose(a, make_pose(w.pose(b).translation() + Vector3d(pos(rng), pos(rng), pos(rng)),
                             rpy_to_matrix(Vector3d(ang(rng), ang(rng), ang(rng)))));
     EXPECT_EQ(w.collide(a, b), w.collide(b, a));

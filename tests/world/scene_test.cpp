@@ -62,7 +62,9 @@ TEST(Scene, MalformedScenesNameFileFieldAndValue) {
             "s.json: objects[1].name: duplicate object name \"object1\"");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["mass"] = 1; }),
             "s.json: objects[0].mass: unknown field");
-  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["position"] = {1, "x", 2}; }),
+  EXPECT_EQ(error_after([](Json& j) {
+              j["objects"][0]["position"] = {1, "x", 2};
+            }),
             "s.json: objects[0].position[1]: expected a number, got \"x\"");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["radius"] = "wide"; }),
             "s.json: objects[2].radius: expected a number, got \"wide\"");
@@ -75,12 +77,15 @@ TEST(Scene, MalformedScenesNameFileFieldAndValue) {
             "s.json: units.length: unsupported unit \"m\", expected \"mm\"");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][3]["hole_radius"] = 45; }),
             "s.json: objects[3].hole_radius: the hole must fit inside the block's top face");
-  EXPECT_EQ(error_after([](Json& j) { j["robot"]["joints"] = {0, 0, 0}; }),
+  EXPECT_EQ(error_after([](Json& j) {
+              j["robot"]["joints"] = {0, 0, 0};
+            }),
             "s.json: robot.joints: expected 5 numbers, got 3");
   EXPECT_EQ(error_after([](Json& j) { j.erase("objects"); }),
             "s.json: objects: missing required field");
-  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["aux_lines"] = "some"; }),
-            "s.json: objects[0].aux_lines: unknown value \"some\", expected one of \"auto\", \"none\"");
+  EXPECT_EQ(
+      error_after([](Json& j) { j["objects"][0]["aux_lines"] = "some"; }),
+      "s.json: objects[0].aux_lines: unknown value \"some\", expected one of \"auto\", \"none\"");
 }
 
 TEST(Scene, NonFiniteNumbersAreRefused) {

@@ -14,13 +14,15 @@ namespace vdt {
 void write_file_atomically(const std::string& path, const std::string& contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError({path, 0, ""}, std::string("cannot write: ") + std::strerror(errno));
+  if (fd < 0)
+    throw InputError({path, 0, ""}, std::string("cannot write: ") + std::strerror(errno));
   // Write everything, then flush to disk before the rename makes it visible.
   size_t done = 0;
   while (done < contents.size()) {
     const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
     if (n < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR)
+        continue;
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());

@@ -9,7 +9,8 @@ std::string InputLocation::to_string() const {
     out.append(std::to_string(line));
   }
   if (!field.empty()) {
-    if (!out.empty()) out.append(": ");
+    if (!out.empty())
+      out.append(": ");
     out.append(field);
   }
   return out;
@@ -18,7 +19,8 @@ std::string InputLocation::to_string() const {
 namespace {
 std::string compose(const InputLocation& where, const std::string& what) {
   std::string out = where.to_string();
-  if (out.empty()) return what;
+  if (out.empty())
+    return what;
   out.append(": ");
   out.append(what);
   return out;

@@ -14,11 +14,16 @@ std::string join_field(const std::string& parent, const std::string& key) {
 }
 
 const char* type_name(const Json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_number()) return "a number";
-  if (v.is_string()) return "a string";
-  if (v.is_array()) return "an array";
+  if (v.is_null())
+    return "null";
+  if (v.is_boolean())
+    return "a boolean";
+  if (v.is_number())
+    return "a number";
+  if (v.is_string())
+    return "a string";
+  if (v.is_array())
+    return "an array";
   return "an object";
 }
 
@@ -27,7 +32,8 @@ const char* type_name(const Json& v) {
 std::string describe_json(const Json& value) {
   if (value.is_string() || value.is_number() || value.is_boolean() || value.is_null()) {
     std::string s = value.dump();
-    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    if (s.size() > 60)
+      s = s.substr(0, 57) + "...";
     return s;
   }
   return type_name(value);
@@ -45,19 +51,22 @@ Json parse_json(const std::string& text, const InputLocation& where) {
     }
     std::string msg = e.what();
     // nlohmann prefixes "[json.exception.parse_error.101] parse error at line ..: "
-    if (auto pos = msg.find("parse error"); pos != std::string::npos) msg = msg.substr(pos);
+    if (auto pos = msg.find("parse error"); pos != std::string::npos)
+      msg = msg.substr(pos);
     throw InputError(at, "invalid JSON: " + msg);
   } catch (const Json::exception& e) {
     // e.g. a number too large for a double (1e999)
     std::string msg = e.what();
-    if (auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
+    if (auto pos = msg.find("] "); pos != std::string::npos)
+      msg = msg.substr(pos + 2);
     throw InputError(where, "invalid JSON: " + msg);
   }
 }
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, ""}, "cannot open file");
+  if (!in)
+    throw InputError({path, 0, ""}, "cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -91,23 +100,29 @@ bool JsonReader::has(const std::string& key) const {
 const Json& JsonReader::require(const std::string& key) const {
   seen_.insert(key);
   auto it = value_.find(key);
-  if (it == value_.end()) fail(key, "missing required field");
+  if (it == value_.end())
+    fail(key, "missing required field");
   return *it;
 }
 
-const Json& JsonReader::raw(const std::string& key) const { return require(key); }
+const Json& JsonReader::raw(const std::string& key) const {
+  return require(key);
+}
 
 JsonReader JsonReader::object(const std::string& key) const {
   const Json& v = require(key);
-  if (!v.is_object()) fail(key, std::string("expected an object, got ") + describe_json(v));
+  if (!v.is_object())
+    fail(key, std::string("expected an object, got ") + describe_json(v));
   return JsonReader(v, at(key));
 }
 
 double JsonReader::number(const std::string& key) const {
   const Json& v = require(key);
-  if (!v.is_number()) fail(key, std::string("expected a number, got ") + describe_json(v));
+  if (!v.is_number())
+    fail(key, std::string("expected a number, got ") + describe_json(v));
   const double d = v.get<double>();
-  if (!std::isfinite(d)) fail(key, "expected a finite number, got " + describe_json(v));
+  if (!std::isfinite(d))
+    fail(key, "expected a finite number, got " + describe_json(v));
   return d;
 }
 
@@ -120,13 +135,15 @@ int JsonReader::integer(const std::string& key) const {
 
 bool JsonReader::boolean(const std::string& key) const {
   const Json& v = require(key);
-  if (!v.is_boolean()) fail(key, std::string("expected true or false, got ") + describe_json(v));
+  if (!v.is_boolean())
+    fail(key, std::string("expected true or false, got ") + describe_json(v));
   return v.get<bool>();
 }
 
 std::string JsonReader::string(const std::string& key) const {
   const Json& v = require(key);
-  if (!v.is_string()) fail(key, std::string("expected a string, got ") + describe_json(v));
+  if (!v.is_string())
+    fail(key, std::string("expected a string, got ") + describe_json(v));
   return v.get<std::string>();
 }
 
@@ -152,7 +169,8 @@ double JsonReader::positive(const std::string& key) const {
 
 std::vector<double> JsonReader::numbers(const std::string& key, size_t n) const {
   const Json& v = require(key);
-  if (!v.is_array()) fail(key, std::string("expected an array of numbers, got ") + describe_json(v));
+  if (!v.is_array())
+    fail(key, std::string("expected an array of numbers, got ") + describe_json(v));
   if (n != 0 && v.size() != n)
     fail(key, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
   std::vector<double> out;
@@ -160,9 +178,11 @@ std::vector<double> JsonReader::numbers(const std::string& key, size_t n) const 
   for (size_t i = 0; i < v.size(); ++i) {
     const Json& e = v[i];
     const std::string field = key + "[" + std::to_string(i) + "]";
-    if (!e.is_number()) fail(field, std::string("expected a number, got ") + describe_json(e));
+    if (!e.is_number())
+      fail(field, std::string("expected a number, got ") + describe_json(e));
     const double d = e.get<double>();
-    if (!std::isfinite(d)) fail(field, "expected a finite number, got " + describe_json(e));
+    if (!std::isfinite(d))
+      fail(field, "expected a finite number, got " + describe_json(e));
     out.push_back(d);
   }
   return out;
@@ -177,9 +197,11 @@ std::string JsonReader::choice(const std::string& key,
                                const std::vector<std::string>& allowed) const {
   const std::string s = string(key);
   for (const auto& a : allowed)
-    if (s == a) return s;
+    if (s == a)
+      return s;
   std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  for (const auto& a : allowed)
+    list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
   fail(key, "unknown value \"" + s + "\", expected one of " + list);
 }
 
@@ -197,12 +219,12 @@ std::string JsonReader::string_or(const std::string& key, const std::string& fal
 
 void JsonReader::finish() const {
   for (auto it = value_.begin(); it != value_.end(); ++it) {
-    if (!seen_.count(it.key())) fail(it.key(), "unknown field");
+    if (!seen_.count(it.key()))
+      fail(it.key(), "unknown field");
   }
 }
 
-InputLocation element_location(const InputLocation& parent, const std::string& key,
-                               size_t index) {
+InputLocation element_location(const InputLocation& parent, const std::string& key, size_t index) {
   InputLocation loc = parent;
   loc.field = join_field(parent.field, key) + "[" + std::to_string(index) + "]";
   return loc;
@@ -213,11 +235,13 @@ void check_units(const JsonReader& header, const std::string& length_unit,
   const JsonReader units = header.object("units");
   if (!length_unit.empty()) {
     const std::string l = units.string("length");
-    if (l != length_unit) units.fail("length", "unsupported unit \"" + l + "\", expected \"" + length_unit + "\"");
+    if (l != length_unit)
+      units.fail("length", "unsupported unit \"" + l + "\", expected \"" + length_unit + "\"");
   }
   if (!angle_unit.empty()) {
     const std::string a = units.string("angle");
-    if (a != angle_unit) units.fail("angle", "unsupported unit \"" + a + "\", expected \"" + angle_unit + "\"");
+    if (a != angle_unit)
+      units.fail("angle", "unsupported unit \"" + a + "\", expected \"" + angle_unit + "\"");
   }
   units.finish();
 }

@@ -9,7 +9,8 @@ namespace vdt {
 
 double wrap_angle(double angle) {
   double a = std::remainder(angle, 2.0 * kPi);  // in [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
+  if (a <= -kPi)
+    a += 2.0 * kPi;
   return a;
 }
 

@@ -67,39 +67,46 @@ enum Stream : uint64_t { kJudgementStream = 1, kTrackerStream = 2, kTremorStream
 // ---------------------------------------------------------------- constants of the operator
 
 constexpr double kMm = 1e-3;
-constexpr double kFlexOpen = 0.1;         // a relaxed hand
-constexpr double kFlexClosed = 0.9;       // gripping the robot's hand
-constexpr double kFlexRampTime = 0.5;     // closing or opening the hand [s]
-constexpr double kClearance = 0.020;      // transit: everything held or open clears tops by this [m]
-constexpr double kTransportWidth = 0.010; // Fitts target width of a transport [m]
-constexpr double kPreciseWidth = 0.002;   // Fitts target width of a grasp, placement, push [m]
-constexpr double kRotationRadius = 0.10;  // a turn of 1 rad counts as a reach of this [m]
-constexpr double kSettleTime = 0.3;       // pause after a reach before acting [s]
-constexpr double kFingerTipClearance = 0.003;  // lowest finger corner above the table at a grasp [m]
-constexpr double kPlaceGap = 0.002;       // a part is let go this far above its support [m]
-constexpr double kSlideLift = 0.005;      // a part pushed along the table is lifted this much [m]
-constexpr double kPreContact = 0.015;     // the push towards faces starts this far from them [m]
-constexpr double kInsertGrip = 0.010;     // a shaft is gripped this far below its top [m]
-constexpr double kReachMargin = 0.005;    // poses must stay reachable this much further out [m]
-constexpr double kGripMargin = 0.3;       // extra wait for the gripper [s]
+constexpr double kFlexOpen = 0.1;      // a relaxed hand
+constexpr double kFlexClosed = 0.9;    // gripping the robot's hand
+constexpr double kFlexRampTime = 0.5;  // closing or opening the hand [s]
+constexpr double kClearance = 0.020;   // transit: everything held or open clears tops by this [m]
+constexpr double kTransportWidth = 0.010;  // Fitts target width of a transport [m]
+constexpr double kPreciseWidth = 0.002;    // Fitts target width of a grasp, placement, push [m]
+constexpr double kRotationRadius = 0.10;   // a turn of 1 rad counts as a reach of this [m]
+constexpr double kSettleTime = 0.3;        // pause after a reach before acting [s]
+constexpr double kFingerTipClearance =
+    0.003;                              // lowest finger corner above the table at a grasp [m]
+constexpr double kPlaceGap = 0.002;     // a part is let go this far above its support [m]
+constexpr double kSlideLift = 0.005;    // a part pushed along the table is lifted this much [m]
+constexpr double kPreContact = 0.015;   // the push towards faces starts this far from them [m]
+constexpr double kInsertGrip = 0.010;   // a shaft is gripped this far below its top [m]
+constexpr double kReachMargin = 0.005;  // poses must stay reachable this much further out [m]
+constexpr double kGripMargin = 0.3;     // extra wait for the gripper [s]
 
 // Palm on the robot's hand: the palm lies on the hand's back (its +z face),
 // 2 mm into it so the boxes touch, centred over the hand's length.
-Isometry3d palm_in_flange() { return make_pose(Vector3d(0.0325, 0, 0.031)); }
+Isometry3d palm_in_flange() {
+  return make_pose(Vector3d(0.0325, 0, 0.031));
+}
 
 double wrap_period(double a, double period) {
   return a - period * std::floor(a / period + 0.5);
 }
 
 // Yaw [rad] of a horizontal direction.
-double yaw_of(const Vector3d& v) { return std::atan2(v.y(), v.x()); }
+double yaw_of(const Vector3d& v) {
+  return std::atan2(v.y(), v.x());
+}
 
 // World position of an object's top-face centre (objects stand upright).
 Vector3d top_centre(const SceneObject& o, const Isometry3d& X_WO) {
   return X_WO * Vector3d(0, 0, o.height());
 }
 
-bool upright(const Isometry3d& X_WO) { return X_WO.linear().col(2).z() > 1.0 - 1e-9; }
+bool upright(const Isometry3d& X_WO) {
+  return X_WO.linear().col(2).z() > 1.0 - 1e-9;
+}
 
 // ---------------------------------------------------------------- the planner
 
@@ -112,16 +119,23 @@ class Planner {
         judgement_(splitmix64(options.seed ^ kJudgementStream)),
         world_(robot, scene.objects),
         rules_(robot, world_) {
-    if (!(options.rate_hz > 0)) bad("rate_hz", options.rate_hz, "must be positive");
-    if (options.tracker_noise_mm < 0) bad("tracker_noise_mm", options.tracker_noise_mm, "must be >= 0");
-    if (options.tracker_noise_deg < 0) bad("tracker_noise_deg", options.tracker_noise_deg, "must be >= 0");
-    if (options.tremor_mm < 0) bad("tremor_mm", options.tremor_mm, "must be >= 0");
-    if (options.judgement_mm < 0) bad("judgement_mm", options.judgement_mm, "must be >= 0");
+    if (!(options.rate_hz > 0))
+      bad("rate_hz", options.rate_hz, "must be positive");
+    if (options.tracker_noise_mm < 0)
+      bad("tracker_noise_mm", options.tracker_noise_mm, "must be >= 0");
+    if (options.tracker_noise_deg < 0)
+      bad("tracker_noise_deg", options.tracker_noise_deg, "must be >= 0");
+    if (options.tremor_mm < 0)
+      bad("tremor_mm", options.tremor_mm, "must be >= 0");
+    if (options.judgement_mm < 0)
+      bad("judgement_mm", options.judgement_mm, "must be >= 0");
     if (!(options.tremor_low_hz > 0 && options.tremor_high_hz >= options.tremor_low_hz))
       bad("tremor_low_hz", options.tremor_low_hz, "needs 0 < tremor_low_hz <= tremor_high_hz");
-    if (!(options.grip_speed_mm_s > 0)) bad("grip_speed_mm_s", options.grip_speed_mm_s, "must be positive");
+    if (!(options.grip_speed_mm_s > 0))
+      bad("grip_speed_mm_s", options.grip_speed_mm_s, "must be positive");
     frames_.resize(robot_);
-    for (const SceneObject& o : scene_.objects) believed_.push_back(o.X_WO);
+    for (const SceneObject& o : scene_.objects)
+      believed_.push_back(o.X_WO);
     q_ = scene_.initial_joints;
     X_WT_ = tool_pose(robot_, q_);
     // The palm is put on the robot's hand, so the tool in the palm is known.
@@ -135,18 +149,30 @@ class Planner {
 
   OperatorPlan run() {
     // Recognise the task from the goals.
-    if (scene_.goals.empty()) fail("goals", "the scene states no goal, so the operator has no task");
+    if (scene_.goals.empty())
+      fail("goals", "the scene states no goal, so the operator has no task");
     const GoalType type = scene_.goals.front().type;
     for (const Goal& g : scene_.goals)
       if (g.type != type || (type != GoalType::OnTopOf && scene_.goals.size() > 1))
-        fail("goals", "the operator plans a chain of \"on_top_of\" goals, or one \"touching\" or "
-                      "one \"inside\" goal, not this mix");
+        fail("goals",
+             "the operator plans a chain of \"on_top_of\" goals, or one \"touching\" or "
+             "one \"inside\" goal, not this mix");
     begin();
     switch (type) {
-      case GoalType::OnTopOf: result_.task = "on_top_of"; stack(); break;
-      case GoalType::Touching: result_.task = "touching"; push_into(scene_.goals.front()); break;
-      case GoalType::Inside: result_.task = "inside"; insert(scene_.goals.front()); break;
-      case GoalType::At: fail("goals[0].type", "the operator cannot plan an \"at\" goal");
+      case GoalType::OnTopOf:
+        result_.task = "on_top_of";
+        stack();
+        break;
+      case GoalType::Touching:
+        result_.task = "touching";
+        push_into(scene_.goals.front());
+        break;
+      case GoalType::Inside:
+        result_.task = "inside";
+        insert(scene_.goals.front());
+        break;
+      case GoalType::At:
+        fail("goals[0].type", "the operator cannot plan an \"at\" goal");
     }
     finish();
     result_.X_PT = X_PT_;
@@ -165,7 +191,8 @@ class Planner {
   }
   std::string mm(const Vector3d& p) const {
     char b[96];
-    std::snprintf(b, sizeof b, "(%.1f, %.1f, %.1f) mm", m_to_mm(p.x()), m_to_mm(p.y()), m_to_mm(p.z()));
+    std::snprintf(b, sizeof b, "(%.1f, %.1f, %.1f) mm", m_to_mm(p.x()), m_to_mm(p.y()),
+                  m_to_mm(p.z()));
     return b;
   }
 
@@ -183,14 +210,16 @@ class Planner {
 
   void hold(double seconds) {
     const int n = std::max(1, static_cast<int>(std::lround(seconds * options_.rate_hz)));
-    for (int i = 0; i < n; ++i) emit(flex_);
+    for (int i = 0; i < n; ++i)
+      emit(flex_);
   }
 
   // A minimum-jerk reach of the palm (position straight, orientation by slerp).
   void reach_palm(const Isometry3d& X_WP_goal, double width) {
     const Isometry3d from = X_WP_;
     const double angle = rotation_angle_between(from.linear(), X_WP_goal.linear());
-    const double distance = (X_WP_goal.translation() - from.translation()).norm() + kRotationRadius * angle;
+    const double distance =
+        (X_WP_goal.translation() - from.translation()).norm() + kRotationRadius * angle;
     const double duration = reach_duration(distance, width, options_);
     const int n = std::max(1, static_cast<int>(std::lround(duration * options_.rate_hz)));
     const Quaterniond q0(from.linear()), q1(X_WP_goal.linear());
@@ -222,9 +251,7 @@ class Planner {
     flex_ = to;
   }
 
-  void press(bool close) {
-    emit(flex_, close, !close);
-  }
+  void press(bool close) { emit(flex_, close, !close); }
 
   // ------------------------------------------------------------ kinematics and checks
 
@@ -237,11 +264,13 @@ class Planner {
   // nothing when it is out of reach (also `kReachMargin` further out).
   std::optional<ToolTarget> tool_at(const Vector3d& p_WT, double pitch, double roll) const {
     const IkResult ik = solve_ik(robot_, Pose5{p_WT, pitch, roll}, q_);
-    if (!ik.ok()) return std::nullopt;
+    if (!ik.ok())
+      return std::nullopt;
     Vector3d out(p_WT.x(), p_WT.y(), 0);
     if (out.norm() > 1e-9) {
       out = out.normalized() * kReachMargin;
-      if (!solve_ik(robot_, Pose5{p_WT + out, pitch, roll}, q_).ok()) return std::nullopt;
+      if (!solve_ik(robot_, Pose5{p_WT + out, pitch, roll}, q_).ok())
+        return std::nullopt;
     }
     return ToolTarget{tool_pose(robot_, ik.q), ik.q};
   }
@@ -253,7 +282,8 @@ class Planner {
     world_.set_robot(frames_);
     for (size_t i = 0; i < believed_.size(); ++i)
       world_.set_pose(world_.object_body(static_cast<int>(i)), believed_[i]);
-    if (held >= 0) world_.set_pose(world_.object_body(held), frames_.X_WT * X_TO);
+    if (held >= 0)
+      world_.set_pose(world_.object_body(held), frames_.X_WT * X_TO);
     return !rules_.first_collision(world_, held).has_value();
   }
 
@@ -291,7 +321,8 @@ class Planner {
     const bool down = std::abs(pitch + kPi / 2) < 1e-9;
     if (o.shape == ObjectShape::Cylinder) {
       out.push_back({0.0, 2 * o.radius});
-      if (down) out.push_back({kPi / 2, 2 * o.radius});
+      if (down)
+        out.push_back({kPi / 2, 2 * o.radius});
       return out;
     }
     const Vector3d x_O = believed_[i].linear().col(0);
@@ -305,13 +336,17 @@ class Planner {
              : std::vector<double>{0.0, kPi};
     for (double roll : candidates) {
       const Vector3d y_T = closing_axis(p, pitch, roll);
-      if (std::abs(y_T.z()) > 1e-6) continue;
+      if (std::abs(y_T.z()) > 1e-6)
+        continue;
       const double along_x = std::abs(y_T.dot(x_O));
-      if (along_x > std::cos(deg_to_rad(1.0))) out.push_back({roll, o.size.x()});
-      else if (along_x < std::sin(deg_to_rad(1.0))) out.push_back({roll, o.size.y()});
+      if (along_x > std::cos(deg_to_rad(1.0)))
+        out.push_back({roll, o.size.x()});
+      else if (along_x < std::sin(deg_to_rad(1.0)))
+        out.push_back({roll, o.size.y()});
     }
-    std::stable_sort(out.begin(), out.end(),
-                     [](const auto& a, const auto& b) { return std::abs(a.first) < std::abs(b.first); });
+    std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+      return std::abs(a.first) < std::abs(b.first);
+    });
     return out;
   }
 
@@ -341,17 +376,21 @@ class Planner {
   template <typename PlaceOk>
   Grasp choose_grasp(int i, const Vector3d& e, double grip_height_override, PlaceOk&& place_ok) {
     const SceneObject& o = scene_.objects[i];
-    if (!o.movable) fail("goals", "object \"" + o.name + "\" is not movable");
-    if (!upright(believed_[i])) fail("goals", "object \"" + o.name + "\" does not stand upright");
+    if (!o.movable)
+      fail("goals", "object \"" + o.name + "\" is not movable");
+    if (!upright(believed_[i]))
+      fail("goals", "object \"" + o.name + "\" does not stand upright");
     const Vector3d p_O = believed_[i].translation();
     for (int pitch_deg = -90; pitch_deg <= -45; pitch_deg += 5) {
       const double pitch = deg_to_rad(pitch_deg);
       const double drop = finger_drop(pitch);
       double g = std::max(kFingerTipClearance + drop, o.height() - (finger_length_ - 0.005));
-      if (grip_height_override > 0) g = std::max(g, grip_height_override);
+      if (grip_height_override > 0)
+        g = std::max(g, grip_height_override);
       const Vector3d p_grasp = p_O + e + Vector3d(0, 0, g);
       for (const auto& [roll, width] : grip_rolls(i, p_grasp, pitch)) {
-        if (width > robot_.max_opening - 0.004) continue;
+        if (width > robot_.max_opening - 0.004)
+          continue;
         Grasp c;
         c.pitch = pitch;
         c.roll = roll;
@@ -360,7 +399,8 @@ class Planner {
         const auto at = tool_at(p_grasp, pitch, roll);
         const Vector3d p_above(p_grasp.x(), p_grasp.y(), highest_top(-1) + kClearance + drop);
         const auto above = tool_at(p_above, pitch, roll);
-        if (!at || !above) continue;
+        if (!at || !above)
+          continue;
         // The open gripper comes down free of everything (checked at a few heights).
         bool free = true;
         for (int k = 0; k <= 4 && free; ++k) {
@@ -368,11 +408,13 @@ class Planner {
           const auto t = tool_at(p, pitch, roll);
           free = t && free_at(t->q, robot_.max_opening, -1, Isometry3d::Identity());
         }
-        if (!free) continue;
+        if (!free)
+          continue;
         c.at = *at;
         c.above = *above;
         c.X_TO = at->X_WT.inverse() * believed_[i];
-        if (place_ok(c)) return c;
+        if (place_ok(c))
+          return c;
       }
     }
     fail("goals", "no pitch between -90 and -45 deg reaches object \"" + o.name + "\" at " +
@@ -380,13 +422,15 @@ class Planner {
   }
 
   // Lifts straight up to z (if lower), then goes to above p (at z).
-  void transit(const Vector3d& p, double z, double pitch, double roll, double width = kTransportWidth) {
+  void transit(const Vector3d& p, double z, double pitch, double roll,
+               double width = kTransportWidth) {
     if (X_WT_.translation().z() < z - 1e-9) {
       Vector3d up = X_WT_.translation();
       up.z() = z;
       const Pose5 now = tool_pose5(robot_, q_);
       const auto t = tool_at(up, now.pitch, now.roll);
-      if (!t) fail("goals", "cannot lift the tool to " + mm(up));
+      if (!t)
+        fail("goals", "cannot lift the tool to " + mm(up));
       reach_tool(t->X_WT, t->q, kTransportWidth);
     }
     go(Vector3d(p.x(), p.y(), z), pitch, roll, width);
@@ -394,7 +438,8 @@ class Planner {
 
   void go(const Vector3d& p_WT, double pitch, double roll, double width) {
     const auto t = tool_at(p_WT, pitch, roll);
-    if (!t) fail("goals", "the tool cannot reach " + mm(p_WT));
+    if (!t)
+      fail("goals", "the tool cannot reach " + mm(p_WT));
     reach_tool(t->X_WT, t->q, width);
   }
 
@@ -423,7 +468,8 @@ class Planner {
   // tops) or with the open gripper.
   double transit_z(double pitch) const {
     if (held_ >= 0)
-      return highest_top(held_) + kClearance - (X_WT_ * X_TO_).translation().z() + X_WT_.translation().z();
+      return highest_top(held_) + kClearance - (X_WT_ * X_TO_).translation().z() +
+             X_WT_.translation().z();
     return highest_top(-1) + kClearance + finger_drop(pitch);
   }
 
@@ -455,13 +501,15 @@ class Planner {
   // will not move any more.
   void stack() {
     std::vector<const Goal*> pending;
-    for (const Goal& g : scene_.goals) pending.push_back(&g);
+    for (const Goal& g : scene_.goals)
+      pending.push_back(&g);
     while (!pending.empty()) {
       auto ready = std::find_if(pending.begin(), pending.end(), [&](const Goal* g) {
         return std::none_of(pending.begin(), pending.end(),
                             [&](const Goal* h) { return h->object == g->support; });
       });
-      if (ready == pending.end()) fail("goals", "the \"on_top_of\" goals form a cycle");
+      if (ready == pending.end())
+        fail("goals", "the \"on_top_of\" goals form a cycle");
       const Goal& g = **ready;
       pending.erase(ready);
       place_on(scene_.find(g.object), scene_.find(g.support));
@@ -470,7 +518,8 @@ class Planner {
 
   void place_on(int i, int support) {
     const SceneObject& s = scene_.objects[support];
-    if (!upright(believed_[support])) fail("goals", "support \"" + s.name + "\" does not stand upright");
+    if (!upright(believed_[support]))
+      fail("goals", "support \"" + s.name + "\" does not stand upright");
     const Vector3d e_grasp = judge();
     const Vector3d e_place = judge();
     // Where the part goes: its bottom on the support's top (as the operator
@@ -480,7 +529,8 @@ class Planner {
     std::optional<ToolTarget> place, place_above;
     const Grasp c = choose_grasp(i, e_grasp, -1, [&](const Grasp& g) {
       place = tool_for_object(p_release, g.pitch, g.roll, g.X_TO);
-      if (!place) return false;
+      if (!place)
+        return false;
       const Vector3d up(place->X_WT.translation().x(), place->X_WT.translation().y(),
                         highest_top(i) + kClearance + g.grip_height);
       place_above = tool_at(up, g.pitch, g.roll);
@@ -501,7 +551,8 @@ class Planner {
   void push_into(const Goal& goal) {
     const int i = scene_.find(goal.object);
     const SceneObject& o = scene_.objects[i];
-    if (o.shape != ObjectShape::Box) fail("goals[0].object", "the operator pushes boxes only");
+    if (o.shape != ObjectShape::Box)
+      fail("goals[0].object", "the operator pushes boxes only");
     const Vector3d e_grasp = judge();
     // The target: the part turned like the first face's object, moved against each face.
     const int first = scene_.find(goal.with.front());
@@ -535,10 +586,12 @@ class Planner {
       }
     }
     Vector3d away = Vector3d::Zero();
-    for (const Vector3d& n : normals) away += n;
+    for (const Vector3d& n : normals)
+      away += n;
     Vector3d p_pre = p + kPreContact * away;
     Vector3d p_aim = p + judge();
-    if (options_.aim_past_contacts) p_aim -= mm_to_m(options_.aim_past_mm) * away;
+    if (options_.aim_past_contacts)
+      p_aim -= mm_to_m(options_.aim_past_mm) * away;
 
     std::optional<ToolTarget> pre, aim, pre_above;
     double roll_target = 0;
@@ -547,21 +600,25 @@ class Planner {
       double roll = g.roll;
       for (int k = 0; k < 4; ++k) {
         const auto t = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
-        if (!t) return false;
+        if (!t)
+          return false;
         const double yaw = yaw_of((t->X_WT * g.X_TO).linear().col(0));
         const auto t2 = tool_for_object(p_pre, g.pitch, roll + 0.01, g.X_TO);
-        if (!t2) return false;
+        if (!t2)
+          return false;
         const double rate = wrap_angle(yaw_of((t2->X_WT * g.X_TO).linear().col(0)) - yaw) / 0.01;
         roll = wrap_angle(roll + wrap_period(yaw_target - yaw, period) / rate);
       }
       roll_target = roll;
       pre = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
       aim = tool_for_object(p_aim, g.pitch, roll, g.X_TO);
-      if (!pre || !aim) return false;
+      if (!pre || !aim)
+        return false;
       const Vector3d up(pre->X_WT.translation().x(), pre->X_WT.translation().y(),
                         highest_top(i) + kClearance + g.grip_height);
       pre_above = tool_at(up, g.pitch, roll);
-      return pre_above && free_at(pre->q, g.width, i, g.X_TO) && free_at(pre_above->q, g.width, i, g.X_TO);
+      return pre_above && free_at(pre->q, g.width, i, g.X_TO) &&
+             free_at(pre_above->q, g.width, i, g.X_TO);
     });
     pick(i, c);
     transit(pre_above->X_WT.translation(), transit_z(c.pitch), c.pitch, roll_target);
@@ -569,8 +626,8 @@ class Planner {
     go_exact(*aim, kPreciseWidth);
     hold(0.3);
     // Set the part down (1 mm above the table) before letting go, as a person would.
-    if (const auto down = tool_for_object(p_aim - Vector3d(0, 0, kSlideLift - 0.001), c.pitch, roll_target,
-                                          c.X_TO))
+    if (const auto down = tool_for_object(p_aim - Vector3d(0, 0, kSlideLift - 0.001), c.pitch,
+                                          roll_target, c.X_TO))
       go_exact(*down, kPreciseWidth);
     Isometry3d X_WO = aim->X_WT * c.X_TO;
     X_WO.translation() = p + Vector3d(0, 0, -kSlideLift);
@@ -585,10 +642,13 @@ class Planner {
     const int h = scene_.find(goal.hole);
     const SceneObject& o = scene_.objects[i];
     const SceneObject& block = scene_.objects[h];
-    if (o.shape != ObjectShape::Cylinder) fail("goals[0].object", "the operator inserts cylinders only");
-    if (!upright(believed_[h])) fail("goals[0].hole", "the hole must point straight up");
+    if (o.shape != ObjectShape::Cylinder)
+      fail("goals[0].object", "the operator inserts cylinders only");
+    if (!upright(believed_[h]))
+      fail("goals[0].hole", "the hole must point straight up");
     if (2 * o.radius >= 2 * block.hole_radius)
-      fail("goals[0].object", "\"" + o.name + "\" is wider than the hole of \"" + block.name + "\"");
+      fail("goals[0].object",
+           "\"" + o.name + "\" is wider than the hole of \"" + block.name + "\"");
     const Vector3d mouth = top_centre(block, believed_[h]);
     const Vector3d e_grasp = judge();
     const double g_insert = o.height() - kInsertGrip;
@@ -597,7 +657,8 @@ class Planner {
     Vector3d e = judge();
     const auto plan_over = [&](const Grasp& g, const Vector3d& off) {
       const Vector3d bottom_over = mouth + off + Vector3d(0, 0, kClearance);
-      const Vector3d bottom_down = mouth + off + Vector3d(0, 0, kFingerTipClearance - g.grip_height);
+      const Vector3d bottom_down =
+          mouth + off + Vector3d(0, 0, kFingerTipClearance - g.grip_height);
       over = tool_for_object(bottom_over, g.pitch, g.roll, g.X_TO);
       down = tool_for_object(bottom_down, g.pitch, g.roll, g.X_TO);
       return over && down && free_at(over->q, g.width, i, g.X_TO);
@@ -610,16 +671,18 @@ class Planner {
             c.pitch, c.roll);
     go_exact(*over, kPreciseWidth);
     // The operator sees whether the lines cross; if not it aims again.
-    for (int k = 0; k < options_.max_corrections && e.norm() > mm_to_m(options_.aux_capture_mm); ++k) {
+    for (int k = 0; k < options_.max_corrections && e.norm() > mm_to_m(options_.aux_capture_mm);
+         ++k) {
       e = judge();
-      if (!plan_over(c, e)) fail("goals[0].hole", "the hole of \"" + block.name + "\" is out of reach");
+      if (!plan_over(c, e))
+        fail("goals[0].hole", "the hole of \"" + block.name + "\" is out of reach");
       go_exact(*over, kPreciseWidth);
     }
     go_exact(*down, kPreciseWidth);
     Isometry3d X_WO = believed_[h];
     X_WO.linear() = (down->X_WT * c.X_TO).linear();
-    X_WO.translation() = believed_[h].translation() +
-                         Vector3d(0, 0, block.height() - block.hole_depth);
+    X_WO.translation() =
+        believed_[h].translation() + Vector3d(0, 0, block.height() - block.hole_depth);
     release(X_WO, c.width);
     transit(down->X_WT.translation(), transit_z(c.pitch), c.pitch, c.roll);
   }
@@ -635,8 +698,9 @@ class Planner {
     std::array<std::array<double, kComponents>, 3> frequency{}, phase{};
     for (int a = 0; a < 3; ++a)
       for (int k = 0; k < kComponents; ++k) {
-        frequency[a][k] = options_.tremor_low_hz +
-                          (options_.tremor_high_hz - options_.tremor_low_hz) * tremor_random.uniform();
+        frequency[a][k] =
+            options_.tremor_low_hz +
+            (options_.tremor_high_hz - options_.tremor_low_hz) * tremor_random.uniform();
         phase[a][k] = 2 * kPi * tremor_random.uniform();
       }
     const double amplitude = mm_to_m(options_.tremor_mm) * std::sqrt(2.0 / kComponents);
@@ -651,15 +715,19 @@ class Planner {
         for (int k = 0; k < kComponents; ++k)
           shake[a] += amplitude * std::sin(2 * kPi * frequency[a][k] * s.t + phase[a][k]);
       Vector3d noise_p, noise_r;
-      for (int a = 0; a < 3; ++a) noise_p[a] = sigma_p * tracker.normal();
-      for (int a = 0; a < 3; ++a) noise_r[a] = sigma_r * tracker.normal();
+      for (int a = 0; a < 3; ++a)
+        noise_p[a] = sigma_p * tracker.normal();
+      for (int a = 0; a < 3; ++a)
+        noise_r[a] = sigma_r * tracker.normal();
       h.X_WP = s.X_WP;
       h.X_WP.translation() += shake + noise_p;
       if (noise_r.norm() > 0)
-        h.X_WP.linear() = Eigen::AngleAxisd(noise_r.norm(), noise_r.normalized()).toRotationMatrix() *
-                          s.X_WP.linear();
+        h.X_WP.linear() =
+            Eigen::AngleAxisd(noise_r.norm(), noise_r.normalized()).toRotationMatrix() *
+            s.X_WP.linear();
       h.flex_count = hand::kFingerCount;
-      for (int f = 0; f < hand::kFingerCount; ++f) h.flex[f] = s.flex;
+      for (int f = 0; f < hand::kFingerCount; ++f)
+        h.flex[f] = s.flex;
       h.grip_close = s.grip_close;
       h.grip_open = s.grip_open;
       result_.trace.push_back(h);
@@ -673,8 +741,8 @@ class Planner {
   CollisionWorld world_;
   RobotCollisionRules rules_;
   RobotFrames frames_;
-  std::vector<Isometry3d> believed_;  // where the operator sees the objects
-  Joints q_{};                        // the arm's joints in the plan
+  std::vector<Isometry3d> believed_;          // where the operator sees the objects
+  Joints q_{};                                // the arm's joints in the plan
   Isometry3d X_WT_ = Isometry3d::Identity();  // planned tool pose
   Isometry3d X_PT_ = Isometry3d::Identity();
   Isometry3d X_WP_ = Isometry3d::Identity();  // planned palm pose
@@ -689,7 +757,8 @@ class Planner {
 
 }  // namespace
 
-OperatorPlan plan_operator(const Scene& scene, const RobotModel& robot, const OperatorOptions& options) {
+OperatorPlan plan_operator(const Scene& scene, const RobotModel& robot,
+                           const OperatorOptions& options) {
   return Planner(scene, robot, options).run();
 }
 

@@ -19,21 +19,21 @@ namespace vdt::experiment {
 /// Settings of the virtual operator. Lengths in the names' units at this
 /// boundary (mm, deg), since they are the CLI's options one for one.
 struct OperatorOptions {
-  uint64_t seed = 1;                 ///< seeds every random draw (same seed: same trace)
-  double rate_hz = 120;              ///< sample rate of the trace [Hz]
-  double tracker_noise_mm = 0.8;     ///< white tracker noise, RMS per axis, per sample [mm]
-  double tracker_noise_deg = 0.15;   ///< white tracker noise of the orientation, RMS per axis [deg]
-  double tremor_mm = 0.3;            ///< physiological tremor (8-12 Hz), RMS per axis [mm]
-  double tremor_low_hz = 8;          ///< tremor band, lower edge [Hz]
-  double tremor_high_hz = 12;        ///< tremor band, upper edge [Hz]
-  double judgement_mm = 2.0;         ///< visual judgement: RMS of the horizontal offset per placement [mm]
-  bool aim_past_contacts = true;     ///< push a part this far past faces it must touch (experiment 2)
-  double aim_past_mm = 5.0;          ///< how far past the faces [mm]
-  double aux_capture_mm = 3.0;       ///< the operator re-aims until the auxiliary lines would cross [mm]
-  int max_corrections = 5;           ///< at most this many re-aims over a hole
-  double grip_speed_mm_s = 40;       ///< the gripper's speed the operator waits for [mm/s]
-  double fitts_a_s = 0.30;           ///< Fitts' law intercept [s]
-  double fitts_b_s = 0.20;           ///< Fitts' law slope [s per bit]
+  uint64_t seed = 1;                ///< seeds every random draw (same seed: same trace)
+  double rate_hz = 120;             ///< sample rate of the trace [Hz]
+  double tracker_noise_mm = 0.8;    ///< white tracker noise, RMS per axis, per sample [mm]
+  double tracker_noise_deg = 0.15;  ///< white tracker noise of the orientation, RMS per axis [deg]
+  double tremor_mm = 0.3;           ///< physiological tremor (8-12 Hz), RMS per axis [mm]
+  double tremor_low_hz = 8;         ///< tremor band, lower edge [Hz]
+  double tremor_high_hz = 12;       ///< tremor band, upper edge [Hz]
+  double judgement_mm = 2.0;  ///< visual judgement: RMS of the horizontal offset per placement [mm]
+  bool aim_past_contacts = true;  ///< push a part this far past faces it must touch (experiment 2)
+  double aim_past_mm = 5.0;       ///< how far past the faces [mm]
+  double aux_capture_mm = 3.0;  ///< the operator re-aims until the auxiliary lines would cross [mm]
+  int max_corrections = 5;      ///< at most this many re-aims over a hole
+  double grip_speed_mm_s = 40;  ///< the gripper's speed the operator waits for [mm/s]
+  double fitts_a_s = 0.30;      ///< Fitts' law intercept [s]
+  double fitts_b_s = 0.20;      ///< Fitts' law slope [s per bit]
 };
 
 /// Minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 for
@@ -56,20 +56,21 @@ struct PlannedSample {
 
 /// What the operator did, besides the trace.
 struct OperatorPlan {
-  std::string task;                     ///< "on_top_of", "touching" or "inside"
-  std::vector<PlannedSample> plan;      ///< the noiseless plan, one per trace sample
-  std::vector<hand::HandSample> trace;  ///< the plan plus tracker noise and tremor
+  std::string task;                          ///< "on_top_of", "touching" or "inside"
+  std::vector<PlannedSample> plan;           ///< the noiseless plan, one per trace sample
+  std::vector<hand::HandSample> trace;       ///< the plan plus tracker noise and tremor
   Isometry3d X_PT = Isometry3d::Identity();  ///< tool in palm the operator assumes
   /// The judgement offsets drawn, one per grasp or placement, in order [m] (x, y in W).
   std::vector<Eigen::Vector2d> judgement_offsets;
-  std::vector<double> pitches;          ///< tool pitch chosen for each pick [rad]
+  std::vector<double> pitches;  ///< tool pitch chosen for each pick [rad]
 };
 
 /// Plans the scene's task (recognised from its goals: a chain of "on_top_of",
 /// one "touching" or one "inside") and acts it out. Throws InputError naming
 /// the scene when it has no goals, goals it cannot plan, or a task out of the
 /// arm's reach.
-OperatorPlan plan_operator(const Scene& scene, const RobotModel& robot, const OperatorOptions& options);
+OperatorPlan plan_operator(const Scene& scene, const RobotModel& robot,
+                           const OperatorOptions& options);
 
 /// The trace only: plan_operator(...).trace.
 std::vector<hand::HandSample> operate(const Scene& scene, const RobotModel& robot,

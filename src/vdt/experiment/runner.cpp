@@ -25,7 +25,9 @@ using J = nlohmann::ordered_json;
 
 namespace {
 
-double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
+double r3(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
 
 // The paper's figures (section 4).
 constexpr double kPaperGapObject4Mm = 3.2;
@@ -39,16 +41,18 @@ struct Taught {
   std::vector<int> grasp_samples, release_samples, capture_samples;
 };
 
-Taught teach(const RobotModel& robot, const Scene& scene, const std::vector<hand::HandSample>& trace,
-             const TeachOptions& options) {
+Taught teach(const RobotModel& robot, const Scene& scene,
+             const std::vector<hand::HandSample>& trace, const TeachOptions& options) {
   TeachSession session(robot, scene, options);
   Taught out;
   int grasps = 0, captures = 0;
   size_t events = 0;
   for (size_t i = 0; i < trace.size(); ++i) {
     session.step(trace[i]);
-    if (session.counters().grasps > grasps) out.grasp_samples.push_back(static_cast<int>(i));
-    if (session.counters().aux_captures > captures) out.capture_samples.push_back(static_cast<int>(i));
+    if (session.counters().grasps > grasps)
+      out.grasp_samples.push_back(static_cast<int>(i));
+    if (session.counters().aux_captures > captures)
+      out.capture_samples.push_back(static_cast<int>(i));
     for (; events < session.program().events.size(); ++events)
       if (session.program().events[events].action == GripperAction::Open &&
           !session.program().events[events].object.empty())
@@ -58,27 +62,32 @@ Taught teach(const RobotModel& robot, const Scene& scene, const std::vector<hand
   }
   out.program = session.program();
   out.counters = session.counters();
-  for (size_t i = 0; i < scene.objects.size(); ++i) out.final_poses.push_back(session.object_pose(static_cast<int>(i)));
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    out.final_poses.push_back(session.object_pose(static_cast<int>(i)));
   return out;
 }
 
 // Signed gap [m] between two objects at the given poses: distance, or minus
 // the penetration when they overlap.
-double signed_gap(const RobotModel& robot, const Scene& scene, const std::vector<Isometry3d>& poses, int a,
-                  int b) {
+double signed_gap(const RobotModel& robot, const Scene& scene, const std::vector<Isometry3d>& poses,
+                  int a, int b) {
   CollisionWorld world(robot, scene.objects);
-  for (size_t i = 0; i < poses.size(); ++i) world.set_pose(world.object_body(static_cast<int>(i)), poses[i]);
+  for (size_t i = 0; i < poses.size(); ++i)
+    world.set_pose(world.object_body(static_cast<int>(i)), poses[i]);
   const int ba = world.object_body(a), bb = world.object_body(b);
-  if (world.collide(ba, bb)) return -world.penetration(ba, bb);
+  if (world.collide(ba, bb))
+    return -world.penetration(ba, bb);
   return world.distance(ba, bb);
 }
 
 J counters_json(const TeachCounters& c) {
-  return {{"samples", c.samples},
-          {"waypoints", c.waypoints},
-          {"grasps", c.grasps},
-          {"rejected", {{"out_of_reach", c.out_of_reach}, {"joint_limit", c.joint_limit}, {"contact", c.contact}}},
-          {"aux_captures", c.aux_captures}};
+  return {
+      {"samples", c.samples},
+      {"waypoints", c.waypoints},
+      {"grasps", c.grasps},
+      {"rejected",
+       {{"out_of_reach", c.out_of_reach}, {"joint_limit", c.joint_limit}, {"contact", c.contact}}},
+      {"aux_captures", c.aux_captures}};
 }
 
 J stats_json(const std::vector<double>& values_m) {
@@ -90,36 +99,43 @@ J stats_json(const std::vector<double>& values_m) {
   }
   const double n = values_m.empty() ? 1.0 : static_cast<double>(values_m.size());
   J raw = J::array();
-  for (double v : values_m) raw.push_back(r3(m_to_mm(v)));
-  return {{"mean", r3(m_to_mm(sum / n))}, {"max", r3(m_to_mm(mx))}, {"mean_signed", r3(m_to_mm(sum_signed / n))},
+  for (double v : values_m)
+    raw.push_back(r3(m_to_mm(v)));
+  return {{"mean", r3(m_to_mm(sum / n))},
+          {"max", r3(m_to_mm(mx))},
+          {"mean_signed", r3(m_to_mm(sum_signed / n))},
           {"values", raw}};
 }
 
-void write_trace(const std::string& path, const std::vector<hand::HandSample>& trace, const std::string& source,
-                 const std::string& scene) {
+void write_trace(const std::string& path, const std::vector<hand::HandSample>& trace,
+                 const std::string& source, const std::string& scene) {
   std::ostringstream ss;
   hand::TraceWriter w(ss);
   w.write_header({source, scene});
-  for (const auto& s : trace) w.write(s);
+  for (const auto& s : trace)
+    w.write(s);
   write_file_atomically(path, ss.str());
 }
 
 // The storyboard: pictures of the key states of one teaching run, rendered
 // from a second, identical (deterministic) run over the same trace.
 std::vector<std::string> storyboard(const RobotModel& robot, const Scene& scene,
-                                    const std::vector<hand::HandSample>& trace, const TeachOptions& options,
-                                    const Taught& taught, const ExperimentOptions& opt, const fs::path& dir) {
+                                    const std::vector<hand::HandSample>& trace,
+                                    const TeachOptions& options, const Taught& taught,
+                                    const ExperimentOptions& opt, const fs::path& dir) {
   // Key samples and captions, in time order.
   std::vector<std::pair<int, std::string>> keys;
   keys.push_back({0, "initial state"});
   const int n = static_cast<int>(trace.size());
   for (size_t k = 0; k < taught.grasp_samples.size(); ++k) {
     const int g = taught.grasp_samples[k];
-    keys.push_back({std::min(n - 1, g + 90), "part " + std::to_string(k + 1) + " picked up, being moved"});
+    keys.push_back(
+        {std::min(n - 1, g + 90), "part " + std::to_string(k + 1) + " picked up, being moved"});
     if (k < taught.release_samples.size()) {
       const int r = taught.release_samples[k];
       keys.push_back({std::max(0, r - 15), "part " + std::to_string(k + 1) + " being placed"});
-      keys.push_back({std::min(n - 1, r + 40), "part " + std::to_string(k + 1) + " placed, gripper opened"});
+      keys.push_back(
+          {std::min(n - 1, r + 40), "part " + std::to_string(k + 1) + " placed, gripper opened"});
     }
   }
   for (int c : taught.capture_samples) {
@@ -127,7 +143,8 @@ std::vector<std::string> storyboard(const RobotModel& robot, const Scene& scene,
     keys.push_back({std::min(n - 1, c + 20), "auxiliary lines aligned"});
   }
   keys.push_back({n - 1, "goal state"});
-  std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(keys.begin(), keys.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
 
   render::HeadlessContext context;
   render::RenderOptions ropt;
@@ -143,12 +160,13 @@ std::vector<std::string> storyboard(const RobotModel& robot, const Scene& scene,
   box.extend(Vector3d(0, 0, 0.35));
   box.min().array() -= 0.05;
   box.max().array() += 0.05;
-  const render::Camera camera =
-      render::camera_preset(render::CameraView::kIso, box, double(opt.picture_width) / opt.picture_height, 0.95);
+  const render::Camera camera = render::camera_preset(
+      render::CameraView::kIso, box, double(opt.picture_width) / opt.picture_height, 0.95);
 
   TeachSession session(robot, scene, options);
   viz::VizOptions vopt;
-  vopt.show_hand = false;  // the operator's hand is erasable (paper section 4.1); here it would hide the parts
+  vopt.show_hand =
+      false;  // the operator's hand is erasable (paper section 4.1); here it would hide the parts
   render::DrawList list;
   std::vector<std::string> files;
   size_t next = 0;
@@ -156,7 +174,8 @@ std::vector<std::string> storyboard(const RobotModel& robot, const Scene& scene,
     session.step(trace[i]);
     while (next < keys.size() && keys[next].first == i) {
       viz::build_draw_list(session, vopt, list);
-      const render::Image image = renderer.render_to_image(list, camera, opt.picture_width, opt.picture_height);
+      const render::Image image =
+          renderer.render_to_image(list, camera, opt.picture_width, opt.picture_height);
       char name[64];
       std::snprintf(name, sizeof name, "story_%c.png", static_cast<char>('a' + next));
       render::write_png((dir / name).string(), image);
@@ -177,12 +196,16 @@ std::string experiment_scene_path(int n) {
 
 nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
   if (opt.experiment < 1 || opt.experiment > 3)
-    throw InputError({"", 0, "experiment"}, "expected 1, 2 or 3, got " + std::to_string(opt.experiment));
-  if (opt.trials < 1) throw InputError({"", 0, "--trials"}, "expected at least 1, got " + std::to_string(opt.trials));
+    throw InputError({"", 0, "experiment"},
+                     "expected 1, 2 or 3, got " + std::to_string(opt.experiment));
+  if (opt.trials < 1)
+    throw InputError({"", 0, "--trials"}, "expected at least 1, got " + std::to_string(opt.trials));
   const auto say = [&](const std::string& s) {
-    if (opt.progress) opt.progress(s);
+    if (opt.progress)
+      opt.progress(s);
   };
-  const std::string scene_path = opt.scene_path.empty() ? experiment_scene_path(opt.experiment) : opt.scene_path;
+  const std::string scene_path =
+      opt.scene_path.empty() ? experiment_scene_path(opt.experiment) : opt.scene_path;
   const Scene scene = load_scene(scene_path);
   const RobotModel robot = load_scene_robot(scene);
   const fs::path out(opt.out_dir);
@@ -212,12 +235,13 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
     TeachOptions to;
     to.filter = true;
     Taught taught = teach(robot, scene, trace, to);
-    taught.program.source = "vdt experiment " + std::to_string(opt.experiment) + " trial " + std::to_string(k + 1);
+    taught.program.source =
+        "vdt experiment " + std::to_string(opt.experiment) + " trial " + std::to_string(k + 1);
     save_program((dir / "program.json").string(), taught.program);
 
     // 3. Refinement, shortcuts replayed against the scene.
-    const RefineResult refined =
-        refine_program(taught.program, RefineOptions{}, replay_shortcut_check(taught.program, scene, robot));
+    const RefineResult refined = refine_program(
+        taught.program, RefineOptions{}, replay_shortcut_check(taught.program, scene, robot));
     save_program((dir / "refined.json").string(), refined.program);
 
     // 4. Verification of the refined program.
@@ -235,36 +259,42 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
       write_file_atomically((dir / "program.txt.meta.json").string(), ex.meta);
     }
 
-    J result = {{"trial", k + 1},
-                {"seed", seed},
-                {"success", ok},
-                {"teach", counters_json(taught.counters)},
-                {"refine", {{"points_before", refined.points_before}, {"points_after", refined.points_after}}},
-                {"verify", {{"ok", ok}, {"problems", report_json["problems"]}, {"goals", report_json["goals"]}}},
-                {"exported", ex.ok() ? J("program.txt") : J(ex.failure)}};
-    for (size_t g = 0; g < report.goals.size(); ++g) placement_errors[g].push_back(report.goals[g].error);
+    J result = {
+        {"trial", k + 1},
+        {"seed", seed},
+        {"success", ok},
+        {"teach", counters_json(taught.counters)},
+        {"refine",
+         {{"points_before", refined.points_before}, {"points_after", refined.points_after}}},
+        {"verify",
+         {{"ok", ok}, {"problems", report_json["problems"]}, {"goals", report_json["goals"]}}},
+        {"exported", ex.ok() ? J("program.txt") : J(ex.failure)}};
+    for (size_t g = 0; g < report.goals.size(); ++g)
+      placement_errors[g].push_back(report.goals[g].error);
 
     // Variants the experiments compare.
     if (opt.experiment == 2) {
       const int pole = scene.find(scene.goals.front().object);
       const int p4 = scene.find(scene.goals.front().with.at(0));
-      const int p5 = scene.goals.front().with.size() > 1 ? scene.find(scene.goals.front().with[1]) : p4;
+      const int p5 =
+          scene.goals.front().with.size() > 1 ? scene.find(scene.goals.front().with[1]) : p4;
       gap4_contact.push_back(signed_gap(robot, scene, report.final_object_poses, pole, p4));
       gap5_contact.push_back(signed_gap(robot, scene, report.final_object_poses, pole, p5));
       // Vision only: the operator aims by eye at the corner, no contact constraints.
       OperatorOptions eye = oo;
       eye.aim_past_contacts = false;
       const std::vector<hand::HandSample> eye_trace = operate(scene, robot, eye);
-      write_trace((dir / "trace_vision_only.jsonl").string(), eye_trace, operator_source(eye) + ", aiming by eye",
-                  scene_path);
+      write_trace((dir / "trace_vision_only.jsonl").string(), eye_trace,
+                  operator_source(eye) + ", aiming by eye", scene_path);
       TeachOptions no_contacts = to;
       no_contacts.contacts = false;
       const Taught t_eye = teach(robot, scene, eye_trace, no_contacts);
       save_program((dir / "program_vision_only.json").string(), t_eye.program);
       gap4_eye.push_back(signed_gap(robot, scene, t_eye.final_poses, pole, p4));
       gap5_eye.push_back(signed_gap(robot, scene, t_eye.final_poses, pole, p5));
-      result["gap_mm"] = {{"contact", {r3(m_to_mm(gap4_contact.back())), r3(m_to_mm(gap5_contact.back()))}},
-                          {"vision_only", {r3(m_to_mm(gap4_eye.back())), r3(m_to_mm(gap5_eye.back()))}}};
+      result["gap_mm"] = {
+          {"contact", {r3(m_to_mm(gap4_contact.back())), r3(m_to_mm(gap5_contact.back()))}},
+          {"vision_only", {r3(m_to_mm(gap4_eye.back())), r3(m_to_mm(gap5_eye.back()))}}};
     }
     if (opt.experiment == 3) {
       inserted_aux += ok;
@@ -289,8 +319,9 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
     }
   }
 
-  J summary = {{"experiment", opt.experiment}, {"trials", opt.trials}, {"success", success},
-               {"seed", opt.seed},           {"scene", scene_path},   {"results", results}};
+  J summary = {{"experiment", opt.experiment}, {"trials", opt.trials},
+               {"success", success},           {"seed", opt.seed},
+               {"scene", scene_path},          {"results", results}};
   // Per goal: the measured errors over the trials.
   J goals = J::array();
   for (size_t g = 0; g < scene.goals.size(); ++g) {
@@ -302,11 +333,13 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
   if (opt.experiment == 2) {
     const std::string n4 = scene.goals.front().with.at(0);
     const std::string n5 = scene.goals.front().with.size() > 1 ? scene.goals.front().with[1] : n4;
-    summary["gap_mm"] = {{"contact", {{n4, stats_json(gap4_contact)}, {n5, stats_json(gap5_contact)}}},
-                         {"vision_only", {{n4, stats_json(gap4_eye)}, {n5, stats_json(gap5_eye)}}},
-                         {"paper", {{n4, kPaperGapObject4Mm}, {n5, kPaperGapObject5Mm}}}};
+    summary["gap_mm"] = {
+        {"contact", {{n4, stats_json(gap4_contact)}, {n5, stats_json(gap5_contact)}}},
+        {"vision_only", {{n4, stats_json(gap4_eye)}, {n5, stats_json(gap5_eye)}}},
+        {"paper", {{n4, kPaperGapObject4Mm}, {n5, kPaperGapObject5Mm}}}};
   }
-  if (opt.experiment == 3) summary["inserted"] = {{"aux_lines", inserted_aux}, {"no_aux_lines", inserted_no_aux}};
+  if (opt.experiment == 3)
+    summary["inserted"] = {{"aux_lines", inserted_aux}, {"no_aux_lines", inserted_no_aux}};
   summary["pictures"] = pictures;
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
 
@@ -314,30 +347,36 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
   std::ostringstream md;
   md << "# Experiment " << opt.experiment << "\n\n";
   md << "Scene `" << scene_path << "`, " << opt.trials << " trials, seeds " << opt.seed << ".."
-     << opt.seed + opt.trials - 1 << ". Each trial: virtual operator trace, teaching with the One Euro "
-     << "filter, refinement, verification of the refined program, MOVEMASTER export (files in trialN/).\n\n";
+     << opt.seed + opt.trials - 1
+     << ". Each trial: virtual operator trace, teaching with the One Euro "
+     << "filter, refinement, verification of the refined program, MOVEMASTER export (files in "
+        "trialN/).\n\n";
   md << "Goals met (verification of the refined program) in **" << success << " of " << opt.trials
      << "** trials.\n\n";
   if (opt.experiment == 1) {
     md << "| goal | mean error (mm) | largest (mm) |\n|---|---|---|\n";
-    for (const auto& g : goals) md << "| " << g["object"].get<std::string>() << " on its support, off centre | "
-                                   << g["mean"] << " | " << g["max"] << " |\n";
+    for (const auto& g : goals)
+      md << "| " << g["object"].get<std::string>() << " on its support, off centre | " << g["mean"]
+         << " | " << g["max"] << " |\n";
     md << "\nThe paper reports the task done (Fig. 8) without placement errors.\n";
   }
   if (opt.experiment == 2) {
     const auto& gm = summary["gap_mm"];
-    md << "| gap to | paper (by eye) | ours, by eye (no contacts): mean / largest | ours, contact constraints: "
+    md << "| gap to | paper (by eye) | ours, by eye (no contacts): mean / largest | ours, contact "
+          "constraints: "
           "mean / largest |\n|---|---|---|---|\n";
     for (const auto& [name, paper] : gm["paper"].items())
       md << "| " << name << " | " << paper << " mm | " << gm["vision_only"][name]["mean"] << " / "
          << gm["vision_only"][name]["max"] << " mm | " << gm["contact"][name]["mean"] << " / "
          << gm["contact"][name]["max"] << " mm |\n";
-    md << "\nGaps are the distance between the pole and each plate at the end (magnitudes; an overlap counts "
+    md << "\nGaps are the distance between the pole and each plate at the end (magnitudes; an "
+          "overlap counts "
           "by its depth). Goal: mean of at most 0.1 mm with contact constraints.\n";
   }
   if (opt.experiment == 3) {
-    md << "| | inserted |\n|---|---|\n| with auxiliary lines | " << inserted_aux << " of " << opt.trials
-       << " |\n| without (same traces) | " << inserted_no_aux << " of " << opt.trials << " |\n";
+    md << "| | inserted |\n|---|---|\n| with auxiliary lines | " << inserted_aux << " of "
+       << opt.trials << " |\n| without (same traces) | " << inserted_no_aux << " of " << opt.trials
+       << " |\n";
     md << "\nThe paper shows the insertion succeeding with auxiliary lines (Fig. 10).\n";
   }
   if (!pictures.empty()) {

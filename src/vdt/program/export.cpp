@@ -14,7 +14,8 @@ namespace vdt {
 
 namespace {
 
-/// MS: one intermediate point per started kStraightStep of travel [m], within [1, kMaxStraightPoints].
+/// MS: one intermediate point per started kStraightStep of travel [m], within [1,
+/// kMaxStraightPoints].
 constexpr double kStraightStep = 0.010;
 constexpr int kMaxStraightPoints = 99;
 /// Decimals of the CSV and JSON exports (mm, deg, s).
@@ -25,14 +26,18 @@ constexpr double kClosedOpening = 1e-6;
 /// A value in the drive unit's form: rounded to 0.1, at most one decimal, no "-0".
 std::string unit_number(double value) {
   const long tenths = std::lround(value * 10.0);
-  if (tenths == 0) return "0";
+  if (tenths == 0)
+    return "0";
   const long magnitude = std::labs(tenths);
   std::string s = (tenths < 0 ? "-" : "") + std::to_string(magnitude / 10);
-  if (magnitude % 10 != 0) s += "." + std::to_string(magnitude % 10);
+  if (magnitude % 10 != 0)
+    s += "." + std::to_string(magnitude % 10);
   return s;
 }
 
-double round_tenth(double value) { return std::lround(value * 10.0) / 10.0; }
+double round_tenth(double value) {
+  return std::lround(value * 10.0) / 10.0;
+}
 
 /// A number with fixed decimals, no "-0".
 std::string fixed(double value, int decimals = kTableDecimals) {
@@ -42,8 +47,12 @@ std::string fixed(double value, int decimals = kTableDecimals) {
   return std::string(buf, res.ptr);
 }
 
-const char* motion_name(Motion m) { return m == Motion::Straight ? "straight" : "joint"; }
-const char* action_name(GripperAction a) { return a == GripperAction::Open ? "open" : "close"; }
+const char* motion_name(Motion m) {
+  return m == Motion::Straight ? "straight" : "joint";
+}
+const char* action_name(GripperAction a) {
+  return a == GripperAction::Open ? "open" : "close";
+}
 
 /// Whether the hand is closed as the arm arrives at each waypoint: the state
 /// after the last event at an earlier waypoint. Before the first event it is
@@ -82,7 +91,8 @@ ExportResult export_movemaster(const Program& p, const RobotModel& model, const 
   const int n = static_cast<int>(p.waypoints.size());
   if (n > kMaxDrivePositions)
     throw InputError({"", 0, "waypoints"},
-                     "the program has " + std::to_string(n) + " waypoints but the drive unit holds at most " +
+                     "the program has " + std::to_string(n) +
+                         " waypoints but the drive unit holds at most " +
                          std::to_string(kMaxDrivePositions) +
                          " positions; refine it with a coarser tolerance first, e.g. "
                          "vdt refine PROGRAM -o OUT --tolerance-mm 2 --tolerance-deg 2");
@@ -117,7 +127,8 @@ ExportResult export_movemaster(const Program& p, const RobotModel& model, const 
       return fail;
     }
     t += "PD " + std::to_string(i + 1);
-    for (double v : u.v) t += ", " + unit_number(v);
+    for (double v : u.v)
+      t += ", " + unit_number(v);
     t += eol;
   }
 
@@ -145,12 +156,14 @@ ExportResult export_movemaster(const Program& p, const RobotModel& model, const 
   meta["format"] = "vdt-movemaster-meta";
   meta["version"] = 1;
   meta["source"] = p.source;
-  meta["robot"] = {{"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length_mm", round_tenth(tool_mm)}};
+  meta["robot"] = {
+      {"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length_mm", round_tenth(tool_mm)}};
   meta["points"] = n;
   meta["speed"] = o.speed;
   meta["line_ending"] = o.crlf ? "CRLF" : "LF";
   nlohmann::ordered_json positions = nlohmann::ordered_json::array();
-  for (int i = 0; i < n; ++i) positions.push_back({{"position", i + 1}, {"waypoint", i}});
+  for (int i = 0; i < n; ++i)
+    positions.push_back({{"position", i + 1}, {"waypoint", i}});
   meta["positions"] = std::move(positions);
   r.meta = internal::layout_document(meta);
   return r;
@@ -158,10 +171,12 @@ ExportResult export_movemaster(const Program& p, const RobotModel& model, const 
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  if (s.find_first_of(",\"\r\n") == std::string::npos)
+    return s;
   std::string q = "\"";
   for (char c : s) {
-    if (c == '"') q += '"';
+    if (c == '"')
+      q += '"';
     q += c;
   }
   return q + "\"";
@@ -176,16 +191,20 @@ ExportResult export_csv(const Program& p) {
   for (size_t i = 0; i < p.waypoints.size(); ++i) {
     const Waypoint& w = p.waypoints[i];
     t += std::to_string(i) + "," + fixed(w.t);
-    for (double q : w.q) t += "," + fixed(rad_to_deg(q));
-    for (int c = 0; c < 3; ++c) t += "," + fixed(m_to_mm(w.pose.p_WT[c]));
+    for (double q : w.q)
+      t += "," + fixed(rad_to_deg(q));
+    for (int c = 0; c < 3; ++c)
+      t += "," + fixed(m_to_mm(w.pose.p_WT[c]));
     t += "," + fixed(rad_to_deg(w.pose.pitch)) + "," + fixed(rad_to_deg(w.pose.roll));
     t += "," + fixed(m_to_mm(w.opening)) + "," + csv_field(w.held) + "," + motion_name(w.motion);
     // Events at this waypoint: "close" or "close:object", several joined by ';'.
     std::string events;
     for (; k < p.events.size() && p.events[k].waypoint == static_cast<int>(i); ++k) {
-      if (!events.empty()) events += ";";
+      if (!events.empty())
+        events += ";";
       events += action_name(p.events[k].action);
-      if (!p.events[k].object.empty()) events += ":" + p.events[k].object;
+      if (!p.events[k].object.empty())
+        events += ":" + p.events[k].object;
     }
     t += "," + csv_field(events) + "\n";
   }
@@ -195,18 +214,22 @@ ExportResult export_csv(const Program& p) {
 ExportResult export_json(const Program& p) {
   using nlohmann::ordered_json;
   const auto num = [](double v) { return internal::round_decimals(v, kTableDecimals); };
-  const auto name = [](const std::string& s) { return s.empty() ? ordered_json() : ordered_json(s); };
+  const auto name = [](const std::string& s) {
+    return s.empty() ? ordered_json() : ordered_json(s);
+  };
   ordered_json j;
   j["format"] = "vdt-export";
   j["version"] = 1;
   j["units"] = {{"length", "mm"}, {"angle", "deg"}, {"time", "s"}};
-  j["robot"] = {{"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length", num(m_to_mm(p.tool_length))}};
+  j["robot"] = {
+      {"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length", num(m_to_mm(p.tool_length))}};
   j["source"] = p.source;
   ordered_json waypoints = ordered_json::array();
   for (size_t i = 0; i < p.waypoints.size(); ++i) {
     const Waypoint& w = p.waypoints[i];
     ordered_json joints = ordered_json::array();
-    for (double q : w.q) joints.push_back(num(rad_to_deg(q)));
+    for (double q : w.q)
+      joints.push_back(num(rad_to_deg(q)));
     waypoints.push_back({{"index", i},
                          {"t", num(w.t)},
                          {"joints", joints},
@@ -241,17 +264,23 @@ ExportResult export_program(const Program& program, const RobotModel& model,
   if (options.speed < 0 || options.speed > 9)
     throw InputError({"", 0, "speed"}, "speed " + std::to_string(options.speed) + " outside 0..9");
   switch (options.format) {
-    case ExportFormat::Movemaster: return export_movemaster(program, model, options);
-    case ExportFormat::Csv: return export_csv(program);
-    case ExportFormat::Json: return export_json(program);
+    case ExportFormat::Movemaster:
+      return export_movemaster(program, model, options);
+    case ExportFormat::Csv:
+      return export_csv(program);
+    case ExportFormat::Json:
+      return export_json(program);
   }
   return {};
 }
 
 ExportFormat parse_export_format(const std::string& name, const std::string& field) {
-  if (name == "movemaster") return ExportFormat::Movemaster;
-  if (name == "csv") return ExportFormat::Csv;
-  if (name == "json") return ExportFormat::Json;
+  if (name == "movemaster")
+    return ExportFormat::Movemaster;
+  if (name == "csv")
+    return ExportFormat::Csv;
+  if (name == "json")
+    return ExportFormat::Json;
   throw InputError({"", 0, field},
                    "unknown format \"" + name + "\", expected movemaster, csv or json");
 }

@@ -22,16 +22,16 @@ enum class ExportFormat {
 /// Options of export_program.
 struct ExportOptions {
   ExportFormat format = ExportFormat::Movemaster;
-  int speed = 5;       ///< MOVEMASTER: SP value, 0..9 (9 fastest)
-  bool crlf = false;   ///< MOVEMASTER: end lines with CR LF instead of LF
+  int speed = 5;      ///< MOVEMASTER: SP value, 0..9 (9 fastest)
+  bool crlf = false;  ///< MOVEMASTER: end lines with CR LF instead of LF
 };
 
 /// The exported text, or the waypoint the drive unit could not reach.
 struct ExportResult {
-  std::string text;         ///< the file's contents (empty on failure)
-  std::string meta;         ///< MOVEMASTER: contents of OUT.meta.json; empty otherwise
-  int failed_waypoint = -1; ///< index of the first waypoint whose rounded pose is out of reach
-  std::string failure;      ///< why, in mm and degrees, from IkResult::message
+  std::string text;          ///< the file's contents (empty on failure)
+  std::string meta;          ///< MOVEMASTER: contents of OUT.meta.json; empty otherwise
+  int failed_waypoint = -1;  ///< index of the first waypoint whose rounded pose is out of reach
+  std::string failure;       ///< why, in mm and degrees, from IkResult::message
 
   bool ok() const { return failed_waypoint < 0; }
 };

@@ -19,8 +19,8 @@ namespace {
 
 /// Nominal speeds of the simulated unit at SP n: TCP (n + 1) * 30 mm/s and
 /// joints (n + 1) * 12 deg/s; a move takes the longer of the two times.
-constexpr double kTcpSpeedPerStep = 0.030;                 // [m/s]
-constexpr double kJointSpeedPerStep = deg_to_rad(12.0);    // [rad/s]
+constexpr double kTcpSpeedPerStep = 0.030;               // [m/s]
+constexpr double kJointSpeedPerStep = deg_to_rad(12.0);  // [rad/s]
 /// Speed assumed until the first SP.
 constexpr int kDefaultSpeed = 5;
 /// Time a GC or GO takes [s].
@@ -32,19 +32,24 @@ struct CommandLine {
   std::vector<std::string> args;
 };
 
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t';
+}
 
 std::string trim(const std::string& s) {
   size_t a = 0, b = s.size();
-  while (a < b && is_blank(s[a])) ++a;
-  while (b > a && is_blank(s[b - 1])) --b;
+  while (a < b && is_blank(s[a]))
+    ++a;
+  while (b > a && is_blank(s[b - 1]))
+    --b;
   return s.substr(a, b - a);
 }
 
 /// The simulated drive unit, reading one file.
 class DriveUnit {
  public:
-  DriveUnit(const std::string& file, const ImportOptions& options) : file_(file), options_(options) {
+  DriveUnit(const std::string& file, const ImportOptions& options)
+      : file_(file), options_(options) {
     model_ = load_robot_model(options.robot, options.tool_length);
     program_.robot_name = model_.name;
     program_.robot_hash = model_.content_hash;
@@ -57,7 +62,8 @@ class DriveUnit {
   void run_line(const std::string& raw, int line_no) {
     line_ = line_no;
     const std::string text = trim(raw);
-    if (text.empty()) return;
+    if (text.empty())
+      return;
     const CommandLine c = split(text);
     // Dispatch on the command.
     if (c.name == "NT") {
@@ -80,24 +86,28 @@ class DriveUnit {
       const int n = position_number(c.args[0]);
       std::array<double, 5> v;
       static const char* names[] = {"x", "y", "z", "pitch", "roll"};
-      for (int k = 0; k < 5; ++k) v[k] = number(c.args[k + 1], names[k]);
+      for (int k = 0; k < 5; ++k)
+        v[k] = number(c.args[k + 1], names[k]);
       positions_[n] = v;
     } else if (c.name == "MO") {
       expect_args(c, 1, 2);
       const int n = defined_position(c.args[0]);
-      if (c.args.size() == 2) hand_flag(c.args[1]);
+      if (c.args.size() == 2)
+        hand_flag(c.args[1]);
       move_to_pose(*positions_[n], Motion::Joint, "position " + std::to_string(n));
     } else if (c.name == "MS") {
       expect_args(c, 2, 3);
       const int n = defined_position(c.args[0]);
       integer(c.args[1], "number of intermediate points", 1, 99);
-      if (c.args.size() == 3) hand_flag(c.args[2]);
+      if (c.args.size() == 3)
+        hand_flag(c.args[2]);
       move_to_pose(*positions_[n], Motion::Straight, "position " + std::to_string(n));
     } else if (c.name == "MP") {
       expect_args(c, 5);
       std::array<double, 5> v;
       static const char* names[] = {"x", "y", "z", "pitch", "roll"};
-      for (int k = 0; k < 5; ++k) v[k] = number(c.args[k], names[k]);
+      for (int k = 0; k < 5; ++k)
+        v[k] = number(c.args[k], names[k]);
       move_to_pose(v, Motion::Joint, "the pose");
     } else if (c.name == "MJ") {
       expect_args(c, 5);
@@ -114,7 +124,8 @@ class DriveUnit {
       expect_args(c, 3);
       std::array<double, 5> v = current_unit_pose();
       static const char* names[] = {"dx", "dy", "dz"};
-      for (int k = 0; k < 3; ++k) v[k] += number(c.args[k], names[k]);
+      for (int k = 0; k < 3; ++k)
+        v[k] += number(c.args[k], names[k]);
       move_to_pose(v, Motion::Joint, "the displaced pose");
     } else if (c.name == "HE") {
       expect_args(c, 1);
@@ -136,9 +147,7 @@ class DriveUnit {
   Program finish() { return std::move(program_); }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError({file_, line_}, what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw InputError({file_, line_}, what); }
 
   static std::string format1(double v) {
     char buf[32];
@@ -153,35 +162,42 @@ class DriveUnit {
     while (name_end < text.size() && std::isalpha(static_cast<unsigned char>(text[name_end])))
       ++name_end;
     c.name = text.substr(0, name_end);
-    if (c.name.empty()) fail("expected a command, got \"" + text + "\"");
+    if (c.name.empty())
+      fail("expected a command, got \"" + text + "\"");
     for (char& ch : c.name) {
       if (std::islower(static_cast<unsigned char>(ch))) {
         std::string upper = c.name;
-        for (char& u : upper) u = static_cast<char>(std::toupper(static_cast<unsigned char>(u)));
+        for (char& u : upper)
+          u = static_cast<char>(std::toupper(static_cast<unsigned char>(u)));
         fail("command \"" + c.name + "\" must be upper case (" + upper + ")");
       }
     }
-    if (name_end == text.size()) return c;
+    if (name_end == text.size())
+      return c;
     if (!is_blank(text[name_end]))
       fail("expected a space after the command \"" + c.name + "\", got \"" + text + "\"");
     const std::string rest = text.substr(name_end);
     size_t start = 0;
     while (true) {
       const size_t comma = rest.find(',', start);
-      const std::string arg = trim(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      const std::string arg =
+          trim(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
       if (arg.empty())
         fail("empty argument " + std::to_string(c.args.size() + 1) + " of " + c.name);
       c.args.push_back(arg);
-      if (comma == std::string::npos) break;
+      if (comma == std::string::npos)
+        break;
       start = comma + 1;
     }
     return c;
   }
 
   void expect_args(const CommandLine& c, size_t lo, size_t hi = 0) const {
-    if (hi == 0) hi = lo;
+    if (hi == 0)
+      hi = lo;
     if (c.args.size() < lo || c.args.size() > hi) {
-      const std::string want = lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
+      const std::string want =
+          lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi);
       fail(c.name + " takes " + want + " argument" + (hi == 1 ? "" : "s") + ", got " +
            std::to_string(c.args.size()));
     }
@@ -191,12 +207,14 @@ class DriveUnit {
   double number(const std::string& s, const std::string& what) const {
     size_t i = (s[0] == '-') ? 1 : 0;
     const size_t digits_start = i;
-    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])))
+      ++i;
     bool ok = i > digits_start;
     if (ok && i < s.size() && s[i] == '.') {
       ++i;
       ok = i + 1 == s.size() && std::isdigit(static_cast<unsigned char>(s[i]));
-      if (ok) ++i;
+      if (ok)
+        ++i;
     }
     if (!ok || i != s.size())
       fail(what + ": \"" + s + "\" is not a number with at most one decimal (e.g. -30 or 12.5)");
@@ -205,8 +223,10 @@ class DriveUnit {
 
   int integer(const std::string& s, const std::string& what, int lo, int hi) const {
     bool ok = !s.empty() && s.size() <= 6;
-    for (char ch : s) ok = ok && std::isdigit(static_cast<unsigned char>(ch));
-    if (!ok) fail(what + ": \"" + s + "\" is not a whole number");
+    for (char ch : s)
+      ok = ok && std::isdigit(static_cast<unsigned char>(ch));
+    if (!ok)
+      fail(what + ": \"" + s + "\" is not a whole number");
     const int v = std::stoi(s);
     if (v < lo || v > hi)
       fail(what + " " + s + " outside " + std::to_string(lo) + ".." + std::to_string(hi));
@@ -219,16 +239,20 @@ class DriveUnit {
 
   int defined_position(const std::string& s) const {
     const int n = position_number(s);
-    if (!positions_[n]) fail("position " + s + " is not defined (no PD or HE before)");
+    if (!positions_[n])
+      fail("position " + s + " is not defined (no PD or HE before)");
     return n;
   }
 
   void set_tool_length(double mm) {
-    if (!(mm > 0)) fail("tool length " + format1(mm) + " mm must be positive");
+    if (!(mm > 0))
+      fail("tool length " + format1(mm) + " mm must be positive");
     const double m = mm_to_m(mm);
-    if (std::abs(m - program_.tool_length) < 1e-9) return;
+    if (std::abs(m - program_.tool_length) < 1e-9)
+      return;
     if (!program_.waypoints.empty())
-      fail("TL " + format1(mm) + " changes the tool length (" + format1(m_to_mm(program_.tool_length)) +
+      fail("TL " + format1(mm) + " changes the tool length (" +
+           format1(m_to_mm(program_.tool_length)) +
            " mm) after the first motion; a vdt program has one tool length");
     try {
       model_ = load_robot_model(options_.robot, m);
@@ -241,9 +265,11 @@ class DriveUnit {
 
   // "O" or "C" after MO / MS: sets the hand before the move.
   void hand_flag(const std::string& flag) {
-    if (flag != "O" && flag != "C") fail("hand flag \"" + flag + "\" must be O or C");
+    if (flag != "O" && flag != "C")
+      fail("hand flag \"" + flag + "\" must be O or C");
     const bool closed = flag == "C";
-    if (hand_closed_ && *hand_closed_ == closed) return;
+    if (hand_closed_ && *hand_closed_ == closed)
+      return;
     if (hand_closed_ && !program_.waypoints.empty())
       grip(closed);
     else
@@ -254,7 +280,8 @@ class DriveUnit {
   // when no waypoint exists yet.
   void grip(bool close) {
     hand_closed_ = close;
-    if (program_.waypoints.empty()) return;
+    if (program_.waypoints.empty())
+      return;
     GripperEvent e;
     e.t = t_;
     e.waypoint = static_cast<int>(program_.waypoints.size()) - 1;
@@ -285,11 +312,13 @@ class DriveUnit {
   // Appends a waypoint, advancing the clock by the nominal duration of the move.
   void append(const Joints& q, const Pose5& pose, Motion motion) {
     double joint_travel = 0;
-    for (int j = 0; j < kNumJoints; ++j) joint_travel = std::max(joint_travel, std::abs(q[j] - q_[j]));
+    for (int j = 0; j < kNumJoints; ++j)
+      joint_travel = std::max(joint_travel, std::abs(q[j] - q_[j]));
     const double tcp_travel = (pose.p_WT - pose_.p_WT).norm();
     const double steps = speed_ + 1;
     if (!program_.waypoints.empty())
-      t_ += std::max(tcp_travel / (kTcpSpeedPerStep * steps), joint_travel / (kJointSpeedPerStep * steps));
+      t_ += std::max(tcp_travel / (kTcpSpeedPerStep * steps),
+                     joint_travel / (kJointSpeedPerStep * steps));
     Waypoint w;
     w.t = t_;
     w.q = q;
@@ -306,11 +335,11 @@ class DriveUnit {
   RobotModel model_;
   Program program_;
   int line_ = 0;
-  Joints q_{};                                     ///< current joints [rad]
-  Pose5 pose_;                                     ///< current pose (as commanded)
-  int speed_ = kDefaultSpeed;                      ///< SP
-  std::optional<bool> hand_closed_;                ///< unknown until the first GC / GO / flag
-  double t_ = 0;                                   ///< clock [s]
+  Joints q_{};                       ///< current joints [rad]
+  Pose5 pose_;                       ///< current pose (as commanded)
+  int speed_ = kDefaultSpeed;        ///< SP
+  std::optional<bool> hand_closed_;  ///< unknown until the first GC / GO / flag
+  double t_ = 0;                     ///< clock [s]
   std::array<std::optional<std::array<double, 5>>, kMaxDrivePositions + 1> positions_;  ///< mm, deg
 };
 
@@ -325,10 +354,13 @@ Program import_movemaster(const std::string& text, const std::string& file_name,
   while (pos < text.size()) {
     const size_t end = text.find_first_of("\r\n", pos);
     ++line_no;
-    unit.run_line(text.substr(pos, end == std::string::npos ? std::string::npos : end - pos), line_no);
-    if (end == std::string::npos) break;
+    unit.run_line(text.substr(pos, end == std::string::npos ? std::string::npos : end - pos),
+                  line_no);
+    if (end == std::string::npos)
+      break;
     pos = end + 1;
-    if (text[end] == '\r' && pos < text.size() && text[pos] == '\n') ++pos;
+    if (text[end] == '\r' && pos < text.size() && text[pos] == '\n')
+      ++pos;
   }
   return unit.finish();
 }

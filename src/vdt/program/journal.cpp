@@ -22,7 +22,9 @@ constexpr int kVersion = 1;
 
 }  // namespace
 
-JournalWriter::~JournalWriter() { close(); }
+JournalWriter::~JournalWriter() {
+  close();
+}
 
 JournalWriter::JournalWriter(JournalWriter&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
@@ -42,7 +44,8 @@ JournalWriter& JournalWriter::operator=(JournalWriter&& other) noexcept {
 void JournalWriter::open(const std::string& path, const Program& header) {
   close();
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError({path}, std::string("cannot create journal: ") + std::strerror(errno));
+  if (fd < 0)
+    throw InputError({path}, std::string("cannot create journal: ") + std::strerror(errno));
   fd_ = fd;
   path_ = path;
   // Header line: the program's fields that do not change while teaching.
@@ -87,7 +90,8 @@ void JournalWriter::write_line() {
   while (done < line_.size()) {
     const ssize_t n = ::write(fd_, line_.data() + done, line_.size() - done);
     if (n < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR)
+        continue;
       throw InputError({path_}, std::string("journal write failed: ") + std::strerror(errno));
     }
     done += static_cast<size_t>(n);
@@ -95,7 +99,8 @@ void JournalWriter::write_line() {
 }
 
 void JournalWriter::close() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0)
+    ::close(fd_);
   fd_ = -1;
 }
 
@@ -110,7 +115,8 @@ JournalRecovery recover_journal(const std::string& path) {
     // Split off one line; a last line without '\n' is a torn write.
     const size_t end = text.find('\n', pos);
     if (end == std::string::npos) {
-      if (line_no == 0) throw InputError({path, 1}, "torn header line: the journal has no complete header");
+      if (line_no == 0)
+        throw InputError({path, 1}, "torn header line: the journal has no complete header");
       out.truncated_last_line = true;
       break;
     }
@@ -122,7 +128,8 @@ JournalRecovery recover_journal(const std::string& path) {
       // Header.
       const JsonReader r(j, {path, line_no});
       const std::string format = r.string("format");
-      if (format != kFormat) r.fail("format", "expected \"vdt-journal\", got \"" + format + "\"");
+      if (format != kFormat)
+        r.fail("format", "expected \"vdt-journal\", got \"" + format + "\"");
       const int version = r.integer("version");
       if (version != kVersion)
         r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1");
@@ -151,16 +158,16 @@ JournalRecovery recover_journal(const std::string& path) {
       GripperEvent e = internal::parse_event(j["event"], r.at("event"));
       if (e.waypoint < 0 || e.waypoint >= static_cast<int>(p.waypoints.size()))
         throw InputError(r.at("event.waypoint"),
-                         "waypoint index " + std::to_string(e.waypoint) +
-                             " not yet written (" + std::to_string(p.waypoints.size()) +
-                             " waypoints so far)");
+                         "waypoint index " + std::to_string(e.waypoint) + " not yet written (" +
+                             std::to_string(p.waypoints.size()) + " waypoints so far)");
       if (!p.events.empty() && (e.t < p.events.back().t || e.waypoint < p.events.back().waypoint))
         throw InputError(r.at("event"), "event out of order (earlier than the previous event)");
       out.last_time = std::max(out.last_time, e.t);
       p.events.push_back(std::move(e));
     }
   }
-  if (line_no == 0) throw InputError({path}, "empty journal: no header line");
+  if (line_no == 0)
+    throw InputError({path}, "empty journal: no header line");
   out.lines_read = line_no;
   return out;
 }

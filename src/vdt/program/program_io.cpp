@@ -39,7 +39,8 @@ void check_sequence(const Program& p, const std::string& file) {
                            std::to_string(p.events[k - 1].t) + " s (times must not decrease)");
     if (k > 0 && e.waypoint < p.events[k - 1].waypoint)
       throw InputError({file, 0, field + ".waypoint"},
-                       "waypoint " + std::to_string(e.waypoint) + " is before the previous event's " +
+                       "waypoint " + std::to_string(e.waypoint) +
+                           " is before the previous event's " +
                            std::to_string(p.events[k - 1].waypoint) + " (events must be in order)");
   }
 }
@@ -81,7 +82,8 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
   const JsonReader r(json, {file_name});
   // Header.
   const std::string format = r.string("format");
-  if (format != kFormat) r.fail("format", "expected \"vdt-program\", got \"" + format + "\"");
+  if (format != kFormat)
+    r.fail("format", "expected \"vdt-program\", got \"" + format + "\"");
   const int version = r.integer("version");
   if (version != kProgramFormatVersion)
     r.fail("version", "unsupported version " + std::to_string(version) + ", expected " +
@@ -95,7 +97,8 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
   // Waypoints, each checked against the forward kinematics.
   const RobotModel model = internal::load_program_robot(p, {file_name});
   const Json& waypoints = r.raw("waypoints");
-  if (!waypoints.is_array()) r.fail("waypoints", "expected an array, got " + describe_json(waypoints));
+  if (!waypoints.is_array())
+    r.fail("waypoints", "expected an array, got " + describe_json(waypoints));
   p.waypoints.reserve(waypoints.size());
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const InputLocation at = element_location({file_name}, "waypoints", i);
@@ -103,9 +106,11 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
     internal::check_waypoint_tcp(p.waypoints.back(), model, at);
   }
   const Json& events = r.raw("events");
-  if (!events.is_array()) r.fail("events", "expected an array, got " + describe_json(events));
+  if (!events.is_array())
+    r.fail("events", "expected an array, got " + describe_json(events));
   for (size_t k = 0; k < events.size(); ++k)
-    p.events.push_back(internal::parse_event(events[k], element_location({file_name}, "events", k)));
+    p.events.push_back(
+        internal::parse_event(events[k], element_location({file_name}, "events", k)));
   r.finish();
   check_sequence(p, file_name);
   return p;

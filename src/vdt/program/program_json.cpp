@@ -10,7 +10,9 @@ namespace vdt::internal {
 
 namespace {
 
-const char* motion_name(Motion m) { return m == Motion::Straight ? "straight" : "joint"; }
+const char* motion_name(Motion m) {
+  return m == Motion::Straight ? "straight" : "joint";
+}
 
 std::string format_mm(double m) {
   char buf[32];
@@ -28,10 +30,13 @@ std::string format_deg(double rad) {
 // refused so that there is one way to write "none".
 std::string optional_name(const JsonReader& r, const std::string& key) {
   const Json& v = r.raw(key);
-  if (v.is_null()) return {};
-  if (!v.is_string()) r.fail(key, "expected a name or null, got " + describe_json(v));
+  if (v.is_null())
+    return {};
+  if (!v.is_string())
+    r.fail(key, "expected a name or null, got " + describe_json(v));
   std::string s = v.get<std::string>();
-  if (s.empty()) r.fail(key, "empty name: write null for none");
+  if (s.empty())
+    r.fail(key, "empty name: write null for none");
   return s;
 }
 
@@ -53,11 +58,21 @@ void append_json_string(std::string& out, std::string_view text) {
   out.push_back('"');
   for (const char c : text) {
     switch (c) {
-      case '"': out.append("\\\""); break;
-      case '\\': out.append("\\\\"); break;
-      case '\n': out.append("\\n"); break;
-      case '\r': out.append("\\r"); break;
-      case '\t': out.append("\\t"); break;
+      case '"':
+        out.append("\\\"");
+        break;
+      case '\\':
+        out.append("\\\\");
+        break;
+      case '\n':
+        out.append("\\n");
+        break;
+      case '\r':
+        out.append("\\r");
+        break;
+      case '\t':
+        out.append("\\t");
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out.append("\\u00");
@@ -76,12 +91,14 @@ void append_waypoint_json(std::string& out, const Waypoint& w) {
   append_number(out, w.t, kTimeDecimals);
   out.append(",\"joints\":[");
   for (int j = 0; j < kNumJoints; ++j) {
-    if (j) out.push_back(',');
+    if (j)
+      out.push_back(',');
     append_number(out, rad_to_deg(w.q[j]), kAngleDecimals);
   }
   out.append("],\"tcp\":{\"position\":[");
   for (int k = 0; k < 3; ++k) {
-    if (k) out.push_back(',');
+    if (k)
+      out.push_back(',');
     append_number(out, m_to_mm(w.pose.p_WT[k]), kLengthDecimals);
   }
   out.append("],\"pitch\":");
@@ -119,17 +136,19 @@ Waypoint parse_waypoint(const Json& value, const InputLocation& where) {
   Waypoint w;
   w.t = r.number("t");
   const auto joints = r.numbers("joints", kNumJoints);
-  for (int j = 0; j < kNumJoints; ++j) w.q[j] = deg_to_rad(joints[j]);
+  for (int j = 0; j < kNumJoints; ++j)
+    w.q[j] = deg_to_rad(joints[j]);
   const JsonReader tcp = r.object("tcp");
   w.pose.p_WT = tcp.vec3("position") / kMmPerM;
   w.pose.pitch = deg_to_rad(tcp.number("pitch"));
   w.pose.roll = deg_to_rad(tcp.number("roll"));
   tcp.finish();
   w.opening = mm_to_m(r.number("opening"));
-  if (w.opening < 0) r.fail("opening", "negative opening " + describe_json(r.raw("opening")) + " mm");
+  if (w.opening < 0)
+    r.fail("opening", "negative opening " + describe_json(r.raw("opening")) + " mm");
   w.held = optional_name(r, "held");
-  w.motion = r.choice("motion", {"joint", "straight"}) == "straight" ? Motion::Straight
-                                                                     : Motion::Joint;
+  w.motion =
+      r.choice("motion", {"joint", "straight"}) == "straight" ? Motion::Straight : Motion::Joint;
   r.finish();
   return w;
 }
@@ -139,8 +158,8 @@ GripperEvent parse_event(const Json& value, const InputLocation& where) {
   GripperEvent e;
   e.t = r.number("t");
   e.waypoint = r.integer("waypoint");
-  e.action = r.choice("action", {"close", "open"}) == "open" ? GripperAction::Open
-                                                             : GripperAction::Close;
+  e.action =
+      r.choice("action", {"close", "open"}) == "open" ? GripperAction::Open : GripperAction::Close;
   e.object = optional_name(r, "object");
   r.finish();
   return e;
@@ -165,7 +184,8 @@ void check_waypoint_tcp(const Waypoint& w, const RobotModel& model, const InputL
     const char* name;
     double file, fk;
     const char* formula;
-  } angles[] = {{"pitch", w.pose.pitch, fk.pitch, "J2+J3+J4"}, {"roll", w.pose.roll, fk.roll, "J5"}};
+  } angles[] = {{"pitch", w.pose.pitch, fk.pitch, "J2+J3+J4"},
+                {"roll", w.pose.roll, fk.roll, "J5"}};
   for (const auto& a : angles) {
     if (!(std::abs(wrap_angle(a.file - a.fk)) <= kTcpAngleTolerance)) {
       at.field = base + "tcp." + a.name;
@@ -179,7 +199,8 @@ std::string layout_document(const nlohmann::ordered_json& j) {
   std::string out = "{\n";
   bool first = true;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    if (!first) out.append(",\n");
+    if (!first)
+      out.append(",\n");
     first = false;
     out.append("  ");
     out.append(nlohmann::ordered_json(it.key()).dump());
@@ -201,7 +222,9 @@ std::string layout_document(const nlohmann::ordered_json& j) {
   return out;
 }
 
-std::string units_json() { return R"({"length":"mm","angle":"deg","time":"s"})"; }
+std::string units_json() {
+  return R"({"length":"mm","angle":"deg","time":"s"})";
+}
 
 void check_program_units(const JsonReader& header) {
   const JsonReader units = header.object("units");
@@ -220,7 +243,8 @@ void check_program_units(const JsonReader& header) {
 void parse_robot_header(const JsonReader& header, Program& program) {
   const JsonReader robot = header.object("robot");
   program.robot_name = robot.string("name");
-  if (program.robot_name.empty()) robot.fail("name", "empty robot name");
+  if (program.robot_name.empty())
+    robot.fail("name", "empty robot name");
   program.robot_hash = robot.string("hash");
   program.tool_length = mm_to_m(robot.positive("tool_length"));
   robot.finish();
@@ -239,7 +263,8 @@ RobotModel load_program_robot(const Program& program, const InputLocation& where
   } catch (const InputError& e) {
     InputLocation at = where;
     at.field = "robot.name";
-    throw InputError(at, "cannot load robot description \"" + program.robot_name + "\": " + e.what());
+    throw InputError(at,
+                     "cannot load robot description \"" + program.robot_name + "\": " + e.what());
   }
 }
 

@@ -18,7 +18,7 @@ constexpr double kShortChord2 = 1e-24;
 
 /// The tool poses of the waypoints in a form the scan reads fast.
 struct PoseTable {
-  std::vector<Vector3d> p_WT;   ///< TCP [m]
+  std::vector<Vector3d> p_WT;     ///< TCP [m]
   std::vector<Quaterniond> q_WT;  ///< R_WT as a unit quaternion
 };
 
@@ -46,9 +46,9 @@ struct ScoreScale {
 
 /// The result of scanning the interior points of one chord.
 struct ChordScan {
-  int farthest = -1;       ///< interior point with the largest score
-  double score = 0;        ///< its max(pos^2 / tol_m^2, sin^2(ang/2) / sin^2(tol_rad/2))
-  double max_pos2 = 0;     ///< largest squared position deviation of an interior point [m^2]
+  int farthest = -1;         ///< interior point with the largest score
+  double score = 0;          ///< its max(pos^2 / tol_m^2, sin^2(ang/2) / sin^2(tol_rad/2))
+  double max_pos2 = 0;       ///< largest squared position deviation of an interior point [m^2]
   double max_half_sin2 = 0;  ///< largest sin^2(angle / 2) of an interior point
 };
 
@@ -68,7 +68,8 @@ ChordScan scan_chord(const PoseTable& t, int a, int b, const ScoreScale& scale) 
   // Chord rotation on the short arc, as q(u) = cos(u theta) qa + sin(u theta) q_perp.
   const Eigen::Vector4d qa = t.q_WT[a].coeffs();
   Eigen::Vector4d qb = t.q_WT[b].coeffs();
-  if (qa.dot(qb) < 0) qb = -qb;
+  if (qa.dot(qb) < 0)
+    qb = -qb;
   const double cos_theta = std::clamp(qa.dot(qb), -1.0, 1.0);
   const double theta = std::acos(cos_theta);
   const bool turns = theta > kSmallAngle;
@@ -78,7 +79,8 @@ ChordScan scan_chord(const PoseTable& t, int a, int b, const ScoreScale& scale) 
   for (int i = a + 1; i < b; ++i) {
     // Projection parameter and squared distance from the segment.
     const Vector3d v = t.p_WT[i] - pa;
-    const double u = L2 > kShortChord2 ? std::clamp(v.dot(d) * inv_L2, 0.0, 1.0) : (i - a) * inv_span;
+    const double u =
+        L2 > kShortChord2 ? std::clamp(v.dot(d) * inv_L2, 0.0, 1.0) : (i - a) * inv_span;
     const double pos2 = (v - u * d).squaredNorm();
     // Alignment with the slerp at u.
     const Eigen::Vector4d& qi = t.q_WT[i].coeffs();
@@ -105,10 +107,12 @@ ChordScan scan_chord(const PoseTable& t, int a, int b, const ScoreScale& scale) 
 std::vector<char> boundaries(const Program& p) {
   const size_t n = p.waypoints.size();
   std::vector<char> keep(n, 0);
-  if (n == 0) return keep;
+  if (n == 0)
+    return keep;
   keep.front() = keep.back() = 1;
   for (const GripperEvent& e : p.events)
-    if (e.waypoint >= 0 && e.waypoint < static_cast<int>(n)) keep[e.waypoint] = 1;
+    if (e.waypoint >= 0 && e.waypoint < static_cast<int>(n))
+      keep[e.waypoint] = 1;
   for (size_t i = 1; i < n; ++i) {
     const Waypoint& w0 = p.waypoints[i - 1];
     const Waypoint& w1 = p.waypoints[i];
@@ -148,13 +152,15 @@ RefineResult refine_program(const Program& program, const RefineOptions& options
   double max_pos2 = 0, max_half_sin2 = 0;
   int piece_start = 0;
   for (int i = 1; i < n; ++i) {
-    if (!keep[i]) continue;
+    if (!keep[i])
+      continue;
     stack.emplace_back(piece_start, i);
     piece_start = i;
     while (!stack.empty()) {
       const auto [a, b] = stack.back();
       stack.pop_back();
-      if (b - a < 2) continue;
+      if (b - a < 2)
+        continue;
       const ChordScan s = scan_chord(table, a, b, scale);
       // Split at the farthest point when it is out of tolerance or the check
       // refuses the shortcut; otherwise the chord replaces the interior points.
@@ -181,13 +187,15 @@ RefineResult refine_program(const Program& program, const RefineOptions& options
   out.source = program.source;
   std::vector<int> new_index(n, -1);
   for (int i = 0; i < n; ++i) {
-    if (!keep[i]) continue;
+    if (!keep[i])
+      continue;
     new_index[i] = static_cast<int>(out.waypoints.size());
     out.waypoints.push_back(program.waypoints[i]);
   }
   out.events = program.events;
   for (GripperEvent& e : out.events)
-    if (e.waypoint >= 0 && e.waypoint < n) e.waypoint = new_index[e.waypoint];
+    if (e.waypoint >= 0 && e.waypoint < n)
+      e.waypoint = new_index[e.waypoint];
   result.points_after = static_cast<int>(out.waypoints.size());
   return result;
 }
@@ -199,7 +207,8 @@ ShortcutCheck joint_range_check(const RobotModel& model) {
     for (const int k : {from, to}) {
       const Joints& q = program.waypoints[k].q;
       for (int j = 0; j < kNumJoints; ++j)
-        if (q[j] < lower[j] || q[j] > upper[j]) return false;
+        if (q[j] < lower[j] || q[j] > upper[j])
+          return false;
     }
     return true;
   };

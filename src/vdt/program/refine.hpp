@@ -14,8 +14,8 @@ namespace vdt {
 
 /// Tolerances of the refinement.
 struct RefineOptions {
-  double tolerance_m = 0.001;               ///< largest TCP distance from the chord [m]
-  double tolerance_rad = deg_to_rad(1.0);   ///< largest rotation from the chord's slerp [rad]
+  double tolerance_m = 0.001;              ///< largest TCP distance from the chord [m]
+  double tolerance_rad = deg_to_rad(1.0);  ///< largest rotation from the chord's slerp [rad]
 };
 
 /// Whether the arm may move directly from waypoint `from` to waypoint `to`
@@ -25,11 +25,13 @@ using ShortcutCheck = std::function<bool(const Program& program, int from, int t
 
 /// What refine_program produced.
 struct RefineResult {
-  Program program;             ///< the refined program; events' indices remapped
-  int points_before = 0;       ///< waypoints of the input
-  int points_after = 0;        ///< waypoints kept
-  double max_deviation_m = 0;  ///< largest TCP distance of a removed point from its final segment [m]
-  double max_deviation_rad = 0;  ///< largest rotation of a removed point from its segment's slerp [rad]
+  Program program;        ///< the refined program; events' indices remapped
+  int points_before = 0;  ///< waypoints of the input
+  int points_after = 0;   ///< waypoints kept
+  double max_deviation_m =
+      0;  ///< largest TCP distance of a removed point from its final segment [m]
+  double max_deviation_rad =
+      0;  ///< largest rotation of a removed point from its segment's slerp [rad]
 };
 
 /// Refines `program`. The waypoints are split into pieces at the points that

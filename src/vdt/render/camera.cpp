@@ -75,7 +75,9 @@ Eigen::Isometry3d Camera::X_WC() const {
   return X_WC;
 }
 
-Eigen::Matrix4d Camera::view_matrix() const { return X_WC().inverse().matrix(); }
+Eigen::Matrix4d Camera::view_matrix() const {
+  return X_WC().inverse().matrix();
+}
 
 Eigen::Matrix4d Camera::projection_matrix(double aspect) const {
   if (!(fov_y > 0.0 && fov_y < kPi) || !(near > 0.0) || !(far > near) || !(aspect > 0.0) ||
@@ -99,8 +101,7 @@ Eigen::Matrix4d Camera::projection_matrix(double aspect) const {
 std::optional<Eigen::Vector2d> Camera::project_to_pixel(const Eigen::Vector3d& p_WQ, int width,
                                                         int height) const {
   const Eigen::Vector4d p_clip =
-      projection_matrix(static_cast<double>(width) / height) * view_matrix() *
-      p_WQ.homogeneous();
+      projection_matrix(static_cast<double>(width) / height) * view_matrix() * p_WQ.homogeneous();
   // w is the distance in front of the eye.
   if (!(p_clip.w() >= near)) {
     return std::nullopt;
@@ -111,10 +112,14 @@ std::optional<Eigen::Vector2d> Camera::project_to_pixel(const Eigen::Vector3d& p
 }
 
 CameraView parse_camera_view(std::string_view name) {
-  if (name == "front") return CameraView::kFront;
-  if (name == "side") return CameraView::kSide;
-  if (name == "top") return CameraView::kTop;
-  if (name == "iso") return CameraView::kIso;
+  if (name == "front")
+    return CameraView::kFront;
+  if (name == "side")
+    return CameraView::kSide;
+  if (name == "top")
+    return CameraView::kTop;
+  if (name == "iso")
+    return CameraView::kIso;
   throw_camera_error(name, "not a view name (front, side, top, iso) nor \"x,y,z,tx,ty,tz\" in mm");
 }
 
@@ -147,8 +152,7 @@ Camera camera_preset(CameraView view, const Eigen::AlignedBox3d& box_W, double a
       break;
   }
   const Eigen::Vector3d center_W = box_W.center();
-  const CameraAxes axes =
-      camera_axes(center_W + back_W.normalized(), center_W, camera.up);
+  const CameraAxes axes = camera_axes(center_W + back_W.normalized(), center_W, camera.up);
 
   // Smallest distance D of the eye from the centre such that every corner q
   // (relative to the centre, in C axes: x, y, z) satisfies
@@ -184,9 +188,8 @@ Camera parse_camera_mm(std::string_view text) {
   std::size_t begin = 0;
   while (true) {
     const std::size_t comma = text.find(',', begin);
-    const std::string_view item =
-        trim(text.substr(begin, comma == std::string_view::npos ? std::string_view::npos
-                                                                : comma - begin));
+    const std::string_view item = trim(text.substr(
+        begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin));
     if (count == values.size()) {
       throw_camera_error(text, "expected 6 comma-separated numbers x,y,z,tx,ty,tz [mm], got more");
     }

@@ -16,12 +16,12 @@ namespace vdt::render {
 
 /// Perspective camera; positions in W [m], world Z up.
 struct Camera {
-  Eigen::Vector3d eye{0.0, 1.6, 0.8};    ///< camera position in W [m]
-  Eigen::Vector3d target{0.0, 0.2, 0.3};  ///< point looked at, in W [m]
+  Eigen::Vector3d eye{0.0, 1.6, 0.8};             ///< camera position in W [m]
+  Eigen::Vector3d target{0.0, 0.2, 0.3};          ///< point looked at, in W [m]
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< direction towards the image top, in W
-  double fov_y = 0.6981317007977318;      ///< vertical field of view [rad] (40 deg)
-  double near = 0.01;                     ///< near clipping distance [m], > 0
-  double far = 20.0;                      ///< far clipping distance [m], > near
+  double fov_y = 0.6981317007977318;              ///< vertical field of view [rad] (40 deg)
+  double near = 0.01;                             ///< near clipping distance [m], > 0
+  double far = 20.0;                              ///< far clipping distance [m], > near
 
   /// Pose of the camera frame C in W (OpenGL axes, see the file comment).
   /// Throws std::invalid_argument when eye == target or up is parallel to the

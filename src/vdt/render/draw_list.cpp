@@ -19,8 +19,7 @@ void check_length(double value, const char* what) {
 
 }  // namespace
 
-Solid& DrawList::add_box(const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& size,
-                         Rgba color) {
+Solid& DrawList::add_box(const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& size, Rgba color) {
   check_length(size.x(), "box size x");
   check_length(size.y(), "box size y");
   check_length(size.z(), "box size z");
@@ -43,8 +42,8 @@ Solid& DrawList::add_sphere(const Eigen::Vector3d& p_WG, double radius, Rgba col
       Solid{Shape::kSphere, X_WG, Eigen::Vector3d::Constant(2.0 * radius), color, false});
 }
 
-Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
-                         float width_px, Rgba color) {
+Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB, float width_px,
+                         Rgba color) {
   if (!std::isfinite(width_px) || width_px <= 0.0f) {
     throw std::invalid_argument("DrawList: line width must be finite and > 0 [px], got " +
                                 std::to_string(width_px));

@@ -61,15 +61,15 @@ struct TablePlane {
   Eigen::Vector2d size_xy{1.6, 1.6};                    ///< extents along x, y [m]
   Rgba color{0.62f, 0.63f, 0.65f, 1.0f};                ///< table colour
   Rgba grid_color{0.52f, 0.53f, 0.55f, 1.0f};           ///< grid lines; a scales their strength
-  double grid_spacing = 0.1;                            ///< distance between grid lines [m]; <= 0 hides the grid
+  double grid_spacing = 0.1;  ///< distance between grid lines [m]; <= 0 hides the grid
 };
 
 /// Everything to draw in one frame. Plain data: fill the vectors directly or
 /// through the add_* helpers, which check their arguments.
 struct DrawList {
-  std::vector<Solid> solids;         ///< boxes, cylinders, spheres
-  std::vector<Line> lines;           ///< auxiliary line segments
-  std::optional<TablePlane> table;   ///< the table plane, if any
+  std::vector<Solid> solids;        ///< boxes, cylinders, spheres
+  std::vector<Line> lines;          ///< auxiliary line segments
+  std::optional<TablePlane> table;  ///< the table plane, if any
 
   /// Adds a box of full extents `size` [m] centred on X_WG. Throws
   /// std::invalid_argument for a negative or non-finite size.

@@ -69,12 +69,18 @@ struct MeshRange {
 // Name of a GL error code.
 const char* gl_error_name(GLenum code) {
   switch (code) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "unknown GL error";
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "unknown GL error";
   }
 }
 
@@ -137,7 +143,8 @@ GLuint link_program(const char* vertex_source, const char* fragment_source, cons
 }
 
 // Appends a vertex; returns its index.
-GLuint add_vertex(std::vector<Vertex>& vertices, const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
+GLuint add_vertex(std::vector<Vertex>& vertices, const Eigen::Vector3f& p,
+                  const Eigen::Vector3f& n) {
   vertices.push_back(Vertex{{p.x(), p.y(), p.z()}, {n.x(), n.y(), n.z()}});
   return static_cast<GLuint>(vertices.size() - 1);
 }
@@ -232,9 +239,12 @@ void build_quad(std::vector<Vertex>& vertices, std::vector<GLuint>& indices) {
 
 int mesh_of(Shape shape) {
   switch (shape) {
-    case Shape::kBox: return kBoxMesh;
-    case Shape::kCylinder: return kCylinderMesh;
-    case Shape::kSphere: return kSphereMesh;
+    case Shape::kBox:
+      return kBoxMesh;
+    case Shape::kCylinder:
+      return kCylinderMesh;
+    case Shape::kSphere:
+      return kSphereMesh;
   }
   return kBoxMesh;
 }
@@ -268,7 +278,9 @@ void upload(GLuint buffer, std::size_t& capacity_bytes, const std::vector<T>& da
   }
 }
 
-Eigen::Matrix4f to_float(const Eigen::Matrix4d& M) { return M.cast<float>(); }
+Eigen::Matrix4f to_float(const Eigen::Matrix4d& M) {
+  return M.cast<float>();
+}
 
 }  // namespace
 
@@ -361,14 +373,12 @@ struct Renderer::Gpu {
     glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                              resolve_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
     // Draw buffer: multisampled colour and depth (or single-sampled when samples <= 1).
     glBindRenderbuffer(GL_RENDERBUFFER, draw_color);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
     glBindRenderbuffer(GL_RENDERBUFFER, draw_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width,
-                                     height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, draw_color);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, draw_depth);
@@ -377,8 +387,8 @@ struct Renderer::Gpu {
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       target_width = target_height = 0;
       std::ostringstream message;
-      message << "OpenGL: offscreen framebuffer " << width << " x " << height << " with "
-              << samples << " samples is incomplete (status 0x" << std::hex << status << ")";
+      message << "OpenGL: offscreen framebuffer " << width << " x " << height << " with " << samples
+              << " samples is incomplete (status 0x" << std::hex << status << ")";
       throw std::runtime_error(message.str());
     }
   }
@@ -408,8 +418,7 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   Gpu& gpu = *gpu_;
 
   // Programs.
-  gpu.lit_program =
-      link_program(internal::kLitVertexShader, internal::kLitFragmentShader, "lit");
+  gpu.lit_program = link_program(internal::kLitVertexShader, internal::kLitFragmentShader, "lit");
   gpu.shadow_program =
       link_program(internal::kShadowVertexShader, internal::kShadowFragmentShader, "shadow");
   gpu.outline_program =
@@ -417,13 +426,14 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   gpu.line_program =
       link_program(internal::kLineVertexShader, internal::kLineFragmentShader, "line");
   const GLuint lit = gpu.lit_program;
-  gpu.lit = {glGetUniformLocation(lit, "u_view_proj"),    glGetUniformLocation(lit, "u_eye_W"),
-             glGetUniformLocation(lit, "u_to_key_W"),     glGetUniformLocation(lit, "u_to_fill_W"),
-             glGetUniformLocation(lit, "u_key"),          glGetUniformLocation(lit, "u_fill"),
-             glGetUniformLocation(lit, "u_ambient"),      glGetUniformLocation(lit, "u_light_matrix"),
-             glGetUniformLocation(lit, "u_shadow_map"),   glGetUniformLocation(lit, "u_shadow_texel"),
-             glGetUniformLocation(lit, "u_normal_offset"), glGetUniformLocation(lit, "u_grid_spacing"),
-             glGetUniformLocation(lit, "u_grid_color")};
+  gpu.lit = {
+      glGetUniformLocation(lit, "u_view_proj"),     glGetUniformLocation(lit, "u_eye_W"),
+      glGetUniformLocation(lit, "u_to_key_W"),      glGetUniformLocation(lit, "u_to_fill_W"),
+      glGetUniformLocation(lit, "u_key"),           glGetUniformLocation(lit, "u_fill"),
+      glGetUniformLocation(lit, "u_ambient"),       glGetUniformLocation(lit, "u_light_matrix"),
+      glGetUniformLocation(lit, "u_shadow_map"),    glGetUniformLocation(lit, "u_shadow_texel"),
+      glGetUniformLocation(lit, "u_normal_offset"), glGetUniformLocation(lit, "u_grid_spacing"),
+      glGetUniformLocation(lit, "u_grid_color")};
   gpu.shadow_light_matrix = glGetUniformLocation(gpu.shadow_program, "u_light_matrix");
   gpu.outline_view_proj = glGetUniformLocation(gpu.outline_program, "u_view_proj");
   gpu.outline_viewport = glGetUniformLocation(gpu.outline_program, "u_viewport_px");
@@ -516,8 +526,7 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   glBindTexture(GL_TEXTURE_2D, 0);
   glGenFramebuffers(1, &gpu.shadow_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, gpu.shadow_fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, gpu.shadow_texture,
-                         0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, gpu.shadow_texture, 0);
   glDrawBuffer(GL_NONE);
   glReadBuffer(GL_NONE);
   const GLenum shadow_status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -836,8 +845,7 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   glViewport(caller_viewport[0], caller_viewport[1], caller_viewport[2], caller_viewport[3]);
 }
 
-Image Renderer::render_to_image(const DrawList& list, const Camera& camera, int width,
-                                int height) {
+Image Renderer::render_to_image(const DrawList& list, const Camera& camera, int width, int height) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
     throw std::invalid_argument("Renderer: image size must be in 1..16384, got " +
                                 std::to_string(width) + " x " + std::to_string(height));

@@ -70,16 +70,16 @@ class HeadlessContext {
 
 /// Lighting and quality settings, fixed for a Renderer's life.
 struct RenderOptions {
-  int msaa_samples = 4;         ///< samples of the offscreen framebuffer; <= 1 disables MSAA
-  int shadow_map_size = 2048;   ///< side of the key light's depth map [texels]; 0 disables shadows
+  int msaa_samples = 4;        ///< samples of the offscreen framebuffer; <= 1 disables MSAA
+  int shadow_map_size = 2048;  ///< side of the key light's depth map [texels]; 0 disables shadows
   /// Direction the key light shines in (from the light into the scene), in W;
   /// need not be unit length. Default: from above, behind-left of the
   /// front camera.
   Eigen::Vector3d light_direction_W{0.35, -0.45, -1.0};
   Rgba background{0.80f, 0.84f, 0.88f, 1.0f};  ///< clear colour (opaque)
-  float key_strength = 0.85f;     ///< key light intensity
-  float fill_strength = 0.25f;    ///< fill light intensity (opposite the key, unshadowed)
-  float ambient_strength = 0.30f; ///< sky/ground ambient intensity
+  float key_strength = 0.85f;                  ///< key light intensity
+  float fill_strength = 0.25f;     ///< fill light intensity (opposite the key, unshadowed)
+  float ambient_strength = 0.30f;  ///< sky/ground ambient intensity
   Rgba highlight_color{1.0f, 0.75f, 0.1f, 1.0f};  ///< outline of highlighted solids
   float highlight_width_px = 3.0f;                ///< outline width [pixels]
 };

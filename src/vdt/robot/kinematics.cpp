@@ -16,13 +16,17 @@ constexpr double kOnAxis = 1e-9;
 /// Tolerance for a 6-DOF pose to count as lying in the arm plane [m, rad].
 constexpr double kPlaneTol = 1e-6;
 
-Vector3d azimuth_dir(double azimuth) { return {std::cos(azimuth), std::sin(azimuth), 0.0}; }
+Vector3d azimuth_dir(double azimuth) {
+  return {std::cos(azimuth), std::sin(azimuth), 0.0};
+}
 
 // Wraps an angle [rad] that lies within one turn of (-pi, pi] back into it;
 // cheaper than wrap_angle on the IK's hot path.
 inline double wrap_near(double a) {
-  if (a > kPi) return a - 2 * kPi;
-  if (a <= -kPi) return a + 2 * kPi;
+  if (a > kPi)
+    return a - 2 * kPi;
+  if (a <= -kPi)
+    return a + 2 * kPi;
   return a;
 }
 
@@ -94,7 +98,8 @@ double joint_distance(const Joints& a, const Joints& b) {
 IkResult pick(const IkResult& a, const IkResult& b, const Joints& current) {
   if (a.ok() && b.ok())
     return joint_distance(a.q, current) <= joint_distance(b.q, current) ? a : b;
-  if (b.ok()) return b;
+  if (b.ok())
+    return b;
   return a;
 }
 
@@ -120,10 +125,12 @@ std::string IkResult::message(const RobotModel& model) const {
       return "ok";
     case IkFailure::OutOfReach:
       if (value > limit_high)
-        std::snprintf(buf, sizeof buf, "out of reach: wrist centre %.1f mm from shoulder, max %.1f mm",
+        std::snprintf(buf, sizeof buf,
+                      "out of reach: wrist centre %.1f mm from shoulder, max %.1f mm",
                       m_to_mm(value), m_to_mm(limit_high));
       else
-        std::snprintf(buf, sizeof buf, "out of reach: wrist centre %.1f mm from shoulder, min %.1f mm",
+        std::snprintf(buf, sizeof buf,
+                      "out of reach: wrist centre %.1f mm from shoulder, min %.1f mm",
                       m_to_mm(value), m_to_mm(limit_low));
       return buf;
     case IkFailure::JointLimit:
@@ -156,8 +163,8 @@ Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
   const ArmDimensions& d = model.dims;
   // Wrist centre and TCP in the arm's vertical plane.
   const double a2 = q[1], a3 = q[1] + q[2], pitch = q[1] + q[2] + q[3];
-  const double r = d.upper_arm * std::cos(a2) + d.forearm * std::cos(a3) +
-                   d.wrist_to_tcp() * std::cos(pitch);
+  const double r =
+      d.upper_arm * std::cos(a2) + d.forearm * std::cos(a3) + d.wrist_to_tcp() * std::cos(pitch);
   const double z = d.shoulder_height + d.upper_arm * std::sin(a2) + d.forearm * std::sin(a3) +
                    d.wrist_to_tcp() * std::sin(pitch);
   const Vector3d p = r * azimuth_dir(kHalfPi + q[0]) + Vector3d(0, 0, z);
@@ -188,9 +195,10 @@ void forward_kinematics(const RobotModel& model, const Joints& q,
     if (c.joint == JointType::Revolute)
       X_PL.rotate(Eigen::AngleAxisd(q[c.joint_index], c.axis));
     else if (c.joint == JointType::Finger)
-      X_PL.translate(std::clamp(finger_travel[i == static_cast<size_t>(model.finger_index[0]) ? 0 : 1],
-                                0.0, half_max) *
-                     c.axis);
+      X_PL.translate(
+          std::clamp(finger_travel[i == static_cast<size_t>(model.finger_index[0]) ? 0 : 1], 0.0,
+                     half_max) *
+          c.axis);
     frames.X_WL[i] = c.parent < 0 ? X_PL : frames.X_WL[c.parent] * X_PL;
   }
   frames.X_WT = frames.X_WL[model.hand_index] * model.X_FT();
@@ -209,7 +217,8 @@ IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& cu
   // the solve when it is plainly not (the common case).
   const double r_w_over = -rho - model.dims.wrist_to_tcp() * cp;
   const double reach = model.dims.upper_arm + model.dims.forearm;
-  if (std::abs(r_w_over) > reach * (1 + 1e-9)) return facing;
+  if (std::abs(r_w_over) > reach * (1 + 1e-9))
+    return facing;
   const IkResult over = solve_arm(model.dims, model.lower, model.upper, j1 + kPi, -rho, p.z(),
                                   target.pitch, cp, sp, target.roll);
   return pick(facing, over, current);

@@ -14,8 +14,8 @@ namespace vdt {
 /// A tool pose in the drive unit's form: TCP position, pitch and roll.
 struct Pose5 {
   Vector3d p_WT = Vector3d::Zero();  ///< tool centre point in W [m]
-  double pitch = 0;  ///< approach axis above horizontal, J2 + J3 + J4 [rad]
-  double roll = 0;   ///< rotation about the approach axis, J5 [rad]
+  double pitch = 0;                  ///< approach axis above horizontal, J2 + J3 + J4 [rad]
+  double roll = 0;                   ///< rotation about the approach axis, J5 [rad]
 };
 
 /// World poses of every component, indexed like RobotModel::components.
@@ -50,10 +50,10 @@ Pose5 tool_pose5(const RobotModel& model, const Joints& q);
 
 /// Why an inverse-kinematics query failed.
 enum class IkFailure {
-  None,          ///< solved
-  OutOfReach,    ///< the wrist centre is too far from (or too close to) the shoulder
-  JointLimit,    ///< a joint of the only elbow-up solution lies outside its range
-  NotArmPlane,   ///< (6-DOF input) the pose is not one a 5-axis arm can take
+  None,         ///< solved
+  OutOfReach,   ///< the wrist centre is too far from (or too close to) the shoulder
+  JointLimit,   ///< a joint of the only elbow-up solution lies outside its range
+  NotArmPlane,  ///< (6-DOF input) the pose is not one a 5-axis arm can take
 };
 
 /// Result of an inverse-kinematics query. On failure `q` holds the computed
@@ -62,10 +62,10 @@ enum class IkFailure {
 struct IkResult {
   IkFailure failure = IkFailure::None;
   Joints q{};
-  int joint = -1;          ///< JointLimit: 0..4 for J1..J5
-  double value = 0;        ///< JointLimit: the joint's value [rad]; OutOfReach: wrist distance [m]
-  double limit_low = 0;    ///< JointLimit: the range [rad]; OutOfReach: min reach [m]
-  double limit_high = 0;   ///< JointLimit: the range [rad]; OutOfReach: max reach [m]
+  int joint = -1;         ///< JointLimit: 0..4 for J1..J5
+  double value = 0;       ///< JointLimit: the joint's value [rad]; OutOfReach: wrist distance [m]
+  double limit_low = 0;   ///< JointLimit: the range [rad]; OutOfReach: min reach [m]
+  double limit_high = 0;  ///< JointLimit: the range [rad]; OutOfReach: max reach [m]
 
   bool ok() const { return failure == IkFailure::None; }
   /// How far the failing quantity lies outside its bound [rad or m]; 0 when ok.

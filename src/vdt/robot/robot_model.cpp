@@ -12,13 +12,15 @@
 namespace vdt {
 
 Vector3d Geometry::half_extents() const {
-  if (shape == Shape::Box) return 0.5 * size;
+  if (shape == Shape::Box)
+    return 0.5 * size;
   return {radius, radius, 0.5 * length};
 }
 
 int RobotModel::find(const std::string& component_name) const {
   for (size_t i = 0; i < components.size(); ++i)
-    if (components[i].name == component_name) return static_cast<int>(i);
+    if (components[i].name == component_name)
+      return static_cast<int>(i);
   return -1;
 }
 
@@ -28,7 +30,8 @@ Isometry3d RobotModel::X_FT() const {
 
 bool RobotModel::within_limits(const Joints& q, double slack) const {
   for (int j = 0; j < kNumJoints; ++j)
-    if (q[j] < lower[j] - slack || q[j] > upper[j] + slack) return false;
+    if (q[j] < lower[j] - slack || q[j] > upper[j] + slack)
+      return false;
   return true;
 }
 
@@ -65,7 +68,8 @@ Geometry read_geometry(const JsonReader& r) {
 
 Vector3d read_unit_axis(const JsonReader& r, const std::string& key) {
   const Vector3d axis = r.vec3(key);
-  if (axis.norm() < 1e-9) r.fail(key, "axis must not be zero");
+  if (axis.norm() < 1e-9)
+    r.fail(key, "axis must not be zero");
   return axis.normalized();
 }
 
@@ -91,10 +95,12 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
   std::array<int, kNumJoints> comp{-1, -1, -1, -1, -1};
   for (size_t i = 0; i < model.components.size(); ++i) {
     const Component& c = model.components[i];
-    if (c.joint == JointType::Revolute) comp[c.joint_index] = static_cast<int>(i);
+    if (c.joint == JointType::Revolute)
+      comp[c.joint_index] = static_cast<int>(i);
   }
   for (int j = 0; j < kNumJoints; ++j)
-    if (comp[j] < 0) fail("no component carries joint J" + std::to_string(j + 1));
+    if (comp[j] < 0)
+      fail("no component carries joint J" + std::to_string(j + 1));
 
   // Zero-pose world frames of every component.
   std::vector<Isometry3d> X_WL(model.components.size());
@@ -105,16 +111,20 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
   // Each joint's component must descend from the previous joint's component.
   for (int j = 1; j < kNumJoints; ++j) {
     int k = comp[j];
-    while (k >= 0 && k != comp[j - 1]) k = model.components[k].parent;
-    if (k < 0) fail("J" + std::to_string(j + 1) + " does not descend from J" + std::to_string(j));
+    while (k >= 0 && k != comp[j - 1])
+      k = model.components[k].parent;
+    if (k < 0)
+      fail("J" + std::to_string(j + 1) + " does not descend from J" + std::to_string(j));
   }
   const auto origin = [&](int j) -> Vector3d { return X_WL[comp[j]].translation(); };
   const auto axis_W = [&](int j) -> Vector3d {
     return X_WL[comp[j]].linear() * model.components[comp[j]].axis;
   };
   constexpr double kTol = 1e-9;
-  if ((axis_W(0) - Vector3d::UnitZ()).norm() > kTol) fail("J1 must turn about +Z");
-  if (origin(0).head<2>().norm() > kTol) fail("J1 must lie on the Z axis");
+  if ((axis_W(0) - Vector3d::UnitZ()).norm() > kTol)
+    fail("J1 must turn about +Z");
+  if (origin(0).head<2>().norm() > kTol)
+    fail("J1 must lie on the Z axis");
   for (int j = 1; j <= 3; ++j)
     if ((axis_W(j) - Vector3d::UnitX()).norm() > kTol)
       fail("J" + std::to_string(j + 1) +
@@ -153,11 +163,14 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
   model.content_hash = content_hash(text);
 
   // Header.
-  if (r.string("format") != "vdt-robot") r.fail("format", "expected \"vdt-robot\"");
-  if (r.integer("version") != 1) r.fail("version", "unsupported version, expected 1");
+  if (r.string("format") != "vdt-robot")
+    r.fail("format", "expected \"vdt-robot\"");
+  if (r.integer("version") != 1)
+    r.fail("version", "unsupported version, expected 1");
   check_units(r, "mm", "deg");
   model.name = r.string("name");
-  if (model.name.empty()) r.fail("name", "must not be empty");
+  if (model.name.empty())
+    r.fail("name", "must not be empty");
   r.string_or("description", "");
   r.string_or("source", "");
 
@@ -167,7 +180,8 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
   std::vector<std::string> moves_with_tool;
   if (tool.has("moves_with_tool")) {
     const Json& list = tool.raw("moves_with_tool");
-    if (!list.is_array()) tool.fail("moves_with_tool", "expected an array of component names");
+    if (!list.is_array())
+      tool.fail("moves_with_tool", "expected an array of component names");
     for (size_t i = 0; i < list.size(); ++i) {
       if (!list[i].is_string())
         throw InputError(element_location(tool.where(), "moves_with_tool", i),
@@ -190,8 +204,10 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     const JsonReader c(comps[i], element_location(where, "components", i));
     Component comp;
     comp.name = c.string("name");
-    if (comp.name.empty() || comp.name == "world") c.fail("name", "invalid component name");
-    if (index.count(comp.name)) c.fail("name", "duplicate component name \"" + comp.name + "\"");
+    if (comp.name.empty() || comp.name == "world")
+      c.fail("name", "invalid component name");
+    if (index.count(comp.name))
+      c.fail("name", "duplicate component name \"" + comp.name + "\"");
     const std::string parent = c.string("parent");
     if (parent == "world") {
       comp.parent = -1;
@@ -200,7 +216,8 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     } else {
       c.fail("parent", "unknown parent \"" + parent + "\" (parents must come before children)");
     }
-    if (c.has("origin")) comp.X_PL0 = read_origin(c.object("origin"));
+    if (c.has("origin"))
+      comp.X_PL0 = read_origin(c.object("origin"));
     if (c.has("joint")) {
       const JsonReader j = c.object("joint");
       const std::string type = j.choice("type", {"revolute", "finger", "fixed"});
@@ -224,7 +241,8 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
         j.string_or("name", "gripper");
         comp.joint = JointType::Finger;
         comp.axis = read_unit_axis(j, "axis");
-        if (fingers >= 2) c.fail("joint", "at most two fingers");
+        if (fingers >= 2)
+          c.fail("joint", "at most two fingers");
         model.finger_index[fingers++] = static_cast<int>(i);
       } else {
         j.string_or("name", "");
@@ -233,7 +251,8 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     }
     if (c.has("geometry")) {
       const Json& geoms = c.raw("geometry");
-      if (!geoms.is_array()) c.fail("geometry", "expected an array of shapes");
+      if (!geoms.is_array())
+        c.fail("geometry", "expected an array of shapes");
       for (size_t g = 0; g < geoms.size(); ++g)
         comp.geometry.push_back(
             read_geometry(JsonReader(geoms[g], element_location(c.where(), "geometry", g))));
@@ -241,14 +260,16 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     if (c.has("color")) {
       const auto rgb = c.numbers("color", 3);
       for (double v : rgb)
-        if (v < 0 || v > 1) c.fail("color", "components must lie in [0, 1]");
+        if (v < 0 || v > 1)
+          c.fail("color", "components must lie in [0, 1]");
       comp.color = {rgb[0], rgb[1], rgb[2]};
     }
     c.finish();
     index[comp.name] = static_cast<int>(i);
     model.components.push_back(std::move(comp));
   }
-  if (fingers != 2) r.fail("components", "expected exactly two components with a finger joint");
+  if (fingers != 2)
+    r.fail("components", "expected exactly two components with a finger joint");
   r.finish();
 
   derive_arm_dimensions(model, where);

@@ -23,9 +23,9 @@ using Joints = std::array<double, kNumJoints>;
 struct Geometry {
   enum class Shape { Box, Cylinder };
   Shape shape = Shape::Box;
-  Vector3d size = Vector3d::Zero();  ///< box: full extents along x, y, z [m]
-  double radius = 0;                 ///< cylinder radius [m]
-  double length = 0;                 ///< cylinder length along its local z [m]
+  Vector3d size = Vector3d::Zero();          ///< box: full extents along x, y, z [m]
+  double radius = 0;                         ///< cylinder radius [m]
+  double length = 0;                         ///< cylinder length along its local z [m]
   Isometry3d X_LG = Isometry3d::Identity();  ///< pose of the shape in its component frame
 
   /// Half extents of the shape's own bounding box, in the shape frame G [m].
@@ -42,13 +42,13 @@ enum class JointType {
 /// One component of the hierarchy.
 struct Component {
   std::string name;
-  int parent = -1;                          ///< index of the parent component; -1 = world
+  int parent = -1;                            ///< index of the parent component; -1 = world
   Isometry3d X_PL0 = Isometry3d::Identity();  ///< pose in the parent at joint value 0
   JointType joint = JointType::Fixed;
-  int joint_index = -1;                     ///< 0..4 for J1..J5 when Revolute
-  Vector3d axis = Vector3d::UnitZ();        ///< joint axis in the component frame (unit)
-  std::vector<Geometry> geometry;           ///< collision and visual shapes
-  Vector3d color{0.7, 0.7, 0.7};            ///< RGB in [0, 1]
+  int joint_index = -1;               ///< 0..4 for J1..J5 when Revolute
+  Vector3d axis = Vector3d::UnitZ();  ///< joint axis in the component frame (unit)
+  std::vector<Geometry> geometry;     ///< collision and visual shapes
+  Vector3d color{0.7, 0.7, 0.7};      ///< RGB in [0, 1]
 };
 
 /// Dimensions of the arm used by the closed-form kinematics [m]; derived from
@@ -66,16 +66,16 @@ struct ArmDimensions {
 
 /// Immutable robot description. Build it with load_robot_model().
 struct RobotModel {
-  std::string name;              ///< e.g. "rv-m1"
-  std::string source_path;       ///< the file it was loaded from
-  std::string content_hash;      ///< hash of the file's bytes (vdt::content_hash)
+  std::string name;          ///< e.g. "rv-m1"
+  std::string source_path;   ///< the file it was loaded from
+  std::string content_hash;  ///< hash of the file's bytes (vdt::content_hash)
   std::vector<Component> components;
   ArmDimensions dims;
-  Joints lower{};                ///< joint lower limits [rad]
-  Joints upper{};                ///< joint upper limits [rad]
+  Joints lower{};  ///< joint lower limits [rad]
+  Joints upper{};  ///< joint upper limits [rad]
   std::array<std::string, kNumJoints> joint_names;
-  double max_opening = 0;        ///< largest gripper opening [m]
-  int hand_index = -1;           ///< the component carrying J5 (the hand, frame F)
+  double max_opening = 0;  ///< largest gripper opening [m]
+  int hand_index = -1;     ///< the component carrying J5 (the hand, frame F)
   std::array<int, 2> finger_index{-1, -1};
 
   /// Index of the component called `name`, or -1.

@@ -10,9 +10,12 @@ namespace vdt {
 
 const char* to_string(AuxState::Mode mode) {
   switch (mode) {
-    case AuxState::Mode::Free: return "free";
-    case AuxState::Mode::Captured: return "captured";
-    case AuxState::Mode::Constrained: return "constrained";
+    case AuxState::Mode::Free:
+      return "free";
+    case AuxState::Mode::Captured:
+      return "captured";
+    case AuxState::Mode::Constrained:
+      return "constrained";
   }
   return "free";
 }
@@ -20,7 +23,8 @@ const char* to_string(AuxState::Mode mode) {
 ObjectAuxLines object_aux_lines(const SceneObject& o, const AuxLineOptions& options) {
   ObjectAuxLines out;
   out.is_hole = o.has_hole();
-  if (!options.enabled || o.aux_mode == AuxLinesMode::None) return out;
+  if (!options.enabled || o.aux_mode == AuxLinesMode::None)
+    return out;
   if (o.aux_mode == AuxLinesMode::Explicit) {
     out.segments = o.aux_lines;
     return out;
@@ -32,7 +36,8 @@ ObjectAuxLines object_aux_lines(const SceneObject& o, const AuxLineOptions& opti
     out.segments.push_back({Vector3d(0, 0, 0), Vector3d(0, 0, -L)});
   } else if (o.has_hole()) {
     // From the hole's bottom to L above its mouth.
-    out.segments.push_back({Vector3d(0, 0, o.size.z() - o.hole_depth), Vector3d(0, 0, o.size.z() + L)});
+    out.segments.push_back(
+        {Vector3d(0, 0, o.size.z() - o.hole_depth), Vector3d(0, 0, o.size.z() + L)});
   }
   return out;
 }
@@ -41,7 +46,8 @@ std::vector<std::string> aux_line_warnings(const Scene& scene, const AuxLineOpti
   std::vector<std::string> out;
   for (const SceneObject& o : scene.objects) {
     const ObjectAuxLines lines = object_aux_lines(o, options);
-    if (!lines.is_hole) continue;
+    if (!lines.is_hole)
+      continue;
     for (const Segment& s : lines.segments) {
       const Vector3d dir = (o.X_WO.linear() * (s.b - s.a)).normalized();
       const double tilt = std::acos(std::min(1.0, std::abs(dir.z())));
@@ -85,8 +91,10 @@ double segment_distance(const Vector3d& p0, const Vector3d& p1, const Vector3d& 
       }
     }
   }
-  if (s_out) *s_out = s;
-  if (t_out) *t_out = t;
+  if (s_out)
+    *s_out = s;
+  if (t_out)
+    *t_out = t;
   return ((p0 + s * d1) - (q0 + t * d2)).norm();
 }
 
@@ -97,20 +105,24 @@ AuxLineConstraint::AuxLineConstraint(const Scene& scene, const AuxLineOptions& o
     bool usable = lines_.back().is_hole && !lines_.back().segments.empty();
     for (const Segment& s : lines_.back().segments) {
       const Vector3d dir = (o.X_WO.linear() * (s.b - s.a)).normalized();
-      if (std::acos(std::min(1.0, std::abs(dir.z()))) > options.max_axis_tilt) usable = false;
+      if (std::acos(std::min(1.0, std::abs(dir.z()))) > options.max_axis_tilt)
+        usable = false;
     }
     usable_hole_.push_back(usable);
   }
 }
 
-void AuxLineConstraint::reset() { state_ = AuxState{}; }
+void AuxLineConstraint::reset() {
+  state_ = AuxState{};
+}
 
 void AuxLineConstraint::hole_axis(int hole, const Isometry3d& X_WH, Vector3d* point,
                                   Vector3d* dir) const {
   const Segment& s = lines_[hole].segments.front();
   *point = X_WH * s.a;
   Vector3d d = X_WH.linear() * (s.b - s.a).normalized();
-  if (d.z() < 0) d = -d;
+  if (d.z() < 0)
+    d = -d;
   *dir = d;
 }
 
@@ -119,7 +131,8 @@ Isometry3d AuxLineConstraint::on_axis(int held, const Isometry3d& X_WO, const Ve
   // The held part's axis: its first line's direction, through its origin.
   const Segment& s = lines_[held].segments.front();
   Vector3d axis_W = X_WO.linear() * (s.b - s.a).normalized();
-  if (axis_W.dot(dir) < 0) axis_W = -axis_W;
+  if (axis_W.dot(dir) < 0)
+    axis_W = -axis_W;
   // Turn the part so its axis is parallel to the hole's (smallest rotation)...
   const Matrix3d R_align = Quaterniond::FromTwoVectors(axis_W, dir).toRotationMatrix();
   Isometry3d X = X_WO;
@@ -134,7 +147,8 @@ Isometry3d AuxLineConstraint::on_axis(int held, const Isometry3d& X_WO, const Ve
 Isometry3d AuxLineConstraint::constrain(int held, const Isometry3d& X_WO_now,
                                         const Isometry3d& X_WO_goal,
                                         const std::vector<Isometry3d>& X_WO_all, bool* captured) {
-  if (captured) *captured = false;
+  if (captured)
+    *captured = false;
   if (held < 0 || lines_[held].is_hole || lines_[held].segments.empty()) {
     reset();
     return X_WO_goal;
@@ -142,21 +156,25 @@ Isometry3d AuxLineConstraint::constrain(int held, const Isometry3d& X_WO_now,
   // Free: look for a crossing of the held part's lines with a hole's line.
   if (state_.mode == AuxState::Mode::Free) {
     for (size_t h = 0; h < lines_.size(); ++h) {
-      if (!usable_hole_[h] || static_cast<int>(h) == held) continue;
+      if (!usable_hole_[h] || static_cast<int>(h) == held)
+        continue;
       const Segment& hs = lines_[h].segments.front();
       const Vector3d h0 = X_WO_all[h] * hs.a, h1 = X_WO_all[h] * hs.b;
       for (const Segment& ps : lines_[held].segments) {
         const Vector3d p0 = X_WO_goal * ps.a, p1 = X_WO_goal * ps.b;
         const double d = segment_distance(p0, p1, h0, h1);
         const double cosang = std::abs((p1 - p0).normalized().dot((h1 - h0).normalized()));
-        if (d < options_.capture_distance && std::acos(std::min(1.0, cosang)) < options_.capture_angle) {
+        if (d < options_.capture_distance &&
+            std::acos(std::min(1.0, cosang)) < options_.capture_angle) {
           state_.mode = AuxState::Mode::Captured;
           state_.hole_object = static_cast<int>(h);
-          if (captured) *captured = true;
+          if (captured)
+            *captured = true;
           break;
         }
       }
-      if (state_.mode != AuxState::Mode::Free) break;
+      if (state_.mode != AuxState::Mode::Free)
+        break;
     }
     if (state_.mode == AuxState::Mode::Free) {
       state_.axis_offset = 0;
@@ -186,8 +204,8 @@ Isometry3d AuxLineConstraint::constrain(int held, const Isometry3d& X_WO_now,
     // than the capture distance in one step.
     const Isometry3d aligned = on_axis(held, X_WO_now, point, dir);
     const Vector3d a0 = s.a, a1 = s.a + (s.b - s.a).normalized() * 0.05;
-    const double moved = std::max((aligned * a0 - X_WO_now * a0).norm(),
-                                  (aligned * a1 - X_WO_now * a1).norm());
+    const double moved =
+        std::max((aligned * a0 - X_WO_now * a0).norm(), (aligned * a1 - X_WO_now * a1).norm());
     if (moved <= options_.capture_distance) {
       state_.mode = AuxState::Mode::Constrained;
       return aligned;
@@ -195,10 +213,10 @@ Isometry3d AuxLineConstraint::constrain(int held, const Isometry3d& X_WO_now,
     // (0.99: the chord of a partial rotation is a little longer than its share)
     const double f = 0.99 * options_.capture_distance / moved;
     Isometry3d partial = Isometry3d::Identity();
-    partial.linear() = Quaterniond(X_WO_now.linear())
-                           .slerp(f, Quaterniond(aligned.linear()))
-                           .toRotationMatrix();
-    partial.translation() = X_WO_now.translation() + f * (aligned.translation() - X_WO_now.translation());
+    partial.linear() =
+        Quaterniond(X_WO_now.linear()).slerp(f, Quaterniond(aligned.linear())).toRotationMatrix();
+    partial.translation() =
+        X_WO_now.translation() + f * (aligned.translation() - X_WO_now.translation());
     return partial;
   }
   return target;

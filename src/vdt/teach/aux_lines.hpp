@@ -14,12 +14,13 @@ namespace vdt {
 
 /// Settings of the auxiliary-line constraint.
 struct AuxLineOptions {
-  bool enabled = true;                 ///< off: no object gets lines
-  double length = 0.040;               ///< auto lines reach this far beyond a face [m]
-  double capture_distance = 0.003;     ///< segments this close may cross [m]
+  bool enabled = true;                         ///< off: no object gets lines
+  double length = 0.040;                       ///< auto lines reach this far beyond a face [m]
+  double capture_distance = 0.003;             ///< segments this close may cross [m]
   double capture_angle = 0.17453292519943295;  ///< and directions within this angle [rad] (10 deg)
-  double release_distance = 0.015;     ///< pulling this far across the axis ends the constraint [m]
-  double max_axis_tilt = 0.087266462599716474;  ///< holes tilted more from vertical get none [rad] (5 deg)
+  double release_distance = 0.015;  ///< pulling this far across the axis ends the constraint [m]
+  double max_axis_tilt =
+      0.087266462599716474;  ///< holes tilted more from vertical get none [rad] (5 deg)
 };
 
 /// Lines of one object, in its frame O [m].
@@ -43,9 +44,9 @@ double segment_distance(const Vector3d& a0, const Vector3d& a1, const Vector3d& 
 /// State of the constraint, shown by viewers.
 struct AuxState {
   enum class Mode { Free, Captured, Constrained } mode = Mode::Free;
-  int hole_object = -1;        ///< object index of the hole, -1 when free
+  int hole_object = -1;  ///< object index of the hole, -1 when free
   std::string hole_name;
-  double axis_offset = 0;      ///< held part's axis from the hole's axis [m]
+  double axis_offset = 0;  ///< held part's axis from the hole's axis [m]
 };
 
 const char* to_string(AuxState::Mode mode);

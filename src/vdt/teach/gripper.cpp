@@ -4,11 +4,12 @@
 
 namespace vdt {
 
-bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints& q,
-                   GripperState& g, double step, double resolution, RobotFrames& scratch) {
+bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints& q, GripperState& g,
+                   double step, double resolution, RobotFrames& scratch) {
   const int n_objects = world.num_bodies() - world.num_robot_bodies();
   for (int f = 0; f < 2; ++f) {
-    if (g.touching[f] || g.travel[f] <= 0) continue;
+    if (g.touching[f] || g.travel[f] <= 0)
+      continue;
     const int finger_body = robot.finger_index[f];
     // The object finger f enters at a travel, or -1.
     const auto hits = [&](double travel) {
@@ -17,7 +18,8 @@ bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints&
       forward_kinematics(robot, q, t, scratch);
       world.set_pose(finger_body, scratch.X_WL[finger_body]);
       for (int o = 0; o < n_objects; ++o)
-        if (o != g.held && world.collide(finger_body, world.object_body(o))) return o;
+        if (o != g.held && world.collide(finger_body, world.object_body(o)))
+          return o;
       return -1;
     };
     const double next = std::max(0.0, g.travel[f] - step);
@@ -43,7 +45,8 @@ bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints&
 int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionWorld& world,
                    const Isometry3d& X_WT, GripperState& g) {
   const int o = g.touched_object[0];
-  if (o < 0 || o != g.touched_object[1] || !scene.objects[o].movable) return -1;
+  if (o < 0 || o != g.touched_object[1] || !scene.objects[o].movable)
+    return -1;
   // The grasp zone: the box between the fingers (paper section 3.3), in T.
   const Component& finger = robot.components[robot.finger_index[0]];
   const double finger_length = finger.geometry.empty() ? 0.045 : finger.geometry.front().size.x();
@@ -54,7 +57,8 @@ int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionW
                             (c & 4) ? 0.5 * finger_height : -0.5 * finger_height);
     zone.extend(X_WT * corner_T);
   }
-  if (!zone.intersects(world.aabb(world.object_body(o)))) return -1;
+  if (!zone.intersects(world.aabb(world.object_body(o))))
+    return -1;
   g.held = o;
   g.X_TO = X_WT.inverse() * world.pose(world.object_body(o));
   return o;
@@ -68,15 +72,18 @@ double settle_object(CollisionWorld& world, int object, double resolution) {
   const int body = world.object_body(object);
   const Isometry3d X0 = world.pose(body);
   const double clearance = world.table_clearance(body);
-  if (clearance <= 0) return 0;
+  if (clearance <= 0)
+    return 0;
   // Whether the object, dropped by d, is clear of the table and every other object.
   const auto free_at = [&](double d) {
     Isometry3d X = X0;
     X.translation().z() -= d;
     world.set_pose(body, X);
-    if (clearance - d < 0) return false;
+    if (clearance - d < 0)
+      return false;
     for (int o = world.num_robot_bodies(); o < world.num_bodies(); ++o)
-      if (o != body && world.collide(body, o)) return false;
+      if (o != body && world.collide(body, o))
+        return false;
     return true;
   };
   // March down in steps no longer than half the object's smallest extent, so

@@ -121,7 +121,8 @@ void TeachSession::step(const hand::HandSample& sample) {
 
   // Step 1: pose the operator's hand (filtered palm when asked).
   hand::HandSample s = sample;
-  if (options_.filter) s.X_WP = filter_.filter(sample.t, sample.X_WP);
+  if (options_.filter)
+    s.X_WP = filter_.filter(sample.t, sample.X_WP);
   state_.X_WP = s.X_WP;
   state_.gesture = gesture_.update(s);
   state_.hand = hand::pose_hand(hand_model_, s);
@@ -130,7 +131,8 @@ void TeachSession::step(const hand::HandSample& sample) {
   bind_or_unbind(s);
 
   // Steps 3-6: the bound palm's pose is the goal of the tool centre point.
-  if (state_.bound) follow_goal(state_.X_WP * state_.X_PT);
+  if (state_.bound)
+    follow_goal(state_.X_WP * state_.X_PT);
 
   run_gripper(dt, sample);
 }
@@ -156,12 +158,14 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
   // Auxiliary lines: the held part's goal is constrained to the hole's axis.
   const int held = state_.gripper.held;
   if (held >= 0) {
-    for (size_t i = 0; i < object_poses_.size(); ++i) object_poses_[i] = object_pose(static_cast<int>(i));
+    for (size_t i = 0; i < object_poses_.size(); ++i)
+      object_poses_[i] = object_pose(static_cast<int>(i));
     const Isometry3d& X_TO = state_.gripper.X_TO;
     bool captured = false;
     const Isometry3d X_WO_goal =
         aux_.constrain(held, object_pose(held), goal * X_TO, object_poses_, &captured);
-    if (captured) ++counters_.aux_captures;
+    if (captured)
+      ++counters_.aux_captures;
     goal = X_WO_goal * X_TO.inverse();
     if (aux_.state().mode != AuxState::Mode::Free && !aux_.lines(held).segments.empty()) {
       // The 5-axis projection may turn the part about the vertical; shift the
@@ -190,7 +194,8 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
     return;
   }
   apply(state_.q);
-  if (reason == RejectReason::None) reason = RejectReason::Contact;  // blocked on the way
+  if (reason == RejectReason::None)
+    reason = RejectReason::Contact;  // blocked on the way
   if (reason != RejectReason::Contact) {
     state_.last_reject = reason;
     (reason == RejectReason::JointLimit ? counters_.joint_limit : counters_.out_of_reach)++;
@@ -240,7 +245,8 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
   if (normal.norm() > 0.5) {
     // The rest of the motion without its part into the face.
     Vector3d rest = target.translation() - contact_pose.translation();
-    if (rest.dot(normal) < 0) rest -= rest.dot(normal) * normal;
+    if (rest.dot(normal) < 0)
+      rest -= rest.dot(normal) * normal;
     Isometry3d proxy = contact_pose;
     proxy.translation() += rest;
     proxy = project_to_5dof(proxy, q_contact[0]);
@@ -249,7 +255,8 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
     bool resolved = false;
     for (int iter = 0; iter < 16 && rest.norm() > options_.contact_resolution; ++iter) {
       const IkResult ik = solve_ik(robot_, proxy, q_contact);
-      if (!ik.ok()) break;
+      if (!ik.ok())
+        break;
       configuration_free(ik.q);
       ContactPair pair;
       Vector3d push;
@@ -278,7 +285,8 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
       }
     }
   }
-  if (slid || lo > 0) record_waypoint();
+  if (slid || lo > 0)
+    record_waypoint();
 }
 
 void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
@@ -287,7 +295,8 @@ void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
   // The keys (paper section 3.3: a pre-determined key closes the fingers).
   if (sample.grip_open) {
     const std::string released = g.held >= 0 ? scene_.objects[g.held].name : std::string();
-    if (g.held >= 0) release();
+    if (g.held >= 0)
+      release();
     g.motion = GripperState::Motion::Opening;
     g.touching = {false, false};
     record_event(GripperAction::Open, released);
@@ -304,12 +313,15 @@ void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
     apply(state_.q);
     if (done) {
       g.motion = GripperState::Motion::Idle;
-      if (attach_grasped(robot_, scene_, *world_, frames_.X_WT, g) >= 0) ++counters_.grasps;
+      if (attach_grasped(robot_, scene_, *world_, frames_.X_WT, g) >= 0)
+        ++counters_.grasps;
       record_event(GripperAction::Close, g.held >= 0 ? scene_.objects[g.held].name : std::string());
     }
   } else if (g.motion == GripperState::Motion::Opening) {
-    for (int f = 0; f < 2; ++f) g.travel[f] = std::min(half_max, g.travel[f] + 0.5 * options_.grip_speed * dt);
-    if (g.travel[0] >= half_max && g.travel[1] >= half_max) g.motion = GripperState::Motion::Idle;
+    for (int f = 0; f < 2; ++f)
+      g.travel[f] = std::min(half_max, g.travel[f] + 0.5 * options_.grip_speed * dt);
+    if (g.travel[0] >= half_max && g.travel[1] >= half_max)
+      g.motion = GripperState::Motion::Idle;
     apply(state_.q);
   }
 }
@@ -329,10 +341,12 @@ void TeachSession::record_waypoint() {
   w.q = state_.q;
   w.pose = tool_pose5(robot_, state_.q);
   w.opening = state_.gripper.opening();
-  if (state_.gripper.held >= 0) w.held = scene_.objects[state_.gripper.held].name;
+  if (state_.gripper.held >= 0)
+    w.held = scene_.objects[state_.gripper.held].name;
   program_.waypoints.push_back(w);
   ++counters_.waypoints;
-  if (on_waypoint) on_waypoint(program_.waypoints.back());
+  if (on_waypoint)
+    on_waypoint(program_.waypoints.back());
 }
 
 void TeachSession::record_event(GripperAction action, const std::string& object) {
@@ -340,14 +354,16 @@ void TeachSession::record_event(GripperAction action, const std::string& object)
   // last waypoint is not it.
   const bool same = !program_.waypoints.empty() && program_.waypoints.back().q == state_.q &&
                     std::abs(program_.waypoints.back().opening - state_.gripper.opening()) < 1e-9;
-  if (!same) record_waypoint();
+  if (!same)
+    record_waypoint();
   GripperEvent e;
   e.t = state_.t;
   e.waypoint = static_cast<int>(program_.waypoints.size()) - 1;
   e.action = action;
   e.object = object;
   program_.events.push_back(e);
-  if (on_event) on_event(e);
+  if (on_event)
+    on_event(e);
 }
 
 std::vector<ContactPair> TeachSession::touching_pairs(double margin) const {
@@ -355,16 +371,20 @@ std::vector<ContactPair> TeachSession::touching_pairs(double margin) const {
   const int held = state_.gripper.held;
   const int n = world_->num_bodies();
   for (int a = 0; a < n; ++a) {
-    const bool moving = a < world_->num_robot_bodies() || (held >= 0 && a == world_->object_body(held));
-    if (!moving) continue;
+    const bool moving =
+        a < world_->num_robot_bodies() || (held >= 0 && a == world_->object_body(held));
+    if (!moving)
+      continue;
     for (int b = world_->num_robot_bodies(); b < n; ++b) {
       if (b == a || (a < world_->num_robot_bodies() && held >= 0 && b == world_->object_body(held)))
         continue;
       AlignedBox3d grown = world_->aabb(a);
       grown.min().array() -= margin;
       grown.max().array() += margin;
-      if (!grown.intersects(world_->aabb(b))) continue;
-      if (world_->distance(a, b) < margin) out.push_back({a, b});
+      if (!grown.intersects(world_->aabb(b)))
+        continue;
+      if (world_->distance(a, b) < margin)
+        out.push_back({a, b});
     }
   }
   return out;

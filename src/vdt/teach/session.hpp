@@ -24,14 +24,14 @@ namespace vdt {
 
 /// Settings of a teaching session.
 struct TeachOptions {
-  hand::GestureParams gesture;               ///< grasp / open thresholds on the mean flex
-  bool filter = false;                       ///< One Euro filter on the palm pose
-  hand::PoseFilterParams filter_params;      ///< its parameters
-  double grip_speed = 0.040;                 ///< closing and opening speed of the gripper [m/s]
-  double dropout_hold = 0.5;                 ///< keep the binding this long through a dropout [s]
-  bool contacts = true;                      ///< contact constraints; off: parts may pass through
-  double contact_resolution = 1e-6;          ///< how close to first contact a cut motion stops [m]
-  AuxLineOptions aux;                        ///< auxiliary-line constraints (paper section 3.5)
+  hand::GestureParams gesture;           ///< grasp / open thresholds on the mean flex
+  bool filter = false;                   ///< One Euro filter on the palm pose
+  hand::PoseFilterParams filter_params;  ///< its parameters
+  double grip_speed = 0.040;             ///< closing and opening speed of the gripper [m/s]
+  double dropout_hold = 0.5;             ///< keep the binding this long through a dropout [s]
+  bool contacts = true;                  ///< contact constraints; off: parts may pass through
+  double contact_resolution = 1e-6;      ///< how close to first contact a cut motion stops [m]
+  AuxLineOptions aux;                    ///< auxiliary-line constraints (paper section 3.5)
 };
 
 /// Why a sample's goal was not (fully) followed.
@@ -41,29 +41,29 @@ enum class RejectReason { None, OutOfReach, JointLimit, Contact };
 struct TeachCounters {
   int samples = 0;
   int waypoints = 0;
-  int grasps = 0;          ///< objects attached to the gripper
-  int out_of_reach = 0;    ///< goals the arm cannot reach
-  int joint_limit = 0;     ///< goals past a joint range
-  int contact = 0;         ///< motions cut back by a contact
-  int dropouts = 0;        ///< invalid sensor samples
-  int bindings = 0;        ///< times the robot's hand was bound
-  int aux_captures = 0;    ///< auxiliary-line captures
+  int grasps = 0;        ///< objects attached to the gripper
+  int out_of_reach = 0;  ///< goals the arm cannot reach
+  int joint_limit = 0;   ///< goals past a joint range
+  int contact = 0;       ///< motions cut back by a contact
+  int dropouts = 0;      ///< invalid sensor samples
+  int bindings = 0;      ///< times the robot's hand was bound
+  int aux_captures = 0;  ///< auxiliary-line captures
 };
 
 /// Everything a viewer shows of a session; read-only for clients.
 struct SessionState {
-  double t = 0;                      ///< time of the last sample [s]
-  Joints q{};                        ///< the robot's joints [rad]
+  double t = 0;  ///< time of the last sample [s]
+  Joints q{};    ///< the robot's joints [rad]
   GripperState gripper;
   Isometry3d X_WP = Isometry3d::Identity();  ///< operator palm (filtered when filtering)
-  hand::HandPose hand;               ///< the 19 hand parts
+  hand::HandPose hand;                       ///< the 19 hand parts
   hand::Gesture gesture = hand::Gesture::Open;
-  bool bound = false;                ///< the robot's hand follows the palm
+  bool bound = false;                        ///< the robot's hand follows the palm
   Isometry3d X_PT = Isometry3d::Identity();  ///< tool in palm, fixed at binding
   bool sensor_valid = true;
   RejectReason last_reject = RejectReason::None;
-  std::string last_reject_message;   ///< e.g. the IK reason, in mm and deg
-  AuxState aux;                      ///< auxiliary-line constraint
+  std::string last_reject_message;  ///< e.g. the IK reason, in mm and deg
+  AuxState aux;                     ///< auxiliary-line constraint
 };
 
 /// A teaching session over one scene.

@@ -10,9 +10,11 @@
 namespace vdt {
 
 bool VerifyReport::ok() const {
-  if (!problems.empty()) return false;
+  if (!problems.empty())
+    return false;
   for (const GoalResult& g : goals)
-    if (!g.met) return false;
+    if (!g.met)
+      return false;
   return true;
 }
 
@@ -60,17 +62,20 @@ struct Replay {
       const bool out = q[j] < robot.lower[j] - 1e-9 || q[j] > robot.upper[j] + 1e-9;
       if (out && !joint_active[j]) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "%s %.2f deg outside [%.1f, %.1f]", robot.joint_names[j].c_str(),
-                      rad_to_deg(q[j]), rad_to_deg(robot.lower[j]), rad_to_deg(robot.upper[j]));
+        std::snprintf(buf, sizeof buf, "%s %.2f deg outside [%.1f, %.1f]",
+                      robot.joint_names[j].c_str(), rad_to_deg(q[j]), rad_to_deg(robot.lower[j]),
+                      rad_to_deg(robot.upper[j]));
         const double excess = q[j] < robot.lower[j] ? robot.lower[j] - q[j] : q[j] - robot.upper[j];
-        report.problems.push_back({"joint_limit", t, waypoint, {robot.joint_names[j]}, excess, buf});
+        report.problems.push_back(
+            {"joint_limit", t, waypoint, {robot.joint_names[j]}, excess, buf});
       }
       joint_active[j] = out;
     }
     pose(q);
     std::map<std::pair<int, int>, size_t> now;
     for (const auto& [pair, depth] : rules.all_collisions(world, gripper.held)) {
-      if (depth <= options.penetration_tolerance) continue;
+      if (depth <= options.penetration_tolerance)
+        continue;
       const auto key = std::make_pair(pair.a, pair.b);
       if (auto it = active.find(key); it != active.end()) {
         VerifyProblem& p = report.problems[it->second];
@@ -79,7 +84,8 @@ struct Replay {
         now[key] = it->second;
         continue;
       }
-      VerifyProblem p{"collision", t, waypoint, {world.name(pair.a), world.name(pair.b)}, depth, ""};
+      VerifyProblem p{"collision", t, waypoint, {world.name(pair.a), world.name(pair.b)},
+                      depth,       ""};
       p.message = p.parts[0] + " penetrates " + p.parts[1] + " by up to " + mm(depth);
       report.problems.push_back(p);
       now[key] = report.problems.size() - 1;
@@ -93,8 +99,8 @@ struct Replay {
     if (w.motion == Motion::Straight) {
       const double length = (X1.translation() - X0.translation()).norm();
       const double angle = rotation_angle_between(X0.linear(), X1.linear());
-      const int n = std::max(1, static_cast<int>(std::ceil(std::max(length / options.max_step,
-                                                                   angle / options.max_joint_step))));
+      const int n = std::max(1, static_cast<int>(std::ceil(std::max(
+                                    length / options.max_step, angle / options.max_joint_step))));
       Joints q = q0;
       for (int k = 1; k <= n; ++k) {
         const double s = static_cast<double>(k) / n;
@@ -104,7 +110,11 @@ struct Replay {
         const IkResult ik = solve_ik(robot, project_to_5dof(X, q[0]), q);
         const double t = t0 + s * (w.t - t0);
         if (!ik.ok()) {
-          report.problems.push_back({"unreachable", t, index, {}, ik.excess(),
+          report.problems.push_back({"unreachable",
+                                     t,
+                                     index,
+                                     {},
+                                     ik.excess(),
                                      "straight line leaves the reach: " + ik.message(robot)});
           q = w.q;
           break;
@@ -124,12 +134,13 @@ struct Replay {
     }
     const Vector3d pm = tool_pose(robot, mid).translation();
     const double path = (pm - X0.translation()).norm() + (X1.translation() - pm).norm();
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(path / options.max_step,
-                                                                 dq / options.max_joint_step))));
+    const int n = std::max(1, static_cast<int>(std::ceil(
+                                  std::max(path / options.max_step, dq / options.max_joint_step))));
     for (int k = 1; k <= n; ++k) {
       const double s = static_cast<double>(k) / n;
       Joints q;
-      for (int j = 0; j < kNumJoints; ++j) q[j] = q0[j] + s * (w.q[j] - q0[j]);
+      for (int j = 0; j < kNumJoints; ++j)
+        q[j] = q0[j] + s * (w.q[j] - q0[j]);
       check(q, t0 + s * (w.t - t0), index);
     }
     q_out = w.q;
@@ -140,12 +151,17 @@ struct Replay {
     gripper.touched_object = {-1, -1};
     const double step = 0.5 * options.grip_speed / 120.0;  // as at a 120 Hz tracker
     for (int i = 0; i < 100000; ++i)
-      if (close_fingers(robot, world, q, gripper, step, 1e-6, scratch)) break;
+      if (close_fingers(robot, world, q, gripper, step, 1e-6, scratch))
+        break;
     const int held = attach_grasped(robot, scene, world, tool_pose(robot, q), gripper);
     const std::string got = held >= 0 ? scene.objects[held].name : "nothing";
     if (!e.object.empty() && got != e.object)
-      report.problems.push_back({"grasp", e.t, e.waypoint, {e.object},
-                                 0, "expected to grasp " + e.object + ", grasped " + got});
+      report.problems.push_back({"grasp",
+                                 e.t,
+                                 e.waypoint,
+                                 {e.object},
+                                 0,
+                                 "expected to grasp " + e.object + ", grasped " + got});
     pose(q);
   }
 
@@ -158,8 +174,8 @@ struct Replay {
       // A part let go inside a hole slides down it: that is an insertion, not a drop.
       if (fall > options.drop_tolerance && !guided) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "%s fell %.1f mm when released", scene.objects[o].name.c_str(),
-                      m_to_mm(fall));
+        std::snprintf(buf, sizeof buf, "%s fell %.1f mm when released",
+                      scene.objects[o].name.c_str(), m_to_mm(fall));
         report.problems.push_back({"dropped", e.t, e.waypoint, {scene.objects[o].name}, fall, buf});
       }
     }
@@ -173,11 +189,12 @@ struct Replay {
     const Vector3d p = world.pose(world.object_body(o)).translation();
     for (size_t h = 0; h < scene.objects.size(); ++h) {
       const SceneObject& hole = scene.objects[h];
-      if (!hole.has_hole() || static_cast<int>(h) == o) continue;
+      if (!hole.has_hole() || static_cast<int>(h) == o)
+        continue;
       const Isometry3d& X_WH = world.pose(world.object_body(static_cast<int>(h)));
       const Vector3d p_H = X_WH.inverse() * p;
-      if (p_H.head<2>().norm() < hole.hole_radius && p_H.z() >= hole.size.z() - hole.hole_depth - 1e-6 &&
-          p_H.z() <= hole.size.z() + 1e-6)
+      if (p_H.head<2>().norm() < hole.hole_radius &&
+          p_H.z() >= hole.size.z() - hole.hole_depth - 1e-6 && p_H.z() <= hole.size.z() + 1e-6)
         return true;
     }
     return false;
@@ -187,11 +204,13 @@ struct Replay {
   void check_floating(double t, int waypoint) {
     for (size_t i = 0; i < scene.objects.size(); ++i) {
       const int o = static_cast<int>(i);
-      if (!scene.objects[i].movable || o == gripper.held) continue;
+      if (!scene.objects[i].movable || o == gripper.held)
+        continue;
       const int b = world.object_body(o);
       bool supported = world.table_clearance(b) <= options.resting_tolerance;
       for (size_t k = 0; k < scene.objects.size() && !supported; ++k) {
-        if (k == i) continue;
+        if (k == i)
+          continue;
         const int kb = world.object_body(static_cast<int>(k));
         if (world.aabb(kb).min().z() < world.aabb(b).min().z() &&
             world.distance(b, kb) <= options.resting_tolerance)
@@ -199,9 +218,13 @@ struct Replay {
       }
       if (!supported) {
         const double h = world.table_clearance(b);
-        report.problems.push_back({"floating", t, waypoint, {scene.objects[i].name}, h,
-                                   scene.objects[i].name + " rests on nothing (" + mm(h) +
-                                       " above the table)"});
+        report.problems.push_back(
+            {"floating",
+             t,
+             waypoint,
+             {scene.objects[i].name},
+             h,
+             scene.objects[i].name + " rests on nothing (" + mm(h) + " above the table)"});
       }
     }
   }
@@ -216,7 +239,8 @@ VerifyReport verify_program(const Program& program, const Scene& scene, const Ro
   r.check(q, 0, -1);
   // Events by waypoint, in program order.
   std::multimap<int, const GripperEvent*> events;
-  for (const GripperEvent& e : program.events) events.emplace(e.waypoint, &e);
+  for (const GripperEvent& e : program.events)
+    events.emplace(e.waypoint, &e);
   double t = 0;
   for (size_t i = 0; i < program.waypoints.size(); ++i) {
     const Waypoint& w = program.waypoints[i];
@@ -238,9 +262,9 @@ VerifyReport verify_program(const Program& program, const Scene& scene, const Ro
 }
 
 std::function<bool(const Program&, int, int)> replay_shortcut_check(const Program& program,
-                                                                     const Scene& scene,
-                                                                     const RobotModel& robot,
-                                                                     const VerifyOptions& options) {
+                                                                    const Scene& scene,
+                                                                    const RobotModel& robot,
+                                                                    const VerifyOptions& options) {
   // The world after each waypoint's events, from one replay of the events.
   struct Snapshot {
     std::vector<Isometry3d> object_poses;
@@ -258,7 +282,8 @@ std::function<bool(const Program&, int, int)> replay_shortcut_check(const Progra
   };
   take();
   std::multimap<int, const GripperEvent*> events;
-  for (const GripperEvent& e : program.events) events.emplace(e.waypoint, &e);
+  for (const GripperEvent& e : program.events)
+    events.emplace(e.waypoint, &e);
   for (size_t i = 0; i < program.waypoints.size(); ++i) {
     const auto [first, last] = events.equal_range(static_cast<int>(i));
     if (first != last) {
@@ -329,10 +354,11 @@ std::vector<GoalResult> check_goals(const Scene& scene, const CollisionWorld& wo
         }();
         res.error = std::max(offset, top_offset);
         res.met = res.error <= goal.tolerance && std::abs(along) <= options.resting_tolerance;
-        std::snprintf(buf, sizeof buf,
-                      "%s in %s: axis offset %.3f mm (tolerance %.3f), %.3f mm above the hole's bottom",
-                      goal.object.c_str(), goal.hole.c_str(), m_to_mm(res.error),
-                      m_to_mm(goal.tolerance), m_to_mm(along));
+        std::snprintf(
+            buf, sizeof buf,
+            "%s in %s: axis offset %.3f mm (tolerance %.3f), %.3f mm above the hole's bottom",
+            goal.object.c_str(), goal.hole.c_str(), m_to_mm(res.error), m_to_mm(goal.tolerance),
+            m_to_mm(along));
         break;
       }
       case GoalType::Touching: {
@@ -379,7 +405,8 @@ nlohmann::ordered_json report_to_json(const VerifyReport& report, const Scene& s
   J problems = J::array();
   for (const VerifyProblem& p : report.problems) {
     J parts = J::array();
-    for (const auto& s : p.parts) parts.push_back(s);
+    for (const auto& s : p.parts)
+      parts.push_back(s);
     J jp = {{"kind", p.kind}, {"t", r6(p.t)}, {"waypoint", p.waypoint}, {"parts", parts}};
     if (p.kind == "joint_limit")
       jp["excess_deg"] = r6(rad_to_deg(p.value));
@@ -394,9 +421,12 @@ nlohmann::ordered_json report_to_json(const VerifyReport& report, const Scene& s
   J goals = J::array();
   for (const GoalResult& g : report.goals) {
     J jg = {{"type", kTypes[static_cast<int>(g.goal.type)]}, {"object", g.goal.object}};
-    if (!g.goal.support.empty()) jg["support"] = g.goal.support;
-    if (!g.goal.hole.empty()) jg["hole"] = g.goal.hole;
-    if (!g.goal.with.empty()) jg["with"] = g.goal.with;
+    if (!g.goal.support.empty())
+      jg["support"] = g.goal.support;
+    if (!g.goal.hole.empty())
+      jg["hole"] = g.goal.hole;
+    if (!g.goal.with.empty())
+      jg["with"] = g.goal.with;
     jg["met"] = g.met;
     jg["error_mm"] = r6(m_to_mm(g.error));
     jg["tolerance_mm"] = r6(m_to_mm(g.goal.tolerance));
@@ -407,7 +437,8 @@ nlohmann::ordered_json report_to_json(const VerifyReport& report, const Scene& s
   for (size_t i = 0; i < report.final_object_poses.size(); ++i) {
     const ObjectPlacement p = placement(report.final_object_poses[i]);
     objects[scene.objects[i].name] = {
-        {"position", {r6(m_to_mm(p.position.x())), r6(m_to_mm(p.position.y())), r6(m_to_mm(p.position.z()))}},
+        {"position",
+         {r6(m_to_mm(p.position.x())), r6(m_to_mm(p.position.y())), r6(m_to_mm(p.position.z()))}},
         {"rpy", {r6(rad_to_deg(p.rpy.x())), r6(rad_to_deg(p.rpy.y())), r6(rad_to_deg(p.rpy.z()))}}};
   }
   return {{"ok", report.ok()},

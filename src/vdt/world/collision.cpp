@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <cstdio>
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
-#include <cstdio>
 
 namespace vdt {
 
@@ -43,13 +43,17 @@ CollisionShape make_cylinder(double radius, double length, const Isometry3d& X_B
 CollisionShape make_prism(const std::vector<Eigen::Vector2d>& xy, double z0, double z1) {
   const int m = static_cast<int>(xy.size());
   auto vertices = std::make_shared<std::vector<Vector3d>>();
-  for (const auto& p : xy) vertices->emplace_back(p.x(), p.y(), z1);
-  for (const auto& p : xy) vertices->emplace_back(p.x(), p.y(), z0);
+  for (const auto& p : xy)
+    vertices->emplace_back(p.x(), p.y(), z1);
+  for (const auto& p : xy)
+    vertices->emplace_back(p.x(), p.y(), z0);
   auto faces = std::make_shared<std::vector<int>>();
   faces->push_back(m);  // top, counter-clockwise seen from above
-  for (int i = 0; i < m; ++i) faces->push_back(i);
+  for (int i = 0; i < m; ++i)
+    faces->push_back(i);
   faces->push_back(m);  // bottom, reversed
-  for (int i = m - 1; i >= 0; --i) faces->push_back(m + i);
+  for (int i = m - 1; i >= 0; --i)
+    faces->push_back(m + i);
   for (int i = 0; i < m; ++i) {  // sides
     const int j = (i + 1) % m;
     faces->insert(faces->end(), {4, i, m + i, m + j, j});
@@ -58,7 +62,8 @@ CollisionShape make_prism(const std::vector<Eigen::Vector2d>& xy, double z0, dou
   s.kind = CollisionShape::Kind::Convex;
   s.geometry = std::make_shared<fcl::Convexd>(vertices, m + 2, faces);
   Eigen::AlignedBox3d box;
-  for (const auto& v : *vertices) box.extend(v);
+  for (const auto& v : *vertices)
+    box.extend(v);
   s.center_G = box.center();
   s.half_G = 0.5 * box.sizes();
   s.vertices_G = *vertices;
@@ -79,7 +84,8 @@ std::vector<CollisionShape> block_with_hole_shapes(const SceneObject& o) {
   const double hx = 0.5 * o.size.x(), hy = 0.5 * o.size.y(), h = o.size.z();
   const double z0 = h - o.hole_depth;
   // The floor under the hole.
-  shapes.push_back(make_box(Vector3d(o.size.x(), o.size.y(), z0), make_pose(Vector3d(0, 0, 0.5 * z0))));
+  shapes.push_back(
+      make_box(Vector3d(o.size.x(), o.size.y(), z0), make_pose(Vector3d(0, 0, 0.5 * z0))));
   // Wedges around a polygon whose edges touch the hole's circle from outside,
   // so the modelled hole is nowhere narrower than the round one.
   const double r_vertex = o.hole_radius / std::cos(kPi / kHoleSides);
@@ -93,7 +99,8 @@ std::vector<CollisionShape> block_with_hole_shapes(const SceneObject& o) {
     for (double a : corner_angles) {
       const double a_norm = a >= 2 * kPi ? a - 2 * kPi : a;
       if (a_norm > t0 + 1e-12 && a_norm < t1 - 1e-12)
-        poly.emplace_back(hx * (std::cos(a_norm) > 0 ? 1 : -1), hy * (std::sin(a_norm) > 0 ? 1 : -1));
+        poly.emplace_back(hx * (std::cos(a_norm) > 0 ? 1 : -1),
+                          hy * (std::sin(a_norm) > 0 ? 1 : -1));
     }
     poly.push_back(ray_to_rectangle(t1, hx, hy));
     poly.emplace_back(r_vertex * std::cos(t1), r_vertex * std::sin(t1));
@@ -123,7 +130,8 @@ double lowest_z(const CollisionShape& s, const Isometry3d& X_WG) {
     }
     case CollisionShape::Kind::Convex: {
       double z = 1e300;
-      for (const auto& v : s.vertices_G) z = std::min(z, (X_WG * v).z());
+      for (const auto& v : s.vertices_G)
+        z = std::min(z, (X_WG * v).z());
       return z;
     }
   }
@@ -156,12 +164,17 @@ std::vector<CollisionShape> component_shapes(const Component& c) {
 }
 
 CollisionWorld::CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects) {
-  for (const Component& c : robot.components) bodies_.push_back({c.name, component_shapes(c), {}, {}, {}});
+  for (const Component& c : robot.components)
+    bodies_.push_back({c.name, component_shapes(c), {}, {}, {}});
   num_robot_ = static_cast<int>(bodies_.size());
-  for (const SceneObject& o : objects) bodies_.push_back({o.name, object_shapes(o), {}, {}, {}});
-  for (Body& b : bodies_) b.shape_aabbs.resize(b.shapes.size());
-  for (int i = 0; i < num_bodies(); ++i) set_pose(i, Isometry3d::Identity());
-  for (size_t i = 0; i < objects.size(); ++i) set_pose(object_body(static_cast<int>(i)), objects[i].X_WO);
+  for (const SceneObject& o : objects)
+    bodies_.push_back({o.name, object_shapes(o), {}, {}, {}});
+  for (Body& b : bodies_)
+    b.shape_aabbs.resize(b.shapes.size());
+  for (int i = 0; i < num_bodies(); ++i)
+    set_pose(i, Isometry3d::Identity());
+  for (size_t i = 0; i < objects.size(); ++i)
+    set_pose(object_body(static_cast<int>(i)), objects[i].X_WO);
 }
 
 CollisionWorld::~CollisionWorld() = default;
@@ -181,52 +194,65 @@ void CollisionWorld::set_pose(int body, const Isometry3d& X_WB) {
 }
 
 void CollisionWorld::set_robot(const RobotFrames& frames) {
-  for (int i = 0; i < num_robot_; ++i) set_pose(i, frames.X_WL[i]);
+  for (int i = 0; i < num_robot_; ++i)
+    set_pose(i, frames.X_WL[i]);
 }
 
 double CollisionWorld::table_clearance(int body) const {
   const Body& b = bodies_[body];
-  if (b.shapes.empty()) return 1e300;
+  if (b.shapes.empty())
+    return 1e300;
   double z = 1e300;
-  for (const CollisionShape& s : b.shapes) z = std::min(z, lowest_z(s, b.X_WB * s.X_BG));
+  for (const CollisionShape& s : b.shapes)
+    z = std::min(z, lowest_z(s, b.X_WB * s.X_BG));
   return z;
 }
 
 bool CollisionWorld::collide(int a, int b) const {
-  if (a == kTable) std::swap(a, b);
-  if (b == kTable) return bodies_[a].aabb.min().z() < 0 && table_clearance(a) < 0;
+  if (a == kTable)
+    std::swap(a, b);
+  if (b == kTable)
+    return bodies_[a].aabb.min().z() < 0 && table_clearance(a) < 0;
   const Body& A = bodies_[a];
   const Body& B = bodies_[b];
-  if (!A.aabb.intersects(B.aabb)) return false;
+  if (!A.aabb.intersects(B.aabb))
+    return false;
   fcl::CollisionRequestd request;
   request.gjk_solver_type = fcl::GST_INDEP;
   for (size_t i = 0; i < A.shapes.size(); ++i) {
-    if (!A.shape_aabbs[i].intersects(B.aabb)) continue;
+    if (!A.shape_aabbs[i].intersects(B.aabb))
+      continue;
     const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
     for (size_t j = 0; j < B.shapes.size(); ++j) {
-      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
+        continue;
       fcl::CollisionResultd result;
       fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
                    B.X_WB * B.shapes[j].X_BG, request, result);
-      if (result.isCollision()) return true;
+      if (result.isCollision())
+        return true;
     }
   }
   return false;
 }
 
 double CollisionWorld::penetration(int a, int b) const {
-  if (b == kTable) return std::max(0.0, -table_clearance(a));
-  if (a == kTable) return std::max(0.0, -table_clearance(b));
+  if (b == kTable)
+    return std::max(0.0, -table_clearance(a));
+  if (a == kTable)
+    return std::max(0.0, -table_clearance(b));
   const Body& A = bodies_[a];
   const Body& B = bodies_[b];
-  if (!A.aabb.intersects(B.aabb)) return 0;
+  if (!A.aabb.intersects(B.aabb))
+    return 0;
   fcl::CollisionRequestd request(1, true);
   request.gjk_solver_type = fcl::GST_INDEP;
   double depth = 0;
   for (size_t i = 0; i < A.shapes.size(); ++i) {
     const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
     for (size_t j = 0; j < B.shapes.size(); ++j) {
-      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
+        continue;
       fcl::CollisionResultd result;
       fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
                    B.X_WB * B.shapes[j].X_BG, request, result);
@@ -242,14 +268,16 @@ double CollisionWorld::penetration(int a, int b) const {
 bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* depth) const {
   if (b == kTable) {
     const double c = table_clearance(a);
-    if (c >= 0) return false;
+    if (c >= 0)
+      return false;
     *push_a = Vector3d::UnitZ();
     *depth = -c;
     return true;
   }
   const Body& A = bodies_[a];
   const Body& B = bodies_[b];
-  if (!A.aabb.intersects(B.aabb)) return false;
+  if (!A.aabb.intersects(B.aabb))
+    return false;
   fcl::CollisionRequestd request(1, true);
   request.gjk_solver_type = fcl::GST_INDEP;
   bool hit = false;
@@ -257,11 +285,13 @@ bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* dep
   for (size_t i = 0; i < A.shapes.size(); ++i) {
     const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
     for (size_t j = 0; j < B.shapes.size(); ++j) {
-      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j])) continue;
+      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
+        continue;
       fcl::CollisionResultd result;
       fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
                    B.X_WB * B.shapes[j].X_BG, request, result);
-      if (!result.isCollision() || result.numContacts() == 0) continue;
+      if (!result.isCollision() || result.numContacts() == 0)
+        continue;
       const auto& c = result.getContact(0);
       if (!hit || c.penetration_depth > *depth) {
         hit = true;
@@ -274,7 +304,8 @@ bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* dep
 }
 
 double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) const {
-  if (a == kTable) std::swap(a, b), std::swap(p_a, p_b);
+  if (a == kTable)
+    std::swap(a, b), std::swap(p_a, p_b);
   if (b == kTable) {
     // Lowest point of a, and its foot on the table.
     const Body& A = bodies_[a];
@@ -289,8 +320,10 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
         lowest.z() = z;
       }
     }
-    if (p_a) *p_a = lowest;
-    if (p_b) *p_b = Vector3d(lowest.x(), lowest.y(), 0);
+    if (p_a)
+      *p_a = lowest;
+    if (p_b)
+      *p_b = Vector3d(lowest.x(), lowest.y(), 0);
     return std::max(0.0, best);
   }
   const Body& A = bodies_[a];
@@ -306,24 +339,29 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
       const AlignedBox3d& ba = A.shape_aabbs[i];
       const AlignedBox3d& bb = B.shape_aabbs[j];
       const Vector3d gap = (ba.min() - bb.max()).cwiseMax(bb.min() - ba.max()).cwiseMax(0.0);
-      if (gap.norm() >= best) continue;
+      if (gap.norm() >= best)
+        continue;
       fcl::DistanceResultd result;
       fcl::distance(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
                     B.X_WB * B.shapes[j].X_BG, request, result);
       const double d = std::max(0.0, result.min_distance);
       if (d < best) {
         best = d;
-        if (p_a) *p_a = result.nearest_points[0];
-        if (p_b) *p_b = result.nearest_points[1];
+        if (p_a)
+          *p_a = result.nearest_points[0];
+        if (p_b)
+          *p_b = result.nearest_points[1];
       }
-      if (best == 0) return 0;
+      if (best == 0)
+        return 0;
     }
   }
   return best;
 }
 
 RobotCollisionRules::RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world)
-    : against_table_(world.num_robot_bodies(), false), held_against_(world.num_robot_bodies(), false) {
+    : against_table_(world.num_robot_bodies(), false),
+      held_against_(world.num_robot_bodies(), false) {
   // Components carried by J2 or later can reach the table; those below stand on it.
   const int n = world.num_robot_bodies();
   for (int i = 0; i < n; ++i) {
@@ -332,38 +370,44 @@ RobotCollisionRules::RobotCollisionRules(const RobotModel& robot, const Collisio
       if (robot.components[k].joint == JointType::Revolute && robot.components[k].joint_index >= 1)
         moves = true;
     against_table_[i] = moves;
-    held_against_[i] = i != robot.hand_index && i != robot.finger_index[0] &&
-                       i != robot.finger_index[1];
+    held_against_[i] =
+        i != robot.hand_index && i != robot.finger_index[0] && i != robot.finger_index[1];
   }
 }
 
 template <typename Visit>
-void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held, Visit&& visit) const {
+void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held,
+                                        Visit&& visit) const {
   const int n_robot = world.num_robot_bodies();
   const int n_objects = world.num_bodies() - n_robot;
   const int held_body = held >= 0 ? world.object_body(held) : -2;
   for (int i = 0; i < n_robot; ++i) {
-    if (against_table_[i] && !visit(i, kTable)) return;
+    if (against_table_[i] && !visit(i, kTable))
+      return;
     for (int o = 0; o < n_objects; ++o) {
       const int ob = world.object_body(o);
       if (ob == held_body) {
-        if (held_against_[i] && !visit(ob, i)) return;
+        if (held_against_[i] && !visit(ob, i))
+          return;
         continue;
       }
-      if (!visit(i, ob)) return;
+      if (!visit(i, ob))
+        return;
     }
   }
   if (held_body >= 0) {
-    if (!visit(held_body, kTable)) return;
+    if (!visit(held_body, kTable))
+      return;
     for (int o = 0; o < n_objects; ++o) {
       const int ob = world.object_body(o);
-      if (ob != held_body && !visit(held_body, ob)) return;
+      if (ob != held_body && !visit(held_body, ob))
+        return;
     }
   }
 }
 
 std::optional<ContactPair> RobotCollisionRules::first_collision(const CollisionWorld& world,
-                                                                 int held) const {
+                                                                int held) const {
   std::optional<ContactPair> hit;
   for_each_pair(world, held, [&](int a, int b) {
     if (world.collide(a, b)) {
@@ -379,7 +423,8 @@ std::vector<std::pair<ContactPair, double>> RobotCollisionRules::all_collisions(
     const CollisionWorld& world, int held) const {
   std::vector<std::pair<ContactPair, double>> out;
   for_each_pair(world, held, [&](int a, int b) {
-    if (world.collide(a, b)) out.push_back({ContactPair{a, b}, world.penetration(a, b)});
+    if (world.collide(a, b))
+      out.push_back({ContactPair{a, b}, world.penetration(a, b)});
     return true;
   });
   return out;
@@ -411,20 +456,25 @@ double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, 
   double best = 1e300;
   for_each_pair(world, held, [&](int a, int b) {
     if (b == kTable) {
-      if (world.aabb(a).min().z() > std::min(horizon, best)) return true;
+      if (world.aabb(a).min().z() > std::min(horizon, best))
+        return true;
     } else {
       const AlignedBox3d& ba = world.aabb(a);
       const AlignedBox3d& bb = world.aabb(b);
       const Vector3d gap = (ba.min() - bb.max()).cwiseMax(bb.min() - ba.max()).cwiseMax(0.0);
-      if (gap.norm() > std::min(horizon, best)) return true;
+      if (gap.norm() > std::min(horizon, best))
+        return true;
     }
     Vector3d pa, pb;
     const double d = world.distance(a, b, &pa, &pb);
     if (d < best) {
       best = d;
-      if (pair) *pair = {a, b};
-      if (p_moving) *p_moving = pa;
-      if (p_other) *p_other = pb;
+      if (pair)
+        *pair = {a, b};
+      if (p_moving)
+        *p_moving = pa;
+      if (p_other)
+        *p_other = pb;
     }
     return best > 0;
   });
@@ -448,14 +498,16 @@ void check_scene_start(const RobotModel& robot, const Scene& scene) {
     const int bi = world.object_body(static_cast<int>(i));
     const double clearance = world.table_clearance(bi);
     if (clearance < -kTouch) {
-      std::snprintf(buf, sizeof buf, "reaches %.3f mm below the table (z = 0)", -m_to_mm(clearance));
+      std::snprintf(buf, sizeof buf, "reaches %.3f mm below the table (z = 0)",
+                    -m_to_mm(clearance));
       fail(i, buf);
     }
     for (size_t j = 0; j < i; ++j) {
       const int bj = world.object_body(static_cast<int>(j));
       if (world.collide(bi, bj)) {
         const double depth = world.penetration(bi, bj);
-        if (depth <= kTouch) continue;
+        if (depth <= kTouch)
+          continue;
         std::snprintf(buf, sizeof buf, "overlaps \"%s\" by %.3f mm at the start",
                       scene.objects[j].name.c_str(), m_to_mm(depth));
         fail(i, buf);

@@ -116,8 +116,8 @@ class RobotCollisionRules {
                                                              int held) const;
   /// The deepest penetration of the moving set: the pair, the unit direction
   /// in W that moves the moving part out, and the depth [m]. False when free.
-  bool deepest_penetration(const CollisionWorld& world, int held, ContactPair* pair,
-                           Vector3d* push, double* depth) const;
+  bool deepest_penetration(const CollisionWorld& world, int held, ContactPair* pair, Vector3d* push,
+                           double* depth) const;
   /// Smallest distance [m] between the moving set and the rest, with the pair;
   /// only pairs whose boxes lie within `horizon` [m] are measured.
   double min_distance(const CollisionWorld& world, int held, double horizon,

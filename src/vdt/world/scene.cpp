@@ -12,7 +12,8 @@ double SceneObject::height() const {
 
 int Scene::find(const std::string& object_name) const {
   for (size_t i = 0; i < objects.size(); ++i)
-    if (objects[i].name == object_name) return static_cast<int>(i);
+    if (objects[i].name == object_name)
+      return static_cast<int>(i);
   return -1;
 }
 
@@ -32,14 +33,16 @@ Vector3d positive_size(const JsonReader& r, const std::string& key) {
 Vector3d read_color(const JsonReader& r) {
   const auto rgb = r.numbers("color", 3);
   for (double v : rgb)
-    if (v < 0 || v > 1) r.fail("color", "components must lie in [0, 1]");
+    if (v < 0 || v > 1)
+      r.fail("color", "components must lie in [0, 1]");
   return {rgb[0], rgb[1], rgb[2]};
 }
 
 SceneObject read_object(const JsonReader& r) {
   SceneObject o;
   o.name = r.string("name");
-  if (o.name.empty()) r.fail("name", "must not be empty");
+  if (o.name.empty())
+    r.fail("name", "must not be empty");
   const std::string shape = r.choice("shape", {"box", "cylinder", "block_with_hole"});
   if (shape == "box") {
     o.shape = ObjectShape::Box;
@@ -56,13 +59,15 @@ SceneObject read_object(const JsonReader& r) {
     if (2 * o.hole_radius >= std::min(o.size.x(), o.size.y()))
       r.fail("hole_radius", "the hole must fit inside the block's top face");
     if (o.hole_depth >= o.size.z())
-      r.fail("hole_depth", "the hole must be shallower than the block (a through hole is not supported)");
+      r.fail("hole_depth",
+             "the hole must be shallower than the block (a through hole is not supported)");
   }
   const Vector3d p = r.vec3("position") / kMmPerM;
   const Vector3d rpy = r.has("rpy") ? Vector3d(r.vec3("rpy") * (kPi / 180.0)) : Vector3d::Zero();
   o.X_WO = make_pose(p, rpy_to_matrix(rpy));
   o.movable = r.boolean_or("movable", true);
-  if (r.has("color")) o.color = read_color(r);
+  if (r.has("color"))
+    o.color = read_color(r);
   if (r.has("aux_lines")) {
     const Json& a = r.raw("aux_lines");
     if (a.is_string()) {
@@ -73,13 +78,15 @@ SceneObject read_object(const JsonReader& r) {
       for (size_t i = 0; i < a.size(); ++i) {
         const JsonReader s(a[i], element_location(r.where(), "aux_lines", i));
         Segment seg{s.vec3("from") / kMmPerM, s.vec3("to") / kMmPerM};
-        if ((seg.b - seg.a).norm() < 1e-6) s.fail("to", "segment has zero length");
+        if ((seg.b - seg.a).norm() < 1e-6)
+          s.fail("to", "segment has zero length");
         s.finish();
         o.aux_lines.push_back(seg);
       }
     } else {
-      r.fail("aux_lines", "expected \"auto\", \"none\" or an array of {\"from\", \"to\"} segments, got " +
-                              describe_json(a));
+      r.fail("aux_lines",
+             "expected \"auto\", \"none\" or an array of {\"from\", \"to\"} segments, got " +
+                 describe_json(a));
     }
   }
   r.finish();
@@ -91,7 +98,8 @@ Goal read_goal(const JsonReader& r, const Scene& scene) {
   const std::string type = r.choice("type", {"on_top_of", "inside", "touching", "at"});
   const auto object_ref = [&](const std::string& key) {
     const std::string n = r.string(key);
-    if (scene.find(n) < 0) r.fail(key, "unknown object \"" + n + "\"");
+    if (scene.find(n) < 0)
+      r.fail(key, "unknown object \"" + n + "\"");
     return n;
   };
   g.object = object_ref("object");
@@ -99,7 +107,8 @@ Goal read_goal(const JsonReader& r, const Scene& scene) {
   if (type == "on_top_of") {
     g.type = GoalType::OnTopOf;
     g.support = object_ref("support");
-    if (g.support == g.object) r.fail("support", "an object cannot rest on itself");
+    if (g.support == g.object)
+      r.fail("support", "an object cannot rest on itself");
   } else if (type == "inside") {
     g.type = GoalType::Inside;
     g.hole = object_ref("hole");
@@ -108,7 +117,8 @@ Goal read_goal(const JsonReader& r, const Scene& scene) {
   } else if (type == "touching") {
     g.type = GoalType::Touching;
     const Json& w = r.raw("with");
-    if (!w.is_array() || w.empty()) r.fail("with", "expected a non-empty array of object names");
+    if (!w.is_array() || w.empty())
+      r.fail("with", "expected a non-empty array of object names");
     for (size_t i = 0; i < w.size(); ++i) {
       if (!w[i].is_string() || scene.find(w[i].get<std::string>()) < 0)
         throw InputError(element_location(r.where(), "with", i),
@@ -134,8 +144,10 @@ Scene parse_scene(const Json& json, const std::string& source) {
   Scene scene;
   scene.source = source;
   scene.json = json;
-  if (r.string("format") != "vdt-scene") r.fail("format", "expected \"vdt-scene\"");
-  if (r.integer("version") != 1) r.fail("version", "unsupported version, expected 1");
+  if (r.string("format") != "vdt-scene")
+    r.fail("format", "expected \"vdt-scene\"");
+  if (r.integer("version") != 1)
+    r.fail("version", "unsupported version, expected 1");
   check_units(r, "mm", "deg");
   r.string_or("description", "");
 
@@ -143,17 +155,20 @@ Scene parse_scene(const Json& json, const std::string& source) {
   if (r.has("robot")) {
     const JsonReader rr = r.object("robot");
     scene.robot_model = rr.string_or("model", "rv-m1");
-    if (rr.has("tool_length")) scene.tool_length = rr.positive("tool_length") / kMmPerM;
+    if (rr.has("tool_length"))
+      scene.tool_length = rr.positive("tool_length") / kMmPerM;
     if (rr.has("joints")) {
       const auto j = rr.numbers("joints", kNumJoints);
-      for (int k = 0; k < kNumJoints; ++k) scene.initial_joints[k] = deg_to_rad(j[k]);
+      for (int k = 0; k < kNumJoints; ++k)
+        scene.initial_joints[k] = deg_to_rad(j[k]);
     }
     rr.finish();
   }
 
   // Objects, with unique names.
   const Json& objs = r.raw("objects");
-  if (!objs.is_array()) r.fail("objects", "expected an array of objects");
+  if (!objs.is_array())
+    r.fail("objects", "expected an array of objects");
   std::set<std::string> names;
   for (size_t i = 0; i < objs.size(); ++i) {
     const InputLocation at = element_location(where, "objects", i);
@@ -169,15 +184,19 @@ Scene parse_scene(const Json& json, const std::string& source) {
   // Goals.
   if (r.has("goals")) {
     const Json& goals = r.raw("goals");
-    if (!goals.is_array()) r.fail("goals", "expected an array of goals");
+    if (!goals.is_array())
+      r.fail("goals", "expected an array of goals");
     for (size_t i = 0; i < goals.size(); ++i)
-      scene.goals.push_back(read_goal(JsonReader(goals[i], element_location(where, "goals", i)), scene));
+      scene.goals.push_back(
+          read_goal(JsonReader(goals[i], element_location(where, "goals", i)), scene));
   }
   r.finish();
   return scene;
 }
 
-Scene load_scene(const std::string& path) { return parse_scene(load_json_file(path), path); }
+Scene load_scene(const std::string& path) {
+  return parse_scene(load_json_file(path), path);
+}
 
 RobotModel load_scene_robot(const Scene& scene) {
   return load_robot_model(scene.robot_model, scene.tool_length);

@@ -31,16 +31,16 @@ struct Segment {
 struct SceneObject {
   std::string name;
   ObjectShape shape = ObjectShape::Box;
-  Vector3d size = Vector3d::Zero();  ///< box and block: full extents [m]
-  double radius = 0;                 ///< cylinder [m]
-  double length = 0;                 ///< cylinder [m]
-  double hole_radius = 0;            ///< block_with_hole [m]
-  double hole_depth = 0;             ///< block_with_hole [m]
+  Vector3d size = Vector3d::Zero();          ///< box and block: full extents [m]
+  double radius = 0;                         ///< cylinder [m]
+  double length = 0;                         ///< cylinder [m]
+  double hole_radius = 0;                    ///< block_with_hole [m]
+  double hole_depth = 0;                     ///< block_with_hole [m]
   Isometry3d X_WO = Isometry3d::Identity();  ///< initial pose
   bool movable = true;
-  Vector3d color{0.6, 0.6, 0.6};     ///< RGB in [0, 1]
+  Vector3d color{0.6, 0.6, 0.6};  ///< RGB in [0, 1]
   AuxLinesMode aux_mode = AuxLinesMode::Auto;
-  std::vector<Segment> aux_lines;    ///< Explicit mode: segments in O [m]
+  std::vector<Segment> aux_lines;  ///< Explicit mode: segments in O [m]
 
   /// Height of the object along its z [m].
   double height() const;
@@ -59,21 +59,21 @@ enum class GoalType {
 struct Goal {
   GoalType type = GoalType::OnTopOf;
   std::string object;
-  std::string support;             ///< OnTopOf
-  std::string hole;                ///< Inside: the object with the hole
-  std::vector<std::string> with;   ///< Touching
+  std::string support;                       ///< OnTopOf
+  std::string hole;                          ///< Inside: the object with the hole
+  std::vector<std::string> with;             ///< Touching
   Isometry3d X_WO = Isometry3d::Identity();  ///< At
-  double tolerance = 0.002;        ///< [m]
-  double tolerance_angle = 0.0175; ///< At [rad]
+  double tolerance = 0.002;                  ///< [m]
+  double tolerance_angle = 0.0175;           ///< At [rad]
 };
 
 /// A loaded scene.
 struct Scene {
-  std::string source;         ///< file name, for messages
-  Json json;                  ///< the file's JSON as read (embedded in programs)
+  std::string source;  ///< file name, for messages
+  Json json;           ///< the file's JSON as read (embedded in programs)
   std::string robot_model = "rv-m1";
-  double tool_length = -1;    ///< [m]; -1 = the robot description's
-  Joints initial_joints{};    ///< [rad]
+  double tool_length = -1;  ///< [m]; -1 = the robot description's
+  Joints initial_joints{};  ///< [rad]
   std::vector<SceneObject> objects;
   std::vector<Goal> goals;
 
