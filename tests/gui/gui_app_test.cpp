@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -134,21 +135,23 @@ TEST_F(GuiCli, ScriptedPickAndPlaceSavesAProgramThatVerifies) {
   EXPECT_GT(robot_orange, 2000);
 }
 
-TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAndATraceVdtTeachReads) {
+TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAtAnySizeAndATraceVdtTeachReads) {
   const test::GuiScript script = test::pick_and_place_script(scene_data_, robot_);
   const std::string script_path = write("s.jsonl", script.text);
+  const char* sizes[2] = {"320x180", "480x270"};
   std::string bytes[2];
   for (int k = 0; k < 2; ++k) {
     const std::string program = (dir_ / (std::string("p") + std::to_string(k) + ".json")).string();
     const std::string trace = (dir_ / (std::string("t") + std::to_string(k) + ".jsonl")).string();
     const CliRun r = run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
-                         std::to_string(script.frames) + " --size 320x180 --hide-panels --shadow-map 0" +
+                         std::to_string(script.frames) + " --size " + sizes[k] + " --hide-panels --shadow-map 0" +
                          " --save-program " + program + " --trace " + trace);
     ASSERT_EQ(r.code, 0) << r.err;
     bytes[k] = slurp(program);
     if (k == 1) {
-      // Another window size changes nothing; the trace is the same input.
-      EXPECT_EQ(slurp(trace), slurp(dir_ / "t0.jsonl"));
+      // vdt teach reads the live trace: header and one line per frame.
+      const std::string text = slurp(trace);
+      EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), script.frames + 1);
       const CliRun t = run("teach --filter --scene " + scene_ + " --input " + trace + " --out " +
                            (dir_ / "taught.json").string());
       ASSERT_EQ(t.code, 0) << t.err;
@@ -156,8 +159,18 @@ TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAndATraceVdtTeachReads) {
       EXPECT_EQ(summary["samples"], script.frames);
       EXPECT_EQ(summary["grasps"], 1);
       EXPECT_EQ(run(std::string("verify ") + (dir_ / "taught.json").string()).code, 0);
+      // ... and teaches from it what the window taught (the trace rounds to
+      // 1e-6 mm and 1e-9 in quaternions, so closely rather than bit for bit).
+      const nlohmann::json a = nlohmann::json::parse(slurp(dir_ / "taught.json"))["waypoints"];
+      const nlohmann::json b = nlohmann::json::parse(bytes[1])["waypoints"];
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i)
+        for (int j = 0; j < 5; ++j)
+          ASSERT_NEAR(a[i]["joints"][j].get<double>(), b[i]["joints"][j].get<double>(), 1e-4) << i;
     }
   }
+  // The simulated clock and world-space moves make the program independent of
+  // the window (the one mouse drag happens while unbound).
   EXPECT_FALSE(bytes[0].empty());
   EXPECT_EQ(bytes[0], bytes[1]);
 }

@@ -29,16 +29,17 @@ TEST(OperatorInput, DragKeepsThePalmUnderTheCursor) {
     const auto before = camera.project_to_pixel(input.X_WP().translation(), kWidth, kHeight);
     ASSERT_TRUE(before);
     const double dx = px(rng), dy = px(rng);
+    const Vector3d p_before = input.X_WP().translation();
     const Matrix3d R = input.X_WP().linear();
     input.drag(dx, dy, camera, kHeight);
     const auto after = camera.project_to_pixel(input.X_WP().translation(), kWidth, kHeight);
     ASSERT_TRUE(after);
     EXPECT_NEAR(after->x() - before->x(), dx, 1e-6) << trial;
     EXPECT_NEAR(after->y() - before->y(), dy, 1e-6) << trial;
-    // In the view plane: the depth does not change; the orientation does not either.
-    const Isometry3d X_CW = camera.X_WC().inverse();
+    // In the view plane: the depth along the line of sight stays; the orientation too.
+    const Vector3d forward = -camera.X_WC().linear().col(2);
+    EXPECT_NEAR(forward.dot(input.X_WP().translation() - p_before), 0.0, 1e-12);
     EXPECT_TRUE(R.isApprox(input.X_WP().linear()));
-    (void)X_CW;
   }
 }
 
