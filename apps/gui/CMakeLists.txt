@@ -11,6 +11,12 @@ set(VDT_IMGUI_BACKENDS_DIR "/usr/share/doc/libimgui-dev/examples/backends" CACHE
     "Directory holding imgui_impl_glfw.cpp and imgui_impl_opengl3.cpp")
 set(imgui_backends ${VDT_IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp ${VDT_IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
 set_source_files_properties(${imgui_backends} PROPERTIES COMPILE_OPTIONS "-w")
+# The OpenGL 3 backend takes its GL functions from libepoxy (as the renderer
+# does) instead of 1.86's bundled gl3w loader, which writes one pointer past
+# its table (index 53 of GL3WglProc ptr[53]; caught by UBSan).
+set_source_files_properties(${VDT_IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp PROPERTIES
+  COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
+  COMPILE_OPTIONS "-w;-include;epoxy/gl.h")
 
 add_library(vdt_gui
   operator_input.cpp

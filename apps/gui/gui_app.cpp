@@ -7,12 +7,16 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -53,6 +57,23 @@ const char* key_name(int key) {
     case GLFW_KEY_4: case GLFW_KEY_KP_4: return "4";
     default: return nullptr;
   }
+}
+
+// Mesa's DRI drivers leave allocations behind when glfwTerminate unloads them
+// (LeakSanitizer then reports leaks from an unknown module). Keep the loaded
+// GL libraries and drivers mapped until the process ends, as the renderer
+// keeps its EGL display.
+void keep_gl_drivers_loaded() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void*) {
+        const std::string_view name = info->dlpi_name ? info->dlpi_name : "";
+        const bool gl = name.find("_dri.so") != std::string_view::npos ||
+                        name.find("libGL") != std::string_view::npos ||
+                        name.find("libgallium") != std::string_view::npos;
+        if (gl) dlopen(info->dlpi_name, RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+        return 0;
+      },
+      nullptr);
 }
 
 // A relative scene path that does not exist here is looked up in the source
@@ -101,6 +122,7 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options), mouse_(std::make_
     throw std::runtime_error("cannot open an OpenGL 3.3 core window: " + g_glfw_error);
   }
   glfwMakeContextCurrent(window_);
+  keep_gl_drivers_loaded();
   // Scripted runs go as fast as they can; interactive ones follow the display.
   glfwSwapInterval(options_.frames > 0 ? 0 : 1);
   glfwSetWindowUserPointer(window_, this);
