@@ -34,28 +34,44 @@ void on_glfw_error(int code, const char* text) {
   g_glfw_error = "GLFW error " + std::to_string(code) + ": " + (text ? text : "");
 }
 
-GuiApp& app_of(GLFWwindow* window) { return *static_cast<GuiApp*>(glfwGetWindowUserPointer(window)); }
+GuiApp& app_of(GLFWwindow* window) {
+  return *static_cast<GuiApp*>(glfwGetWindowUserPointer(window));
+}
 
 Modifiers modifiers_of(GLFWwindow* window) {
   const auto down = [&](int a, int b) {
     return glfwGetKey(window, a) == GLFW_PRESS || glfwGetKey(window, b) == GLFW_PRESS;
   };
-  return {down(GLFW_KEY_LEFT_SHIFT, GLFW_KEY_RIGHT_SHIFT), down(GLFW_KEY_LEFT_CONTROL, GLFW_KEY_RIGHT_CONTROL),
+  return {down(GLFW_KEY_LEFT_SHIFT, GLFW_KEY_RIGHT_SHIFT),
+          down(GLFW_KEY_LEFT_CONTROL, GLFW_KEY_RIGHT_CONTROL),
           down(GLFW_KEY_LEFT_ALT, GLFW_KEY_RIGHT_ALT)};
 }
 
 // The keys the view listens to, by GLFW code.
 const char* key_name(int key) {
   switch (key) {
-    case GLFW_KEY_SPACE: return "space";
-    case GLFW_KEY_C: return "c";
-    case GLFW_KEY_O: return "o";
-    case GLFW_KEY_H: return "h";
-    case GLFW_KEY_1: case GLFW_KEY_KP_1: return "1";
-    case GLFW_KEY_2: case GLFW_KEY_KP_2: return "2";
-    case GLFW_KEY_3: case GLFW_KEY_KP_3: return "3";
-    case GLFW_KEY_4: case GLFW_KEY_KP_4: return "4";
-    default: return nullptr;
+    case GLFW_KEY_SPACE:
+      return "space";
+    case GLFW_KEY_C:
+      return "c";
+    case GLFW_KEY_O:
+      return "o";
+    case GLFW_KEY_H:
+      return "h";
+    case GLFW_KEY_1:
+    case GLFW_KEY_KP_1:
+      return "1";
+    case GLFW_KEY_2:
+    case GLFW_KEY_KP_2:
+      return "2";
+    case GLFW_KEY_3:
+    case GLFW_KEY_KP_3:
+      return "3";
+    case GLFW_KEY_4:
+    case GLFW_KEY_KP_4:
+      return "4";
+    default:
+      return nullptr;
   }
 }
 
@@ -70,7 +86,8 @@ void keep_gl_drivers_loaded() {
         const bool gl = name.find("_dri.so") != std::string_view::npos ||
                         name.find("libGL") != std::string_view::npos ||
                         name.find("libgallium") != std::string_view::npos;
-        if (gl) dlopen(info->dlpi_name, RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+        if (gl)
+          dlopen(info->dlpi_name, RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
         return 0;
       },
       nullptr);
@@ -80,10 +97,12 @@ void keep_gl_drivers_loaded() {
 // tree, so the default scenes/pick_and_place.json works from any directory.
 std::string resolve_scene_path(const std::string& path) {
   namespace fs = std::filesystem;
-  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path))
+    return path;
 #ifdef VDT_GUI_SOURCE_DIR
   const fs::path in_source = fs::path(VDT_GUI_SOURCE_DIR) / path;
-  if (fs::exists(in_source)) return in_source.string();
+  if (fs::exists(in_source))
+    return in_source.string();
 #endif
   return path;
 }
@@ -97,19 +116,23 @@ struct GuiApp::MouseState {
   bool has_position = false;
 };
 
-GuiApp::GuiApp(const GuiOptions& options) : options_(options), mouse_(std::make_unique<MouseState>()) {
+GuiApp::GuiApp(const GuiOptions& options)
+    : options_(options), mouse_(std::make_unique<MouseState>()) {
   options_.scene = resolve_scene_path(options_.scene);
   // Inputs first, so a bad scene or script fails before a window opens.
   controller_ = std::make_unique<TeachController>(options_.scene);
-  if (!options_.script.empty()) script_ = load_script(options_.script);
+  if (!options_.script.empty())
+    script_ = load_script(options_.script);
   const render::CameraView view = render::parse_camera_view(options_.camera);
   input_.set_palm(palm_on_robot_hand(controller_->session()));
   std::snprintf(ui_.scene_path, sizeof ui_.scene_path, "%s", options_.scene.c_str());
-  if (!options_.trace.empty()) controller_->start_trace(options_.trace);
+  if (!options_.trace.empty())
+    controller_->start_trace(options_.trace);
 
   // The window with an OpenGL 3.3 core context.
   glfwSetErrorCallback(on_glfw_error);
-  if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display?): " + g_glfw_error);
+  if (!glfwInit())
+    throw std::runtime_error("cannot initialise GLFW (no display?): " + g_glfw_error);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -148,7 +171,8 @@ GuiApp::GuiApp(const GuiOptions& options) : options_(options), mouse_(std::make_
 }
 
 GuiApp::~GuiApp() {
-  if (!window_) return;
+  if (!window_)
+    return;
   glfwMakeContextCurrent(window_);
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
@@ -163,10 +187,13 @@ void GuiApp::install_callbacks() {
     GuiApp& app = app_of(w);
     const bool down = action == GLFW_PRESS;
     // A press on a panel belongs to the panel; a release always ends our drag.
-    if (down && ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
+    if (down && ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse)
+      return;
     MouseState& m = *app.mouse_;
-    if (button == GLFW_MOUSE_BUTTON_LEFT) m.left = down;
-    if (button == GLFW_MOUSE_BUTTON_MIDDLE) m.middle = down;
+    if (button == GLFW_MOUSE_BUTTON_LEFT)
+      m.left = down;
+    if (button == GLFW_MOUSE_BUTTON_MIDDLE)
+      m.middle = down;
     if (button == GLFW_MOUSE_BUTTON_RIGHT) {
       m.right = down;
       app.on_button(MouseButton::Right, down);
@@ -177,25 +204,34 @@ void GuiApp::install_callbacks() {
     MouseState& m = *app.mouse_;
     const double dx = m.has_position ? x - m.x : 0, dy = m.has_position ? y - m.y : 0;
     m.x = x, m.y = y, m.has_position = true;
-    if (dx == 0 && dy == 0) return;
+    if (dx == 0 && dy == 0)
+      return;
     const Modifiers mods = modifiers_of(w);
-    if (m.left) app.on_drag(dx, dy, MouseButton::Left, mods);
-    else if (m.right) app.on_drag(dx, dy, MouseButton::Right, mods);
-    else if (m.middle) app.on_drag(dx, dy, MouseButton::Middle, mods);
+    if (m.left)
+      app.on_drag(dx, dy, MouseButton::Left, mods);
+    else if (m.right)
+      app.on_drag(dx, dy, MouseButton::Right, mods);
+    else if (m.middle)
+      app.on_drag(dx, dy, MouseButton::Middle, mods);
   });
   glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double yoffset) {
-    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
+    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse)
+      return;
     app_of(w).on_scroll(yoffset, modifiers_of(w));
   });
   glfwSetKeyCallback(window_, [](GLFWwindow* w, int key, int, int action, int) {
-    if (action == GLFW_REPEAT) return;
-    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    if (action == GLFW_REPEAT)
+      return;
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS)
+      glfwSetWindowShouldClose(w, GLFW_TRUE);
     const char* name = key_name(key);
-    if (!name) return;
+    if (!name)
+      return;
     const bool down = action == GLFW_PRESS;
     // Typing in a text field is not teaching; releasing Space always ends the grasp.
     const bool typing = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard;
-    if (typing && !(key == GLFW_KEY_SPACE && !down)) return;
+    if (typing && !(key == GLFW_KEY_SPACE && !down))
+      return;
     app_of(w).on_key(name, down);
   });
 }
@@ -205,39 +241,59 @@ void GuiApp::on_drag(double dx, double dy, MouseButton button, const Modifiers& 
   glfwGetWindowSize(window_, &width, &height);
   switch (button) {
     case MouseButton::Left:
-      if (mods.alt) camera_.orbit(dx, dy);
-      else if (mods.shift) input_.turn(dx, dy, camera_.camera());
-      else input_.drag(dx, dy, camera_.camera(), height);
+      if (mods.alt)
+        camera_.orbit(dx, dy);
+      else if (mods.shift)
+        input_.turn(dx, dy, camera_.camera());
+      else
+        input_.drag(dx, dy, camera_.camera(), height);
       break;
-    case MouseButton::Right: camera_.orbit(dx, dy); break;
-    case MouseButton::Middle: camera_.pan(dx, dy, height); break;
+    case MouseButton::Right:
+      camera_.orbit(dx, dy);
+      break;
+    case MouseButton::Middle:
+      camera_.pan(dx, dy, height);
+      break;
   }
 }
 
 void GuiApp::on_scroll(double notches, const Modifiers& mods) {
-  if (mods.ctrl) camera_.zoom(notches);
-  else input_.push(notches, camera_.camera());
+  if (mods.ctrl)
+    camera_.zoom(notches);
+  else
+    input_.push(notches, camera_.camera());
 }
 
 void GuiApp::on_button(MouseButton button, bool down) {
-  if (button == MouseButton::Right) input_.set_grasp_button(down);
+  if (button == MouseButton::Right)
+    input_.set_grasp_button(down);
 }
 
 void GuiApp::on_key(const std::string& key, bool down) {
-  if (key == "space") input_.set_grasp_key(down);
-  if (!down) return;
-  if (key == "c") input_.press_close();
-  else if (key == "o") input_.press_open();
-  else if (key == "h") ui_.show_hand = !ui_.show_hand;
-  else if (key == "1") set_view(render::CameraView::kFront);
-  else if (key == "2") set_view(render::CameraView::kSide);
-  else if (key == "3") set_view(render::CameraView::kTop);
-  else if (key == "4") set_view(render::CameraView::kIso);
+  if (key == "space")
+    input_.set_grasp_key(down);
+  if (!down)
+    return;
+  if (key == "c")
+    input_.press_close();
+  else if (key == "o")
+    input_.press_open();
+  else if (key == "h")
+    ui_.show_hand = !ui_.show_hand;
+  else if (key == "1")
+    set_view(render::CameraView::kFront);
+  else if (key == "2")
+    set_view(render::CameraView::kSide);
+  else if (key == "3")
+    set_view(render::CameraView::kTop);
+  else if (key == "4")
+    set_view(render::CameraView::kIso);
 }
 
 void GuiApp::set_view(render::CameraView view) {
   int width = options_.width, height = options_.height;
-  if (window_) glfwGetFramebufferSize(window_, &width, &height);
+  if (window_)
+    glfwGetFramebufferSize(window_, &width, &height);
   const double aspect = height > 0 ? static_cast<double>(width) / height : 16.0 / 9.0;
   camera_.set_view(view, frame_box_W_, aspect);
 }
@@ -246,18 +302,36 @@ void GuiApp::apply_script_events() {
   for (; script_next_ < script_.size() && script_[script_next_].frame <= frame_; ++script_next_) {
     const ScriptEvent& e = script_[script_next_];
     switch (e.kind) {
-      case ScriptEventKind::MouseDrag: on_drag(e.dx, e.dy, e.button, e.mods); break;
-      case ScriptEventKind::Scroll: on_scroll(e.dy, e.mods); break;
-      case ScriptEventKind::MouseDown: on_button(e.button, true); break;
-      case ScriptEventKind::MouseUp: on_button(e.button, false); break;
-      case ScriptEventKind::KeyDown: on_key(e.key, true); break;
-      case ScriptEventKind::KeyUp: on_key(e.key, false); break;
-      case ScriptEventKind::PalmMove: input_.move(e.move_W); break;
-      case ScriptEventKind::PalmTurn: input_.turn_world(e.axis_W, e.angle); break;
+      case ScriptEventKind::MouseDrag:
+        on_drag(e.dx, e.dy, e.button, e.mods);
+        break;
+      case ScriptEventKind::Scroll:
+        on_scroll(e.dy, e.mods);
+        break;
+      case ScriptEventKind::MouseDown:
+        on_button(e.button, true);
+        break;
+      case ScriptEventKind::MouseUp:
+        on_button(e.button, false);
+        break;
+      case ScriptEventKind::KeyDown:
+        on_key(e.key, true);
+        break;
+      case ScriptEventKind::KeyUp:
+        on_key(e.key, false);
+        break;
+      case ScriptEventKind::PalmMove:
+        input_.move(e.move_W);
+        break;
+      case ScriptEventKind::PalmTurn:
+        input_.turn_world(e.axis_W, e.angle);
+        break;
       case ScriptEventKind::Command:
         execute({e.command, e.path, e.format, e.tolerance_mm, e.tolerance_deg});
         break;
-      case ScriptEventKind::Quit: quit_ = true; break;
+      case ScriptEventKind::Quit:
+        quit_ = true;
+        break;
     }
   }
 }
@@ -269,7 +343,8 @@ void GuiApp::make_sample() {
     trace_clock_ += kFramePeriod;
     if (const auto s = controller_->advance_trace(trace_clock_)) {
       input_.set_time(s->t);
-      if (s->valid) input_.set_palm(s->X_WP);
+      if (s->valid)
+        input_.set_palm(s->X_WP);
     }
     return;
   }
@@ -283,7 +358,8 @@ void GuiApp::start_replay() {
 }
 
 void GuiApp::show_replay_at(double t) {
-  if (!replay_) start_replay();
+  if (!replay_)
+    start_replay();
   replay_->playing = false;
   replay_->seek(t);
   ui_.show_replay = true;
@@ -292,7 +368,8 @@ void GuiApp::show_replay_at(double t) {
 void GuiApp::execute(const Command& c) {
   try {
     const auto need_path = [&] {
-      if (c.path.empty()) throw InputError({"", 0, "path"}, "command \"" + c.name + "\" needs a file path");
+      if (c.path.empty())
+        throw InputError({"", 0, "path"}, "command \"" + c.name + "\" needs a file path");
     };
     std::string status;
     if (c.name == "record") {
@@ -300,12 +377,16 @@ void GuiApp::execute(const Command& c) {
       status = "recording (the session records while the robot is bound)";
     } else if (c.name == "stop") {
       controller_->stop();
-      status = "stopped: " + std::to_string(controller_->program().waypoints.size()) + " waypoints frozen";
+      status = "stopped: " + std::to_string(controller_->program().waypoints.size()) +
+               " waypoints frozen";
     } else if (c.name == "undo") {
       const auto s = controller_->undo_last_segment();
-      if (!s) throw InputError({"", 0, "undo"}, "nothing to undo: no recorded segment");
-      if (s->t > 0 && s->valid) input_.set_palm(s->X_WP);
-      status = "undone: back to " + std::to_string(controller_->program().waypoints.size()) + " waypoints";
+      if (!s)
+        throw InputError({"", 0, "undo"}, "nothing to undo: no recorded segment");
+      if (s->t > 0 && s->valid)
+        input_.set_palm(s->X_WP);
+      status = "undone: back to " + std::to_string(controller_->program().waypoints.size()) +
+               " waypoints";
     } else if (c.name == "refine") {
       RefineOptions o;
       o.tolerance_m = mm_to_m(c.tolerance_mm);
@@ -316,8 +397,11 @@ void GuiApp::execute(const Command& c) {
     } else if (c.name == "verify") {
       report_ = controller_->verify();
       start_replay();
-      status = report_->ok() ? "verify: ok" : "verify: " + std::to_string(report_->problems.size()) + " problem(s)";
-      if (!report_->ok()) ui_.status_error = true;
+      status = report_->ok()
+                   ? "verify: ok"
+                   : "verify: " + std::to_string(report_->problems.size()) + " problem(s)";
+      if (!report_->ok())
+        ui_.status_error = true;
     } else if (c.name == "save_program") {
       need_path();
       controller_->save_program(c.path);
@@ -330,9 +414,11 @@ void GuiApp::execute(const Command& c) {
       status = "loaded " + c.path + " (frozen; replay shown)";
     } else if (c.name == "export") {
       need_path();
-      const ExportResult r = controller_->export_to(c.path, parse_export_format(c.format, "format"));
+      const ExportResult r =
+          controller_->export_to(c.path, parse_export_format(c.format, "format"));
       if (!r.ok())
-        throw InputError({"", 0, "waypoints[" + std::to_string(r.failed_waypoint) + "]"}, r.failure);
+        throw InputError({"", 0, "waypoints[" + std::to_string(r.failed_waypoint) + "]"},
+                         r.failure);
       status = "exported " + c.path + (r.meta.empty() ? "" : " (+ .meta.json)");
     } else if (c.name == "trace_start") {
       need_path();
@@ -376,7 +462,8 @@ void GuiApp::execute(const Command& c) {
     } else {
       throw InputError({"", 0, "command"}, "unknown command \"" + c.name + "\"");
     }
-    if (!(c.name == "verify" && report_ && !report_->ok())) ui_.status_error = false;
+    if (!(c.name == "verify" && report_ && !report_->ok()))
+      ui_.status_error = false;
     ui_.status = status;
   } catch (const std::exception& e) {
     ui_.status = c.name + ": " + e.what();
@@ -415,14 +502,16 @@ void GuiApp::write_screenshot(const std::string& path, int fb_width, int fb_heig
   const size_t stride = static_cast<size_t>(fb_width) * 4;
   for (int y = 0; y < fb_height; ++y)
     std::copy_n(rows.data() + (fb_height - 1 - y) * stride, stride, image.rgba.data() + y * stride);
-  for (size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+  for (size_t i = 3; i < image.rgba.size(); i += 4)
+    image.rgba[i] = 255;
   render::write_png(path, image);
 }
 
 int GuiApp::run() {
   using Clock = std::chrono::steady_clock;
   Clock::time_point first_end{};
-  while (!quit_ && !glfwWindowShouldClose(window_) && (options_.frames <= 0 || frame_ < options_.frames)) {
+  while (!quit_ && !glfwWindowShouldClose(window_) &&
+         (options_.frames <= 0 || frame_ < options_.frames)) {
     glfwPollEvents();
     apply_script_events();
 
@@ -433,7 +522,8 @@ int GuiApp::run() {
       ui_.status = std::string("input: ") + e.what();
       ui_.status_error = true;
     }
-    if (replay_) replay_->advance(kFramePeriod);
+    if (replay_)
+      replay_->advance(kFramePeriod);
 
     // Panels, then the view, then the panels over it.
     int fb_width = 0, fb_height = 0;
@@ -441,14 +531,16 @@ int GuiApp::run() {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    if (!options_.hide_panels) draw_panels(*this);
+    if (!options_.hide_panels)
+      draw_panels(*this);
     ImGui::Render();
     if (fb_width > 0 && fb_height > 0) {
       draw_view(fb_width, fb_height);
       glViewport(0, 0, fb_width, fb_height);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       const bool last = quit_ || (options_.frames > 0 && frame_ + 1 == options_.frames);
-      if (last && !options_.screenshot.empty()) write_screenshot(options_.screenshot, fb_width, fb_height);
+      if (last && !options_.screenshot.empty())
+        write_screenshot(options_.screenshot, fb_width, fb_height);
       if (!pending_screenshot_.empty()) {
         try {
           write_screenshot(pending_screenshot_, fb_width, fb_height);
@@ -464,24 +556,26 @@ int GuiApp::run() {
 
     // Frame rate over the frames after the first (which builds the shaders).
     const Clock::time_point now = Clock::now();
-    if (frame_ == 1) first_end = now;
+    if (frame_ == 1)
+      first_end = now;
     const double seconds = std::chrono::duration<double>(now - first_end).count();
-    if (frame_ > 1 && seconds > 0) fps_ = (frame_ - 1) / seconds;
+    if (frame_ > 1 && seconds > 0)
+      fps_ = (frame_ - 1) / seconds;
   }
   controller_->stop_trace();
 
-  if (!options_.save_program.empty()) controller_->save_program(options_.save_program);
+  if (!options_.save_program.empty())
+    controller_->save_program(options_.save_program);
   if (options_.report_fps) {
     const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    nlohmann::ordered_json out = {
-        {"frames", frame_},
-        {"mean_fps", std::round(fps_ * 100) / 100},
-        {"width", options_.width},
-        {"height", options_.height},
-        {"scene", options_.scene},
-        {"gl_renderer", gl_renderer ? gl_renderer : ""},
-        {"samples", controller_->session().counters().samples},
-        {"waypoints", controller_->program().waypoints.size()}};
+    nlohmann::ordered_json out = {{"frames", frame_},
+                                  {"mean_fps", std::round(fps_ * 100) / 100},
+                                  {"width", options_.width},
+                                  {"height", options_.height},
+                                  {"scene", options_.scene},
+                                  {"gl_renderer", gl_renderer ? gl_renderer : ""},
+                                  {"samples", controller_->session().counters().samples},
+                                  {"waypoints", controller_->program().waypoints.size()}};
     std::cout << out.dump() << std::endl;
   }
   return 0;

@@ -25,46 +25,49 @@ namespace vdt::gui {
 /// Settings of a run (the `vdt gui` options).
 struct GuiOptions {
   std::string scene = "scenes/pick_and_place.json";  ///< scene file
-  int frames = 0;                 ///< frames to render, then exit; 0: until the window closes
-  std::string screenshot;         ///< PNG of the last frame when set
-  std::string script;             ///< JSON Lines of timed input events when set
-  bool report_fps = false;        ///< print {"frames", "seconds", "mean_fps", ...} on stdout at exit
-  std::string save_program;       ///< save the program here at exit when set
-  std::string trace;              ///< record the live input to this trace file when set
-  int width = 1280;               ///< window width [pixels]
-  int height = 720;               ///< window height [pixels]
-  int msaa_samples = 1;           ///< window multisampling; 1: none (llvmpipe)
-  int shadow_map_size = 1024;     ///< key-light shadow map side [texels]; 0: no shadows
-  std::string camera = "iso";     ///< initial view: front | side | top | iso
-  bool hide_panels = false;       ///< no ImGui panels (the bare view)
+  int frames = 0;              ///< frames to render, then exit; 0: until the window closes
+  std::string screenshot;      ///< PNG of the last frame when set
+  std::string script;          ///< JSON Lines of timed input events when set
+  bool report_fps = false;     ///< print {"frames", "seconds", "mean_fps", ...} on stdout at exit
+  std::string save_program;    ///< save the program here at exit when set
+  std::string trace;           ///< record the live input to this trace file when set
+  int width = 1280;            ///< window width [pixels]
+  int height = 720;            ///< window height [pixels]
+  int msaa_samples = 1;        ///< window multisampling; 1: none (llvmpipe)
+  int shadow_map_size = 1024;  ///< key-light shadow map side [texels]; 0: no shadows
+  std::string camera = "iso";  ///< initial view: front | side | top | iso
+  bool hide_panels = false;    ///< no ImGui panels (the bare view)
 };
 
 /// A command of the panels (and of scripts), see docs/gui.md.
 struct Command {
   Command(std::string name_, std::string path_ = "", std::string format_ = "movemaster",
           double tolerance_mm_ = 1.0, double tolerance_deg_ = 1.0)
-      : name(std::move(name_)), path(std::move(path_)), format(std::move(format_)),
-        tolerance_mm(tolerance_mm_), tolerance_deg(tolerance_deg_) {}
+      : name(std::move(name_)),
+        path(std::move(path_)),
+        format(std::move(format_)),
+        tolerance_mm(tolerance_mm_),
+        tolerance_deg(tolerance_deg_) {}
 
-  std::string name;               ///< one of kCommandNames
-  std::string path;               ///< file to read or write
+  std::string name;                   ///< one of kCommandNames
+  std::string path;                   ///< file to read or write
   std::string format = "movemaster";  ///< export: movemaster | csv | json
-  double tolerance_mm = 1.0;      ///< refine [mm]
-  double tolerance_deg = 1.0;     ///< refine [deg]
+  double tolerance_mm = 1.0;          ///< refine [mm]
+  double tolerance_deg = 1.0;         ///< refine [deg]
 };
 
 /// Settings of the panels that are the UI's own (not the model's).
 struct UiState {
   bool show_hand = true;
-  bool show_replay = false;        ///< the view shows the replayed program, not the session
+  bool show_replay = false;  ///< the view shows the replayed program, not the session
   char program_path[512] = "program.json";
   char export_path[512] = "program.txt";
   char scene_path[512] = "";
   char trace_path[512] = "gui.trace.jsonl";
-  int export_format = 0;           ///< 0 movemaster, 1 csv, 2 json
+  int export_format = 0;  ///< 0 movemaster, 1 csv, 2 json
   float tolerance_mm = 1.0f;
   float tolerance_deg = 1.0f;
-  std::string status;              ///< last command's outcome, one line
+  std::string status;  ///< last command's outcome, one line
   bool status_error = false;
 };
 
@@ -115,7 +118,7 @@ class GuiApp {
   std::unique_ptr<TeachController> controller_;
   OperatorInput input_;
   OrbitCamera camera_;
-  Eigen::AlignedBox3d frame_box_W_;   // what the named views frame
+  Eigen::AlignedBox3d frame_box_W_;  // what the named views frame
   viz::VizOptions viz_;
   render::DrawList list_;
   RobotFrames replay_frames_;
@@ -124,7 +127,7 @@ class GuiApp {
   std::optional<RefineResult> refine_result_;
   std::vector<ScriptEvent> script_;
   size_t script_next_ = 0;
-  double trace_clock_ = 0;            // trace playback clock [s]
+  double trace_clock_ = 0;  // trace playback clock [s]
   UiState ui_;
   std::unique_ptr<MouseState> mouse_;
   long frame_ = 0;

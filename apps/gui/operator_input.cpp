@@ -12,7 +12,8 @@ void OperatorInput::drag(double dx, double dy, const render::Camera& camera, int
   const Isometry3d X_WC = camera.X_WC();
   const Vector3d p_CP = X_WC.inverse() * X_WP_.translation();
   const double depth = -p_CP.z();
-  if (depth <= 0 || height <= 0) return;
+  if (depth <= 0 || height <= 0)
+    return;
   const double m_per_px = 2.0 * depth * std::tan(0.5 * camera.fov_y) / height;
   // Image x right is C's x, image y down is C's -y.
   const Vector3d d_W = X_WC.linear() * Vector3d(dx * m_per_px, -dy * m_per_px, 0.0);
@@ -32,11 +33,15 @@ void OperatorInput::push(double notches, const render::Camera& camera) {
   move(forward_W * (notches * settings_.wheel_step));
 }
 
-void OperatorInput::move(const Vector3d& d_W) { X_WP_.translation() += d_W; }
+void OperatorInput::move(const Vector3d& d_W) {
+  X_WP_.translation() += d_W;
+}
 
 void OperatorInput::turn_world(const Vector3d& axis_W, double angle) {
-  if (angle == 0 || axis_W.norm() == 0) return;
-  X_WP_.linear() = Eigen::AngleAxisd(angle, axis_W.normalized()).toRotationMatrix() * X_WP_.linear();
+  if (angle == 0 || axis_W.norm() == 0)
+    return;
+  X_WP_.linear() =
+      Eigen::AngleAxisd(angle, axis_W.normalized()).toRotationMatrix() * X_WP_.linear();
 }
 
 hand::HandSample OperatorInput::next_sample() {
@@ -49,7 +54,8 @@ hand::HandSample OperatorInput::next_sample() {
   s.X_WP = X_WP_;
   s.flex_count = hand::kFingerCount;
   const double flex = grasping() ? 1.0 : 0.0;
-  for (int i = 0; i < hand::kFingerCount; ++i) s.flex[i] = flex;
+  for (int i = 0; i < hand::kFingerCount; ++i)
+    s.flex[i] = flex;
   s.grip_close = close_;
   s.grip_open = open_;
   close_ = open_ = false;

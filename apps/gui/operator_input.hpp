@@ -16,8 +16,8 @@ inline constexpr double kFramePeriod = 1.0 / 60.0;
 
 /// How far a mouse gesture moves or turns the palm.
 struct PalmDriveSettings {
-  double wheel_step = 0.005;                   ///< palm travel along the line of sight per wheel notch [m]
-  double turn_per_pixel = deg_to_rad(0.4);     ///< Shift+drag turn [rad / pixel]
+  double wheel_step = 0.005;  ///< palm travel along the line of sight per wheel notch [m]
+  double turn_per_pixel = deg_to_rad(0.4);  ///< Shift+drag turn [rad / pixel]
 };
 
 /// The palm pose, the grasp gesture and the gripper keys, and the clock that
@@ -61,7 +61,10 @@ class OperatorInput {
   /// Time of the last sample made [s] (0 before the first).
   double time() const { return t_; }
   /// Continues the clock from `t` [s] (after a trace was played).
-  void set_time(double t) { t_ = t0_ = t; ticks_ = 0; }
+  void set_time(double t) {
+    t_ = t0_ = t;
+    ticks_ = 0;
+  }
   /// Frames made so far.
   long frames() const { return frames_; }
 
@@ -71,9 +74,9 @@ class OperatorInput {
   bool grasp_key_ = false, grasp_button_ = false;
   bool close_ = false, open_ = false;
   double t_ = 0;
-  double t0_ = 0;     // clock origin (set_time)
-  long ticks_ = 0;    // samples since t0_: t = t0_ + ticks_ * kFramePeriod, no drift
-  long frames_ = 0;   // samples made in all
+  double t0_ = 0;    // clock origin (set_time)
+  long ticks_ = 0;   // samples since t0_: t = t0_ + ticks_ * kFramePeriod, no drift
+  long frames_ = 0;  // samples made in all
 };
 
 }  // namespace vdt::gui

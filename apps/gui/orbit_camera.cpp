@@ -32,7 +32,8 @@ void OrbitCamera::look_like(const render::Camera& camera) {
   pitch = std::clamp(pitch, kMinPitch, kMaxPitch);
 }
 
-void OrbitCamera::set_view(render::CameraView view, const Eigen::AlignedBox3d& box_W, double aspect) {
+void OrbitCamera::set_view(render::CameraView view, const Eigen::AlignedBox3d& box_W,
+                           double aspect) {
   look_like(render::camera_preset(view, box_W, aspect));
 }
 
@@ -43,7 +44,8 @@ void OrbitCamera::orbit(double dx, double dy) {
 }
 
 void OrbitCamera::pan(double dx, double dy, int height) {
-  if (height <= 0) return;
+  if (height <= 0)
+    return;
   const render::Camera c = camera();
   const Eigen::Matrix3d R_WC = c.X_WC().linear();
   const double m_per_px = 2.0 * distance * std::tan(0.5 * fov_y) / height;
@@ -51,7 +53,9 @@ void OrbitCamera::pan(double dx, double dy, int height) {
   target -= R_WC * Eigen::Vector3d(dx * m_per_px, -dy * m_per_px, 0.0);
 }
 
-void OrbitCamera::zoom(double notches) { distance = std::max(1e-3, distance * std::pow(0.9, notches)); }
+void OrbitCamera::zoom(double notches) {
+  distance = std::max(1e-3, distance * std::pow(0.9, notches));
+}
 
 render::Camera OrbitCamera::camera() const {
   render::Camera c;

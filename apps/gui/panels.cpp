@@ -20,16 +20,22 @@ const ImVec4 kRejected{1.0f, 0.35f, 0.30f, 1.0f};
 
 const char* reject_name(RejectReason r) {
   switch (r) {
-    case RejectReason::OutOfReach: return "out of reach";
-    case RejectReason::JointLimit: return "joint limit";
-    case RejectReason::Contact: return "contact";
-    case RejectReason::None: break;
+    case RejectReason::OutOfReach:
+      return "out of reach";
+    case RejectReason::JointLimit:
+      return "joint limit";
+    case RejectReason::Contact:
+      return "contact";
+    case RejectReason::None:
+      break;
   }
   return "none";
 }
 
 const char* motion_name(GripperState::Motion m) {
-  return m == GripperState::Motion::Closing ? "closing" : m == GripperState::Motion::Opening ? "opening" : "idle";
+  return m == GripperState::Motion::Closing   ? "closing"
+         : m == GripperState::Motion::Opening ? "opening"
+                                              : "idle";
 }
 
 // The robot's state as one coloured line: free, bound, or rejected with the reason.
@@ -37,7 +43,8 @@ void status_line(const SessionState& s, ImVec4& color, std::string& text) {
   if (s.last_reject != RejectReason::None) {
     color = kRejected;
     text = std::string("REJECTED: ") + reject_name(s.last_reject);
-    if (!s.last_reject_message.empty()) text += " - " + s.last_reject_message;
+    if (!s.last_reject_message.empty())
+      text += " - " + s.last_reject_message;
   } else if (s.bound) {
     color = kBound;
     text = "BOUND: the robot's hand follows the palm";
@@ -108,7 +115,8 @@ void robot_panel(GuiApp& app) {
   if (ImGui::CollapsingHeader("Teaching", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Vector3d palm = app.input().X_WP().translation() * kMmPerM;
     ImGui::Text("palm (input) %7.1f %7.1f %7.1f mm", palm.x(), palm.y(), palm.z());
-    ImGui::Text("gesture: %s%s", hand::to_string(s.gesture), app.input().grasping() ? " (grasp held)" : "");
+    ImGui::Text("gesture: %s%s", hand::to_string(s.gesture),
+                app.input().grasping() ? " (grasp held)" : "");
     ImGui::Text("binding: %s", s.bound ? "bound" : "free");
     const GripperState& g = s.gripper;
     ImGui::Text("gripper: %.2f mm open, %s", m_to_mm(g.opening()), motion_name(g.motion));
@@ -116,7 +124,8 @@ void robot_panel(GuiApp& app) {
     ImGui::Text("held object: %s", held);
     ImGui::Text("aux line: %s%s%s", to_string(s.aux.mode), s.aux.hole_name.empty() ? "" : " at ",
                 s.aux.hole_name.c_str());
-    if (s.aux.mode != AuxState::Mode::Free) ImGui::Text("  axis offset %.3f mm", m_to_mm(s.aux.axis_offset));
+    if (s.aux.mode != AuxState::Mode::Free)
+      ImGui::Text("  axis offset %.3f mm", m_to_mm(s.aux.axis_offset));
     const TeachCounters& c = session.counters();
     ImGui::Text("t %.3f s  samples %d  waypoints %d", s.t, c.samples, c.waypoints);
     ImGui::Text("grasps %d  bindings %d  rejected %d/%d/%d", c.grasps, c.bindings, c.out_of_reach,
@@ -130,8 +139,10 @@ void robot_panel(GuiApp& app) {
     const char* names[] = {"Front (1)", "Side (2)", "Top (3)", "Iso (4)"};
     const char* keys[] = {"1", "2", "3", "4"};
     for (int i = 0; i < 4; ++i) {
-      if (i) ImGui::SameLine();
-      if (ImGui::Button(names[i])) app.on_key(keys[i], true);
+      if (i)
+        ImGui::SameLine();
+      if (ImGui::Button(names[i]))
+        app.on_key(keys[i], true);
     }
     ImGui::Checkbox("show hand (H)", &app.ui().show_hand);
     ImGui::Text("%.1f fps, frame %ld", app.fps(), app.frame());
@@ -146,9 +157,9 @@ void waypoint_list(const Program& program) {
   while (clipper.Step()) {
     for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
       const Waypoint& w = program.waypoints[i];
-      ImGui::Text("%4d %7.3f s %6.1f %6.1f %6.1f %6.1f %6.1f  %5.1f mm %s", i, w.t, rad_to_deg(w.q[0]),
-                  rad_to_deg(w.q[1]), rad_to_deg(w.q[2]), rad_to_deg(w.q[3]), rad_to_deg(w.q[4]),
-                  m_to_mm(w.opening), w.held.c_str());
+      ImGui::Text("%4d %7.3f s %6.1f %6.1f %6.1f %6.1f %6.1f  %5.1f mm %s", i, w.t,
+                  rad_to_deg(w.q[0]), rad_to_deg(w.q[1]), rad_to_deg(w.q[2]), rad_to_deg(w.q[3]),
+                  rad_to_deg(w.q[4]), m_to_mm(w.opening), w.held.c_str());
     }
   }
   ImGui::EndChild();
@@ -166,12 +177,15 @@ void program_panel(GuiApp& app) {
   // Recording.
   ImGui::Text("%s: %zu waypoints, %zu gripper events", ctl.recording() ? "recording" : "stopped",
               program.waypoints.size(), program.events.size());
-  if (ImGui::Button(ctl.recording() ? "Stop" : "Record")) app.execute({ctl.recording() ? "stop" : "record"});
+  if (ImGui::Button(ctl.recording() ? "Stop" : "Record"))
+    app.execute({ctl.recording() ? "stop" : "record"});
   ImGui::SameLine();
   char undo[48];
   std::snprintf(undo, sizeof undo, "Undo segment (%d)", ctl.segments());
-  if (ImGui::Button(undo)) app.execute({"undo"});
-  if (ImGui::CollapsingHeader("Waypoints")) waypoint_list(program);
+  if (ImGui::Button(undo))
+    app.execute({"undo"});
+  if (ImGui::CollapsingHeader("Waypoints"))
+    waypoint_list(program);
 
   // Refinement.
   if (ImGui::CollapsingHeader("Refine", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -189,39 +203,48 @@ void program_panel(GuiApp& app) {
 
   // Verification and its replay.
   if (ImGui::CollapsingHeader("Verify", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (ImGui::Button("Verify by replay")) app.execute({"verify"});
+    if (ImGui::Button("Verify by replay"))
+      app.execute({"verify"});
     ImGui::SameLine();
-    if (ImGui::Button(ui.show_replay ? "Live view" : "Replay view")) app.execute({ui.show_replay ? "live" : "replay"});
+    if (ImGui::Button(ui.show_replay ? "Live view" : "Replay view"))
+      app.execute({ui.show_replay ? "live" : "replay"});
     if (const auto& report = app.report()) {
-      ImGui::TextColored(report->ok() ? kBound : kRejected, "%s: %zu problem(s), %ld configurations",
-                         report->ok() ? "OK" : "FAILED", report->problems.size(), report->configurations_checked);
+      ImGui::TextColored(report->ok() ? kBound : kRejected,
+                         "%s: %zu problem(s), %ld configurations", report->ok() ? "OK" : "FAILED",
+                         report->problems.size(), report->configurations_checked);
       for (const GoalResult& g : report->goals)
-        ImGui::TextColored(g.met ? kBound : kRejected, "goal %s: %s", g.met ? "met" : "not met", g.detail.c_str());
+        ImGui::TextColored(g.met ? kBound : kRejected, "goal %s: %s", g.met ? "met" : "not met",
+                           g.detail.c_str());
       for (size_t i = 0; i < report->problems.size(); ++i) {
         const VerifyProblem& p = report->problems[i];
         char label[320];
-        std::snprintf(label, sizeof label, "%7.3f s  wp %d  %s: %s##problem%zu", p.t, p.waypoint, p.kind.c_str(),
-                      p.message.c_str(), i);
-        if (ImGui::Selectable(label)) app.show_replay_at(p.t);
+        std::snprintf(label, sizeof label, "%7.3f s  wp %d  %s: %s##problem%zu", p.t, p.waypoint,
+                      p.kind.c_str(), p.message.c_str(), i);
+        if (ImGui::Selectable(label))
+          app.show_replay_at(p.t);
       }
     }
     if (ProgramReplay* replay = app.replay(); replay && ui.show_replay) {
       if (ImGui::Button(replay->playing ? "Pause" : "Play")) {
-        if (!replay->playing && replay->time() >= replay->end()) replay->seek(replay->begin());
+        if (!replay->playing && replay->time() >= replay->end())
+          replay->seek(replay->begin());
         replay->playing = !replay->playing;
       }
       ImGui::SameLine();
-      if (ImGui::Button("<")) replay->step_back();
+      if (ImGui::Button("<"))
+        replay->step_back();
       ImGui::SameLine();
-      if (ImGui::Button(">")) replay->step_forward();
+      if (ImGui::Button(">"))
+        replay->step_forward();
       ImGui::SameLine();
       float speed = static_cast<float>(replay->speed);
       ImGui::SetNextItemWidth(120);
-      if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.1fx")) replay->speed = speed;
+      if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.1fx"))
+        replay->speed = speed;
       float t = static_cast<float>(replay->time());
       ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##time", &t, static_cast<float>(replay->begin()), static_cast<float>(replay->end()),
-                             "t = %.2f s"))
+      if (ImGui::SliderFloat("##time", &t, static_cast<float>(replay->begin()),
+                             static_cast<float>(replay->end()), "t = %.2f s"))
         replay->seek(t);
     }
   }
@@ -229,25 +252,32 @@ void program_panel(GuiApp& app) {
   // Files.
   if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::InputText("program", ui.program_path, sizeof ui.program_path);
-    if (ImGui::Button("Save program")) app.execute({"save_program", ui.program_path});
+    if (ImGui::Button("Save program"))
+      app.execute({"save_program", ui.program_path});
     ImGui::SameLine();
-    if (ImGui::Button("Open program")) app.execute({"load_program", ui.program_path});
+    if (ImGui::Button("Open program"))
+      app.execute({"load_program", ui.program_path});
     ImGui::InputText("export", ui.export_path, sizeof ui.export_path);
     const char* formats[] = {"movemaster", "csv", "json"};
     ImGui::SetNextItemWidth(140);
     ImGui::Combo("format", &ui.export_format, formats, 3);
     ImGui::SameLine();
-    if (ImGui::Button("Export")) app.execute({"export", ui.export_path, formats[ui.export_format]});
+    if (ImGui::Button("Export"))
+      app.execute({"export", ui.export_path, formats[ui.export_format]});
     ImGui::InputText("scene", ui.scene_path, sizeof ui.scene_path);
-    if (ImGui::Button("Open scene")) app.execute({"open_scene", ui.scene_path});
+    if (ImGui::Button("Open scene"))
+      app.execute({"open_scene", ui.scene_path});
     ImGui::SameLine();
-    if (ImGui::Button("Save scene")) app.execute({"save_scene", ui.scene_path});
+    if (ImGui::Button("Save scene"))
+      app.execute({"save_scene", ui.scene_path});
     ImGui::InputText("trace", ui.trace_path, sizeof ui.trace_path);
     if (ImGui::Button(ctl.tracing() ? "Stop trace" : "Record trace"))
       app.execute({ctl.tracing() ? "trace_stop" : "trace_start", ui.trace_path});
     ImGui::SameLine();
-    if (ImGui::Button("Play trace")) app.execute({"play_trace", ui.trace_path});
-    if (ctl.playing_trace()) ImGui::Text("playing a trace ...");
+    if (ImGui::Button("Play trace"))
+      app.execute({"play_trace", ui.trace_path});
+    if (ctl.playing_trace())
+      ImGui::Text("playing a trace ...");
   }
   if (!ui.status.empty()) {
     ImGui::Separator();

@@ -10,26 +10,34 @@ namespace vdt::gui {
 
 namespace {
 
-const std::vector<std::string> kEventNames = {"mouse_drag", "scroll",    "mouse_down", "mouse_up",
-                                              "key_down",   "key_up",    "palm_move",  "palm_turn",
+const std::vector<std::string> kEventNames = {"mouse_drag", "scroll", "mouse_down", "mouse_up",
+                                              "key_down",   "key_up", "palm_move",  "palm_turn",
                                               "command",    "quit"};
 
 MouseButton parse_button(const JsonReader& r) {
   const std::string b = r.has("button") ? r.choice("button", {"left", "right", "middle"}) : "left";
-  return b == "right" ? MouseButton::Right : b == "middle" ? MouseButton::Middle : MouseButton::Left;
+  return b == "right"    ? MouseButton::Right
+         : b == "middle" ? MouseButton::Middle
+                         : MouseButton::Left;
 }
 
 Modifiers parse_mods(const JsonReader& r) {
   Modifiers m;
-  if (!r.has("mods")) return m;
+  if (!r.has("mods"))
+    return m;
   const Json& list = r.raw("mods");
-  if (!list.is_array()) r.fail("mods", "expected an array of \"shift\", \"ctrl\", \"alt\"");
+  if (!list.is_array())
+    r.fail("mods", "expected an array of \"shift\", \"ctrl\", \"alt\"");
   for (const Json& item : list) {
     const std::string name = item.is_string() ? item.get<std::string>() : item.dump();
-    if (name == "shift") m.shift = true;
-    else if (name == "ctrl") m.ctrl = true;
-    else if (name == "alt") m.alt = true;
-    else r.fail("mods", "unknown modifier " + item.dump() + " (shift, ctrl, alt)");
+    if (name == "shift")
+      m.shift = true;
+    else if (name == "ctrl")
+      m.ctrl = true;
+    else if (name == "alt")
+      m.alt = true;
+    else
+      r.fail("mods", "unknown modifier " + item.dump() + " (shift, ctrl, alt)");
   }
   return m;
 }
@@ -37,11 +45,13 @@ Modifiers parse_mods(const JsonReader& r) {
 ScriptEvent parse_event(const JsonReader& r) {
   ScriptEvent e;
   e.frame = r.integer("frame");
-  if (e.frame < 0) r.fail("frame", std::to_string(e.frame) + " is negative");
+  if (e.frame < 0)
+    r.fail("frame", std::to_string(e.frame) + " is negative");
   const std::string name = r.choice("event", kEventNames);
   const auto spread = [&] {
     const int n = r.has("frames") ? r.integer("frames") : 1;
-    if (n < 1) r.fail("frames", std::to_string(n) + " is not >= 1");
+    if (n < 1)
+      r.fail("frames", std::to_string(n) + " is not >= 1");
     return n;
   };
   int frames = 1;
@@ -64,12 +74,14 @@ ScriptEvent parse_event(const JsonReader& r) {
     e.key = r.choice("key", kKeyNames);
   } else if (name == "palm_move") {
     e.kind = ScriptEventKind::PalmMove;
-    e.move_W = Vector3d(r.number_or("dx_mm", 0), r.number_or("dy_mm", 0), r.number_or("dz_mm", 0)) / kMmPerM;
+    e.move_W = Vector3d(r.number_or("dx_mm", 0), r.number_or("dy_mm", 0), r.number_or("dz_mm", 0)) /
+               kMmPerM;
     frames = spread();
   } else if (name == "palm_turn") {
     e.kind = ScriptEventKind::PalmTurn;
     e.axis_W = r.vec3("axis");
-    if (e.axis_W.norm() < 1e-12) r.fail("axis", "is zero");
+    if (e.axis_W.norm() < 1e-12)
+      r.fail("axis", "is zero");
     e.axis_W.normalize();
     e.angle = deg_to_rad(r.number("deg"));
     frames = spread();
@@ -78,20 +90,24 @@ ScriptEvent parse_event(const JsonReader& r) {
     e.command = r.choice("name", kCommandNames);
     e.path = r.string_or("path", "");
     e.format = r.has("format") ? r.choice("format", {"movemaster", "csv", "json"}) : "movemaster";
-    if (r.has("tolerance_mm")) e.tolerance_mm = r.positive("tolerance_mm");
-    if (r.has("tolerance_deg")) e.tolerance_deg = r.positive("tolerance_deg");
+    if (r.has("tolerance_mm"))
+      e.tolerance_mm = r.positive("tolerance_mm");
+    if (r.has("tolerance_deg"))
+      e.tolerance_deg = r.positive("tolerance_deg");
     const bool needs_path = e.command == "save_program" || e.command == "load_program" ||
                             e.command == "export" || e.command == "trace_start" ||
                             e.command == "play_trace" || e.command == "screenshot" ||
                             e.command == "open_scene" || e.command == "save_scene";
-    if (needs_path && e.path.empty()) r.fail("path", "command \"" + e.command + "\" needs a path");
+    if (needs_path && e.path.empty())
+      r.fail("path", "command \"" + e.command + "\" needs a path");
   } else {
     e.kind = ScriptEventKind::Quit;
   }
   r.finish();
 
   // Spread a motion evenly over its frames.
-  if (frames == 1) return e;
+  if (frames == 1)
+    return e;
   e.dx /= frames;
   e.dy /= frames;
   e.move_W /= frames;
@@ -106,9 +122,11 @@ std::vector<ScriptEvent> parse_script(const std::string& text, const std::string
   std::istringstream in(text);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
     const size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+    if (first == std::string::npos || line[first] == '#')
+      continue;
     const InputLocation where(name, number);
     const Json json = parse_json(line, where);
     const JsonReader r(json, where);

@@ -59,10 +59,9 @@ struct ScriptEvent {
 inline const std::vector<std::string> kKeyNames = {"space", "c", "o", "h", "1", "2", "3", "4"};
 /// Commands of the panels a script may run (docs/gui.md).
 inline const std::vector<std::string> kCommandNames = {
-    "record",       "stop",        "undo",        "refine",      "verify",
-    "save_program", "load_program", "export",     "trace_start", "trace_stop",
-    "play_trace",   "screenshot",  "replay",      "live",        "open_scene",
-    "save_scene"};
+    "record",       "stop",   "undo",        "refine",     "verify",     "save_program",
+    "load_program", "export", "trace_start", "trace_stop", "play_trace", "screenshot",
+    "replay",       "live",   "open_scene",  "save_scene"};
 
 /// Reads a script from its text; `name` names it in messages. A line is one
 /// JSON object with "frame" (>= 0) and "event"; blank lines and lines starting

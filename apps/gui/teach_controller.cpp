@@ -37,29 +37,35 @@ void TeachController::feed(const hand::HandSample& sample) {
   const bool was_bound = session_->state().bound;
   session_->step(sample);
   history_.push_back(sample);
-  if (!was_bound && session_->state().bound) binding_starts_.push_back(history_.size() - 1);
+  if (!was_bound && session_->state().bound)
+    binding_starts_.push_back(history_.size() - 1);
 }
 
 void TeachController::step(const hand::HandSample& sample) {
   feed(sample);
-  if (trace_writer_) trace_writer_->write(sample);
+  if (trace_writer_)
+    trace_writer_->write(sample);
 }
 
 std::optional<hand::HandSample> TeachController::undo_last_segment() {
-  if (binding_starts_.empty()) return std::nullopt;
+  if (binding_starts_.empty())
+    return std::nullopt;
   // Replay everything before the last binding into a fresh session.
   const size_t keep = binding_starts_.back();
   std::vector<hand::HandSample> replay(history_.begin(), history_.begin() + keep);
   restart();
-  for (const hand::HandSample& s : replay) feed(s);
-  if (replay.empty()) return hand::HandSample{};
+  for (const hand::HandSample& s : replay)
+    feed(s);
+  if (replay.empty())
+    return hand::HandSample{};
   return replay.back();
 }
 
 void TeachController::start_trace(const std::string& path) {
   stop_trace();
   auto file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
-  if (!*file) throw InputError({path}, "cannot open the trace file for writing");
+  if (!*file)
+    throw InputError({path}, "cannot open the trace file for writing");
   trace_file_ = std::move(file);
   trace_writer_ = std::make_unique<hand::TraceWriter>(*trace_file_, true);
   trace_writer_->write_header({"vdt gui (mouse and keyboard)", scene_path_});
@@ -94,20 +100,23 @@ std::optional<hand::HandSample> TeachController::advance_trace(double t) {
 
 Scene TeachController::program_scene() const {
   const Program& p = program();
-  if (p.scene.is_null() || p.scene.empty()) return scene_;
+  if (p.scene.is_null() || p.scene.empty())
+    return scene_;
   return parse_scene(p.scene, "program (embedded scene)");
 }
 
 RobotModel TeachController::program_robot() const {
   const Program& p = program();
-  if (p.robot_name == robot_.name && p.tool_length == robot_.dims.tool_length) return robot_;
+  if (p.robot_name == robot_.name && p.tool_length == robot_.dims.tool_length)
+    return robot_;
   return load_program_robot(p);
 }
 
 RefineResult TeachController::refine(const RefineOptions& options) {
   const Program p = program();
   const Scene scene = program_scene();
-  RefineResult result = refine_program(p, options, replay_shortcut_check(p, scene, program_robot()));
+  RefineResult result =
+      refine_program(p, options, replay_shortcut_check(p, scene, program_robot()));
   frozen_ = result.program;
   return result;
 }
@@ -120,19 +129,23 @@ ExportResult TeachController::export_to(const std::string& path, ExportFormat fo
   ExportOptions options;
   options.format = format;
   ExportResult result = export_program(program(), program_robot(), options);
-  if (!result.ok()) return result;
+  if (!result.ok())
+    return result;
   write_file_atomically(path, result.text);
-  if (!result.meta.empty()) write_file_atomically(path + ".meta.json", result.meta);
+  if (!result.meta.empty())
+    write_file_atomically(path + ".meta.json", result.meta);
   return result;
 }
 
-void TeachController::save_program(const std::string& path) const { vdt::save_program(path, program()); }
+void TeachController::save_program(const std::string& path) const {
+  vdt::save_program(path, program());
+}
 
 void TeachController::load_program(const std::string& path) {
   Program p = vdt::load_program(path);
   if (p.robot_name != robot_.name)
-    throw InputError({path, 0, "robot"}, "program is for robot \"" + p.robot_name + "\", the scene's is \"" +
-                                             robot_.name + "\"");
+    throw InputError({path, 0, "robot"}, "program is for robot \"" + p.robot_name +
+                                             "\", the scene's is \"" + robot_.name + "\"");
   frozen_ = std::move(p);
 }
 

@@ -24,23 +24,29 @@ const char* const kScenes[] = {"pick_and_place", "experiment1", "experiment2", "
 
 // Runs vdt gui and returns its JSON report.
 nlohmann::json run_gui(const std::string& args) {
-  const std::string prefix = std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1600x1000x24' ";
+  const std::string prefix =
+      std::getenv("DISPLAY") ? "" : "xvfb-run -a -s '-screen 0 1600x1000x24' ";
   const std::string cmd = prefix + VDT_CLI_PATH + " gui " + args + " 2>/dev/null";
   FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot run " + cmd);
+  if (!pipe)
+    throw std::runtime_error("cannot run " + cmd);
   std::string out;
   char buf[4096];
-  while (const size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  while (const size_t n = std::fread(buf, 1, sizeof buf, pipe))
+    out.append(buf, n);
   const int status = ::pclose(pipe);
-  if (status != 0) throw std::runtime_error(cmd + " failed (status " + std::to_string(status) + ")");
+  if (status != 0)
+    throw std::runtime_error(cmd + " failed (status " + std::to_string(status) + ")");
   return nlohmann::json::parse(out);
 }
 
 // Args: scene index, shadow map side [texels] (0: no shadows), panels (1) or the bare view (0).
 void BM_GuiFrames(benchmark::State& state) {
-  const std::string scene = std::string(VDT_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
-  const std::string args = "--scene " + scene + " --size 1280x720 --frames " + std::to_string(kFrames) +
-                           " --report-fps --shadow-map " + std::to_string(state.range(1)) +
+  const std::string scene =
+      std::string(VDT_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
+  const std::string args = "--scene " + scene + " --size 1280x720 --frames " +
+                           std::to_string(kFrames) + " --report-fps --shadow-map " +
+                           std::to_string(state.range(1)) +
                            (state.range(2) ? "" : " --hide-panels");
   double fps_sum = 0;
   int runs = 0;
@@ -54,7 +60,8 @@ void BM_GuiFrames(benchmark::State& state) {
   const double fps = runs ? fps_sum / runs : 0;
   state.counters["fps"] = fps;
   state.counters["budget_ratio"] = fps / kBudgetFps;
-  state.SetLabel(std::string(kScenes[state.range(0)]) + (state.range(1) ? " shadows " : " no shadows ") +
+  state.SetLabel(std::string(kScenes[state.range(0)]) +
+                 (state.range(1) ? " shadows " : " no shadows ") +
                  (state.range(2) ? "panels" : "bare") + " / " + gl_renderer);
 }
 

@@ -49,22 +49,28 @@ void hsv(const unsigned char* p, double& h, double& s, double& v) {
   const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
   v = mx;
   s = mx > 0 ? d / mx : 0;
-  if (d == 0) h = 0;
-  else if (mx == r) h = 60 * std::fmod((g - b) / d + 6, 6.0);
-  else if (mx == g) h = 60 * ((b - r) / d + 2);
-  else h = 60 * ((r - g) / d + 4);
+  if (d == 0)
+    h = 0;
+  else if (mx == r)
+    h = 60 * std::fmod((g - b) / d + 6, 6.0);
+  else if (mx == g)
+    h = 60 * ((b - r) / d + 2);
+  else
+    h = 60 * ((r - g) / d + 4);
 }
 
 class GuiCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / (std::string("vdt_gui_cli_") + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           (std::string("vdt_gui_cli_") + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     scene_ = test::default_scene_path();
     scene_data_ = load_scene(scene_);
     robot_ = load_scene_robot(scene_data_);
-    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run -a)";
+    if (!std::getenv("DISPLAY"))
+      GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run -a)";
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -95,8 +101,8 @@ TEST_F(GuiCli, ScriptedPickAndPlaceSavesAProgramThatVerifies) {
   const std::string script_path = write("pick_and_place.jsonl", script.text);
   const std::string program = (dir_ / "program.json").string(), png = (dir_ / "last.png").string();
   const CliRun r = run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
-                       std::to_string(script.frames) + " --screenshot " + png + " --save-program " + program +
-                       " --report-fps");
+                       std::to_string(script.frames) + " --screenshot " + png + " --save-program " +
+                       program + " --report-fps");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("verify: ok"), std::string::npos) << r.err;
 
@@ -143,9 +149,10 @@ TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAtAnySizeAndATraceVdtTeachReads) 
   for (int k = 0; k < 2; ++k) {
     const std::string program = (dir_ / (std::string("p") + std::to_string(k) + ".json")).string();
     const std::string trace = (dir_ / (std::string("t") + std::to_string(k) + ".jsonl")).string();
-    const CliRun r = run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
-                         std::to_string(script.frames) + " --size " + sizes[k] + " --hide-panels --shadow-map 0" +
-                         " --save-program " + program + " --trace " + trace);
+    const CliRun r =
+        run("gui --scene " + scene_ + " --script " + script_path + " --frames " +
+            std::to_string(script.frames) + " --size " + sizes[k] +
+            " --hide-panels --shadow-map 0" + " --save-program " + program + " --trace " + trace);
     ASSERT_EQ(r.code, 0) << r.err;
     bytes[k] = slurp(program);
     if (k == 1) {
@@ -180,28 +187,34 @@ TEST_F(GuiCli, PanelCommandsRunFromAScript) {
   const std::string trace = std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.trace.jsonl";
   const fs::path d = dir_;
   const auto cmd = [](int frame, const std::string& name, const std::string& extra = "") {
-    return std::string("{\"frame\": ") + std::to_string(frame) + ", \"event\": \"command\", \"name\": \"" + name + "\"" +
-           extra + "}\n";
+    return std::string("{\"frame\": ") + std::to_string(frame) +
+           ", \"event\": \"command\", \"name\": \"" + name + "\"" + extra + "}\n";
   };
-  const auto path = [&](const std::string& file) { return std::string(", \"path\": \"") + (d / file).string() + "\""; };
-  const std::string script =
-      cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "stop") +
-      cmd(461, "save_program", path("taught.json")) + cmd(462, "refine", ", \"tolerance_mm\": 1") +
-      cmd(463, "verify") + cmd(464, "export", path("p.txt")) +
-      cmd(465, "export", path("p.csv") + ", \"format\": \"csv\"") + cmd(466, "save_program", path("refined.json")) +
-      cmd(467, "replay") + "{\"frame\": 468, \"event\": \"quit\"}\n";
+  const auto path = [&](const std::string& file) {
+    return std::string(", \"path\": \"") + (d / file).string() + "\"";
+  };
+  const std::string script = cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") +
+                             cmd(460, "stop") + cmd(461, "save_program", path("taught.json")) +
+                             cmd(462, "refine", ", \"tolerance_mm\": 1") + cmd(463, "verify") +
+                             cmd(464, "export", path("p.txt")) +
+                             cmd(465, "export", path("p.csv") + ", \"format\": \"csv\"") +
+                             cmd(466, "save_program", path("refined.json")) + cmd(467, "replay") +
+                             "{\"frame\": 468, \"event\": \"quit\"}\n";
   const std::string script_path = write("commands.jsonl", script);
   const CliRun r = run("gui --scene " + scene_ + " --script " + script_path +
-                       std::string(" --size 320x180 --shadow-map 0 --screenshot ") + (d / "replay.png").string());
+                       std::string(" --size 320x180 --shadow-map 0 --screenshot ") +
+                       (d / "replay.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("refined:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("verify: ok"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("exported"), std::string::npos) << r.err;
-  for (const char* file : {"taught.json", "refined.json", "p.txt", "p.txt.meta.json", "p.csv", "replay.png"})
+  for (const char* file :
+       {"taught.json", "refined.json", "p.txt", "p.txt.meta.json", "p.csv", "replay.png"})
     EXPECT_TRUE(fs::exists(d / file)) << file;
   EXPECT_EQ(run(std::string("verify ") + (d / "refined.json").string()).code, 0);
   // The trace taught the same as vdt teach does (filter on, as in the window).
-  const CliRun t = run("teach --filter --scene " + scene_ + " --input " + trace + std::string(" --out ") + (d / "t.json").string());
+  const CliRun t = run("teach --filter --scene " + scene_ + " --input " + trace +
+                       std::string(" --out ") + (d / "t.json").string());
   ASSERT_EQ(t.code, 0) << t.err;
   const nlohmann::json taught = nlohmann::json::parse(slurp(d / "taught.json"));
   const nlohmann::json cli = nlohmann::json::parse(slurp(d / "t.json"));
@@ -209,9 +222,9 @@ TEST_F(GuiCli, PanelCommandsRunFromAScript) {
   EXPECT_EQ(taught["waypoints"], cli["waypoints"]);
 
   // Undo after the play: the trace's one binding goes, the program is empty.
-  const std::string undo = cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "undo") +
-                           cmd(461, "undo") + cmd(462, "save_program", path("undone.json")) +
-                           "{\"frame\": 463, \"event\": \"quit\"}\n";
+  const std::string undo =
+      cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "undo") + cmd(461, "undo") +
+      cmd(462, "save_program", path("undone.json")) + "{\"frame\": 463, \"event\": \"quit\"}\n";
   const CliRun u = run("gui --scene " + scene_ + " --script " + write("undo.jsonl", undo) +
                        " --size 320x180 --hide-panels --shadow-map 0");
   ASSERT_EQ(u.code, 0) << u.err;
@@ -221,7 +234,8 @@ TEST_F(GuiCli, PanelCommandsRunFromAScript) {
 }
 
 TEST_F(GuiCli, BadInputsExitWithTwoAndSayWhere) {
-  const std::string bad = write("bad.jsonl", "{\"frame\": 0, \"event\": \"quit\"}\n{\"frame\": 1, \"event\": \"fly\"}\n");
+  const std::string bad = write(
+      "bad.jsonl", "{\"frame\": 0, \"event\": \"quit\"}\n{\"frame\": 1, \"event\": \"fly\"}\n");
   CliRun r = run("gui --scene " + scene_ + " --frames 2 --script " + bad);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad.jsonl:2"), std::string::npos) << r.err;

@@ -14,7 +14,9 @@
 namespace vdt::test {
 
 /// The bundled default scene, scenes/pick_and_place.json.
-inline std::string default_scene_path() { return std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.json"; }
+inline std::string default_scene_path() {
+  return std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.json";
+}
 
 /// A script and how many frames it needs.
 struct GuiScript {
@@ -40,7 +42,8 @@ inline GuiScript pick_and_place_script(const Scene& scene, const RobotModel& rob
   const Vector3d p_part = part.X_WO.translation() * kMmPerM;
   const Vector3d p_support = support.X_WO.translation() * kMmPerM;
   const double grasp_z = p_part.z() + 0.25 * m_to_mm(part.height());
-  const double place_z = p_support.z() + m_to_mm(support.height()) + 0.25 * m_to_mm(part.height()) + 1.0;
+  const double place_z =
+      p_support.z() + m_to_mm(support.height()) + 0.25 * m_to_mm(part.height()) + 1.0;
   const double carry_z = place_z + 60.0;
 
   std::ostringstream s;
@@ -50,8 +53,8 @@ inline GuiScript pick_and_place_script(const Scene& scene, const RobotModel& rob
   // A tool move in mm over 60 frames, then 40 frames for the filter to settle.
   const auto move_to = [&](const Vector3d& to) {
     const Vector3d d = to - at;
-    s << "{\"frame\": " << frame << ", \"event\": \"palm_move\", \"dx_mm\": " << d.x() << ", \"dy_mm\": " << d.y()
-      << ", \"dz_mm\": " << d.z() << ", \"frames\": 60}\n";
+    s << "{\"frame\": " << frame << ", \"event\": \"palm_move\", \"dx_mm\": " << d.x()
+      << ", \"dy_mm\": " << d.y() << ", \"dz_mm\": " << d.z() << ", \"frames\": 60}\n";
     at = to;
     frame += 100;
   };
@@ -72,16 +75,20 @@ inline GuiScript pick_and_place_script(const Scene& scene, const RobotModel& rob
   // Top view: the wheel pulls the palm straight up (towards the camera), 5 mm a notch.
   s << "{\"frame\": " << frame << ", \"event\": \"key_down\", \"key\": \"3\"}\n";
   s << "{\"frame\": " << frame + 1 << ", \"event\": \"key_up\", \"key\": \"3\"}\n";
-  for (int k = 0; k < 12; ++k) s << "{\"frame\": " << frame + 2 + k << ", \"event\": \"scroll\", \"dy\": -1}\n";
+  for (int k = 0; k < 12; ++k)
+    s << "{\"frame\": " << frame + 2 + k << ", \"event\": \"scroll\", \"dy\": -1}\n";
   frame += 50;
   s << "{\"frame\": " << frame << ", \"event\": \"key_up\", \"key\": \"space\"}\n";
   frame += 10;
-  s << "{\"frame\": " << frame << ", \"event\": \"mouse_drag\", \"dx\": 40, \"dy\": 0, \"frames\": 10}\n";
-  s << "{\"frame\": " << frame + 10 << ", \"event\": \"mouse_drag\", \"dx\": -40, \"dy\": 0, \"frames\": 10}\n";
+  s << "{\"frame\": " << frame
+    << ", \"event\": \"mouse_drag\", \"dx\": 40, \"dy\": 0, \"frames\": 10}\n";
+  s << "{\"frame\": " << frame + 10
+    << ", \"event\": \"mouse_drag\", \"dx\": -40, \"dy\": 0, \"frames\": 10}\n";
   frame += 25;
   std::istringstream extra(tail);
   for (std::string line; std::getline(extra, line);) {
-    if (line.empty()) continue;
+    if (line.empty())
+      continue;
     s << "{\"frame\": " << frame++ << ", " << line << "}\n";
   }
   return {s.str(), frame + 5};
@@ -90,8 +97,8 @@ inline GuiScript pick_and_place_script(const Scene& scene, const RobotModel& rob
 /// Runs a script's palm, key and scroll events through an OperatorInput and a
 /// TeachController without a window (the camera is needed only for the
 /// scroll, taken as looking straight down), as the window does per frame.
-inline void run_without_window(const std::vector<gui::ScriptEvent>& events, int frames, gui::OperatorInput& input,
-                               gui::TeachController& controller) {
+inline void run_without_window(const std::vector<gui::ScriptEvent>& events, int frames,
+                               gui::OperatorInput& input, gui::TeachController& controller) {
   size_t next = 0;
   render::Camera down;
   down.eye = Vector3d(0.2, 0.2, 2.0);
@@ -101,12 +108,18 @@ inline void run_without_window(const std::vector<gui::ScriptEvent>& events, int 
     for (; next < events.size() && events[next].frame <= f; ++next) {
       const gui::ScriptEvent& e = events[next];
       using K = gui::ScriptEventKind;
-      if (e.kind == K::PalmMove) input.move(e.move_W);
-      if (e.kind == K::Scroll) input.push(e.dy, down);
-      if (e.kind == K::KeyDown && e.key == "space") input.set_grasp_key(true);
-      if (e.kind == K::KeyUp && e.key == "space") input.set_grasp_key(false);
-      if (e.kind == K::KeyDown && e.key == "c") input.press_close();
-      if (e.kind == K::KeyDown && e.key == "o") input.press_open();
+      if (e.kind == K::PalmMove)
+        input.move(e.move_W);
+      if (e.kind == K::Scroll)
+        input.push(e.dy, down);
+      if (e.kind == K::KeyDown && e.key == "space")
+        input.set_grasp_key(true);
+      if (e.kind == K::KeyUp && e.key == "space")
+        input.set_grasp_key(false);
+      if (e.kind == K::KeyDown && e.key == "c")
+        input.press_close();
+      if (e.kind == K::KeyDown && e.key == "o")
+        input.press_open();
     }
     controller.step(input.next_sample());
   }

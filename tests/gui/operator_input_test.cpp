@@ -87,7 +87,8 @@ TEST(OperatorInput, SamplesAdvanceAFixedSixtiethAndCarryGestureAndKeys) {
   EXPECT_EQ(input.next_sample().mean_flex(), 0.0);
 
   // Frame n is at exactly n / 60 s (counted, not summed), and the clock can be moved on.
-  for (int i = 5; i < 6000; ++i) s = input.next_sample();
+  for (int i = 5; i < 6000; ++i)
+    s = input.next_sample();
   EXPECT_EQ(s.t, 6000.0 / 60.0);
   input.set_time(200.0);
   EXPECT_EQ(input.next_sample().t, 200.0 + 1.0 / 60.0);

@@ -24,7 +24,8 @@ TEST(OrbitCamera, NamedViewsLookLikeThePresets) {
     // The same picture: the box's corners land on the same pixels.
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d corner = kBox.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
-      const auto a = c.project_to_pixel(corner, 1280, 720), b = preset.project_to_pixel(corner, 1280, 720);
+      const auto a = c.project_to_pixel(corner, 1280, 720),
+                 b = preset.project_to_pixel(corner, 1280, 720);
       ASSERT_TRUE(a && b);
       EXPECT_NEAR((*a - *b).norm(), 0.0, 1e-6) << static_cast<int>(view) << " corner " << k;
     }

@@ -15,15 +15,18 @@ TEST(Script, ReadsEveryEventKind) {
   const std::string text =
       "# a comment, then a blank line\n\n"
       "{\"frame\": 12, \"event\": \"key_down\", \"key\": \"space\"}\n"
-      "{\"frame\": 10, \"event\": \"mouse_drag\", \"dx\": 5, \"dy\": -2, \"button\": \"middle\", \"mods\": [\"shift\", \"alt\"]}\n"
+      "{\"frame\": 10, \"event\": \"mouse_drag\", \"dx\": 5, \"dy\": -2, \"button\": \"middle\", "
+      "\"mods\": [\"shift\", \"alt\"]}\n"
       "{\"frame\": 12, \"event\": \"key_up\", \"key\": \"c\"}\n"
       "{\"frame\": 13, \"event\": \"scroll\", \"dy\": -3, \"mods\": [\"ctrl\"]}\n"
       "{\"frame\": 14, \"event\": \"mouse_down\", \"button\": \"right\"}\n"
       "{\"frame\": 15, \"event\": \"mouse_up\", \"button\": \"right\"}\n"
       "{\"frame\": 16, \"event\": \"palm_move\", \"dx_mm\": 10, \"dz_mm\": -20}\n"
       "{\"frame\": 17, \"event\": \"palm_turn\", \"axis\": [0, 0, 2], \"deg\": 90}\n"
-      "{\"frame\": 18, \"event\": \"command\", \"name\": \"refine\", \"tolerance_mm\": 0.5, \"tolerance_deg\": 2}\n"
-      "{\"frame\": 19, \"event\": \"command\", \"name\": \"export\", \"path\": \"p.csv\", \"format\": \"csv\"}\n"
+      "{\"frame\": 18, \"event\": \"command\", \"name\": \"refine\", \"tolerance_mm\": 0.5, "
+      "\"tolerance_deg\": 2}\n"
+      "{\"frame\": 19, \"event\": \"command\", \"name\": \"export\", \"path\": \"p.csv\", "
+      "\"format\": \"csv\"}\n"
       "{\"frame\": 20, \"event\": \"quit\"}\r\n";
   const std::vector<ScriptEvent> e = parse_script(text, "s.jsonl");
   ASSERT_EQ(e.size(), 11u);
@@ -62,14 +65,17 @@ TEST(Script, SpreadsAMotionEvenlyOverItsFrames) {
   Vector3d total = Vector3d::Zero();
   double dx = 0;
   for (const ScriptEvent& x : e) {
-    if (x.kind == ScriptEventKind::PalmMove) total += x.move_W;
-    else dx += x.dx;
+    if (x.kind == ScriptEventKind::PalmMove)
+      total += x.move_W;
+    else
+      dx += x.dx;
   }
   EXPECT_TRUE(total.isApprox(Vector3d(0, 0.1, 0)));
   EXPECT_DOUBLE_EQ(dx, 9);
   EXPECT_EQ(e.front().frame, 3);
   EXPECT_EQ(e.back().frame, 6);
-  for (size_t i = 1; i < e.size(); ++i) EXPECT_LE(e[i - 1].frame, e[i].frame);
+  for (size_t i = 1; i < e.size(); ++i)
+    EXPECT_LE(e[i - 1].frame, e[i].frame);
 }
 
 TEST(Script, RefusesMalformedLinesNamingLineAndField) {
@@ -77,21 +83,22 @@ TEST(Script, RefusesMalformedLinesNamingLineAndField) {
     std::string line, expect;
   };
   const std::vector<Bad> bad = {
-      {"{\"frame\": 1, \"event\": \"key_down\"", "s.jsonl:2"},                       // not JSON
-      {"{\"event\": \"quit\"}", "frame"},                                            // no frame
-      {"{\"frame\": -1, \"event\": \"quit\"}", "frame"},                             // negative
-      {"{\"frame\": 1.5, \"event\": \"quit\"}", "frame"},                            // not whole
-      {"{\"frame\": 1, \"event\": \"jump\"}", "event"},                              // unknown event
-      {"{\"frame\": 1, \"event\": \"key_down\", \"key\": \"q\"}", "key"},            // unknown key
-      {"{\"frame\": 1, \"event\": \"mouse_drag\", \"dx\": 1}", "dy"},                // missing dy
-      {"{\"frame\": 1, \"event\": \"mouse_drag\", \"dx\": \"1\", \"dy\": 0}", "dx"}, // wrong type
+      {"{\"frame\": 1, \"event\": \"key_down\"", "s.jsonl:2"},             // not JSON
+      {"{\"event\": \"quit\"}", "frame"},                                  // no frame
+      {"{\"frame\": -1, \"event\": \"quit\"}", "frame"},                   // negative
+      {"{\"frame\": 1.5, \"event\": \"quit\"}", "frame"},                  // not whole
+      {"{\"frame\": 1, \"event\": \"jump\"}", "event"},                    // unknown event
+      {"{\"frame\": 1, \"event\": \"key_down\", \"key\": \"q\"}", "key"},  // unknown key
+      {"{\"frame\": 1, \"event\": \"mouse_drag\", \"dx\": 1}", "dy"},      // missing dy
+      {"{\"frame\": 1, \"event\": \"mouse_drag\", \"dx\": \"1\", \"dy\": 0}", "dx"},  // wrong type
       {"{\"frame\": 1, \"event\": \"scroll\", \"dy\": 1, \"mods\": [\"meta\"]}", "mods"},
-      {"{\"frame\": 1, \"event\": \"quit\", \"extra\": 1}", "extra"},                // unknown field
+      {"{\"frame\": 1, \"event\": \"quit\", \"extra\": 1}", "extra"},  // unknown field
       {"{\"frame\": 1, \"event\": \"palm_move\", \"dx_mm\": 1, \"frames\": 0}", "frames"},
       {"{\"frame\": 1, \"event\": \"palm_turn\", \"axis\": [0, 0, 0], \"deg\": 5}", "axis"},
       {"{\"frame\": 1, \"event\": \"command\", \"name\": \"fly\"}", "name"},
       {"{\"frame\": 1, \"event\": \"command\", \"name\": \"save_program\"}", "path"},
-      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"refine\", \"tolerance_mm\": 0}", "tolerance_mm"},
+      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"refine\", \"tolerance_mm\": 0}",
+       "tolerance_mm"},
   };
   for (const Bad& b : bad) {
     try {

@@ -21,16 +21,17 @@ namespace fs = std::filesystem;
 class Controller : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vdt_gui_controller_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("vdt_gui_controller_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
   // The pick-and-place of the default scene, taught without a window.
   void teach(TeachController& controller, OperatorInput& input, const std::string& tail = "") {
-    const test::GuiScript script =
-        test::pick_and_place_script(controller.scene(), controller.robot(), "object2", "object1", tail);
+    const test::GuiScript script = test::pick_and_place_script(
+        controller.scene(), controller.robot(), "object2", "object1", tail);
     input.set_palm(palm_on_robot_hand(controller.session()));
     test::run_without_window(parse_script(script.text, "script"), script.frames, input, controller);
   }
@@ -77,7 +78,8 @@ TEST_F(Controller, UndoTakesBackTheLastSegmentExactly) {
   ASSERT_TRUE(last);
   EXPECT_EQ(controller.segments(), 1);
   EXPECT_EQ(controller.program().waypoints.size(), after_first);
-  EXPECT_EQ(controller.history().size(), samples_first);  // the second grasp bound on its first sample
+  EXPECT_EQ(controller.history().size(),
+            samples_first);  // the second grasp bound on its first sample
   EXPECT_FALSE(controller.session().state().bound);
   EXPECT_TRUE(controller.session().object_pose(1).isApprox(X_WO_placed, 1e-12));
   EXPECT_EQ(last->t, controller.history().back().t);
@@ -85,7 +87,8 @@ TEST_F(Controller, UndoTakesBackTheLastSegmentExactly) {
   // Undo the first too: the scene's start, no program.
   ASSERT_TRUE(controller.undo_last_segment());
   EXPECT_TRUE(controller.program().waypoints.empty());
-  EXPECT_TRUE(controller.session().object_pose(1).isApprox(controller.scene().objects[1].X_WO, 1e-12));
+  EXPECT_TRUE(
+      controller.session().object_pose(1).isApprox(controller.scene().objects[1].X_WO, 1e-12));
   EXPECT_FALSE(controller.undo_last_segment());
 }
 
@@ -104,14 +107,16 @@ TEST_F(Controller, ALiveTraceReplaysToTheSameProgram) {
   EXPECT_NEAR(played.trace_start_time(), kFramePeriod, 1e-9);
   // Fed over "frames" of the trace's clock, as the window does.
   double t = played.trace_start_time() - kFramePeriod;
-  while (played.playing_trace()) played.advance_trace(t += kFramePeriod);
+  while (played.playing_trace())
+    played.advance_trace(t += kFramePeriod);
   const Program& a = live.program();
   const Program& b = played.program();
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   ASSERT_EQ(a.events.size(), b.events.size());
   // The trace holds 1e-6 mm and 1e-9 quaternions, so the replay agrees closely, not bit for bit.
   for (size_t i = 0; i < a.waypoints.size(); ++i)
-    for (int j = 0; j < kNumJoints; ++j) ASSERT_NEAR(a.waypoints[i].q[j], b.waypoints[i].q[j], 1e-6) << i;
+    for (int j = 0; j < kNumJoints; ++j)
+      ASSERT_NEAR(a.waypoints[i].q[j], b.waypoints[i].q[j], 1e-6) << i;
   EXPECT_THROW(played.play_trace((dir_ / "missing.jsonl").string()), InputError);
 }
 
@@ -144,8 +149,9 @@ TEST_F(Controller, StopFreezesRefineExportSaveAndLoad) {
   EXPECT_TRUE(controller.verify().ok());
 
   // Export in the three formats; save and load round trip.
-  for (const auto& [format, file] : {std::pair{ExportFormat::Movemaster, "p.txt"}, std::pair{ExportFormat::Csv, "p.csv"},
-                                     std::pair{ExportFormat::Json, "p.export.json"}}) {
+  for (const auto& [format, file] :
+       {std::pair{ExportFormat::Movemaster, "p.txt"}, std::pair{ExportFormat::Csv, "p.csv"},
+        std::pair{ExportFormat::Json, "p.export.json"}}) {
     const ExportResult e = controller.export_to((dir_ / file).string(), format);
     EXPECT_TRUE(e.ok()) << e.failure;
     EXPECT_TRUE(fs::exists(dir_ / file));
