@@ -270,7 +270,19 @@ std::function<bool(const Program&, int, int)> replay_shortcut_check(const Progra
     std::vector<Isometry3d> object_poses;
     GripperState gripper;
   };
-  auto replay = std::make_shared<Replay>(program, scene, robot, options);
+  // The check outlives its arguments (callers pass temporaries): it owns copies,
+  // and the replay refers to those.
+  struct Holder {
+    Program program;
+    Scene scene;
+    RobotModel robot;
+    VerifyOptions options;
+    Replay replay;
+    Holder(const Program& p, const Scene& s, const RobotModel& r, const VerifyOptions& o)
+        : program(p), scene(s), robot(r), options(o), replay(program, scene, robot, options) {}
+  };
+  auto holder = std::make_shared<Holder>(program, scene, robot, options);
+  std::shared_ptr<Replay> replay(holder, &holder->replay);
   auto snapshots = std::make_shared<std::vector<Snapshot>>();
   auto snapshot_of = std::make_shared<std::vector<int>>(program.waypoints.size(), 0);
   const auto take = [&]() {
