@@ -66,8 +66,7 @@ class TraceBuilder {
     return *this;
   }
 
-  /// Shifts the palm's pose relative to the tool from now on (the operator's
-  /// hand not where the tool is), e.g. to release by moving away.
+  /// The samples so far, and the palm poses the trace started from.
   const std::vector<hand::HandSample>& samples() const { return samples_; }
   const Isometry3d& X_WP0() const { return X_WP0_; }
   const Isometry3d& X_PT() const { return X_PT_; }

@@ -128,7 +128,7 @@ void TeachSession::step(const hand::HandSample& sample) {
   state_.hand = hand::pose_hand(hand_model_, s);
 
   // Step 2: bind or unbind.
-  bind_or_unbind(s);
+  bind_or_unbind();
 
   // Steps 3-6: the bound palm's pose is the goal of the tool centre point.
   if (state_.bound)
@@ -137,7 +137,7 @@ void TeachSession::step(const hand::HandSample& sample) {
   run_gripper(dt, sample);
 }
 
-void TeachSession::bind_or_unbind(const hand::HandSample&) {
+void TeachSession::bind_or_unbind() {
   if (!state_.bound && state_.gesture == hand::Gesture::Grasp) {
     // Paper section 3.2: the palm's box touches the robot hand's box.
     if (hand::palm_box_world(state_.hand).intersects(world_->aabb(robot_.hand_index))) {

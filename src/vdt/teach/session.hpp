@@ -94,7 +94,7 @@ class TeachSession {
   std::function<void(const GripperEvent&)> on_event;
 
  private:
-  void bind_or_unbind(const hand::HandSample& sample);
+  void bind_or_unbind();
   void follow_goal(const Isometry3d& X_WT_goal);
   bool try_pose(const Isometry3d& X_WT, Joints& q_out, RejectReason& reason);
   bool path_free(const Isometry3d& from, const Isometry3d& to);
@@ -102,7 +102,6 @@ class TeachSession {
   void apply(const Joints& q);
   void run_gripper(double dt, const hand::HandSample& sample);
   void release();
-  void settle(int object);
   void record_waypoint();
   void record_event(GripperAction action, const std::string& object);
   void pose_held_object();

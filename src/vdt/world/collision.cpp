@@ -237,32 +237,14 @@ bool CollisionWorld::collide(int a, int b) const {
 }
 
 double CollisionWorld::penetration(int a, int b) const {
-  if (b == kTable)
-    return std::max(0.0, -table_clearance(a));
   if (a == kTable)
-    return std::max(0.0, -table_clearance(b));
-  const Body& A = bodies_[a];
-  const Body& B = bodies_[b];
-  if (!A.aabb.intersects(B.aabb))
-    return 0;
-  fcl::CollisionRequestd request(1, true);
-  request.gjk_solver_type = fcl::GST_INDEP;
+    std::swap(a, b);
+  Vector3d push;
   double depth = 0;
-  for (size_t i = 0; i < A.shapes.size(); ++i) {
-    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
-    for (size_t j = 0; j < B.shapes.size(); ++j) {
-      if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
-        continue;
-      fcl::CollisionResultd result;
-      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
-                   B.X_WB * B.shapes[j].X_BG, request, result);
-      if (result.isCollision() && result.numContacts() > 0)
-        depth = std::max(depth, result.getContact(0).penetration_depth);
-      else if (result.isCollision())
-        depth = std::max(depth, 1e-9);
-    }
-  }
-  return depth;
+  if (deepest_contact(a, b, &push, &depth))
+    return depth;
+  // FCL can report an overlap without a contact point: count it as touching.
+  return collide(a, b) ? 1e-9 : 0.0;
 }
 
 bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* depth) const {
