@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -148,6 +149,14 @@ TEST_F(RendererTest, BoxShadowDarkensTheTable) {
   Renderer unshadowed(options);
   const Image no_shadow = unshadowed.render_to_image(box_on_table(true), camera(), kWidth, kHeight);
   EXPECT_NEAR(luminance(pixel_at(no_shadow, p_WShadow)), lit, 3);
+
+  // The window's one-tap shadows darken the same spot as the soft ones.
+  RenderOptions hard;
+  hard.soft_shadows = false;
+  Renderer one_tap(hard);
+  const Image hard_shadow = one_tap.render_to_image(box_on_table(true), camera(), kWidth, kHeight);
+  EXPECT_LT(luminance(pixel_at(hard_shadow, p_WShadow)), 0.75 * lit);
+  EXPECT_NEAR(luminance(pixel_at(hard_shadow, p_WShadow)), shadowed, 8);
 }
 
 TEST_F(RendererTest, TranslucentItemsDoNotHideOpaqueOnesBehind) {
@@ -231,6 +240,36 @@ TEST_F(RendererTest, HighlightDrawsAnOutline) {
             pixel_at(plain, Eigen::Vector3d(0, 0, 0.1))[0]);
 }
 
+// An RGBA8 + depth framebuffer of the suite's size, bound; deleted with the object.
+struct TestFramebuffer {
+  GLuint framebuffer = 0, color = 0, depth = 0;
+  TestFramebuffer() {
+    glGenFramebuffers(1, &framebuffer);
+    glGenRenderbuffers(1, &color);
+    glGenRenderbuffers(1, &depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kWidth, kHeight);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kWidth, kHeight);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  }
+  ~TestFramebuffer() {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &framebuffer);
+    glDeleteRenderbuffers(1, &color);
+    glDeleteRenderbuffers(1, &depth);
+  }
+  // The pixels, bottom row first (as glReadPixels gives them).
+  std::vector<std::uint8_t> read() const {
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(kWidth * kHeight * 4));
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, kWidth, kHeight, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    return pixels;
+  }
+};
+
 TEST_F(RendererTest, RendersIntoTheCurrentFramebufferLikeIntoAnImage) {
   // Without MSAA the offscreen image and a caller's framebuffer get the same pixels.
   RenderOptions options;
@@ -239,39 +278,23 @@ TEST_F(RendererTest, RendersIntoTheCurrentFramebufferLikeIntoAnImage) {
   const DrawList list = box_on_table();
   const Image image = renderer.render_to_image(list, camera(), kWidth, kHeight);
 
-  GLuint framebuffer = 0;
-  GLuint color = 0;
-  GLuint depth = 0;
-  glGenFramebuffers(1, &framebuffer);
-  glGenRenderbuffers(1, &color);
-  glGenRenderbuffers(1, &depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kWidth, kHeight);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kWidth, kHeight);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
-  glViewport(0, 0, 7, 5);
-  renderer.render(list, camera(), kWidth, kHeight);
+  std::vector<std::uint8_t> pixels;
+  {
+    TestFramebuffer target;
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
+    glViewport(0, 0, 7, 5);
+    renderer.render(list, camera(), kWidth, kHeight);
 
-  // The renderer leaves the caller's framebuffer and viewport bound.
-  GLint bound = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
-  EXPECT_EQ(static_cast<GLuint>(bound), framebuffer);
-  GLint viewport[4] = {};
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  EXPECT_EQ(viewport[2], 7);
-  EXPECT_EQ(viewport[3], 5);
-
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(kWidth * kHeight * 4));
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, kWidth, kHeight, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glDeleteFramebuffers(1, &framebuffer);
-  glDeleteRenderbuffers(1, &color);
-  glDeleteRenderbuffers(1, &depth);
+    // The renderer leaves the caller's framebuffer and viewport bound.
+    GLint bound = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+    EXPECT_EQ(static_cast<GLuint>(bound), target.framebuffer);
+    GLint viewport[4] = {};
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    EXPECT_EQ(viewport[2], 7);
+    EXPECT_EQ(viewport[3], 5);
+    pixels = target.read();
+  }
   EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
   // glReadPixels gives the bottom row first.
   int differing_rows = 0;
@@ -281,6 +304,74 @@ TEST_F(RendererTest, RendersIntoTheCurrentFramebufferLikeIntoAnImage) {
                     pixels.data() + static_cast<std::size_t>(kHeight - 1 - y) * kWidth * 4);
   }
   EXPECT_EQ(differing_rows, 0);
+}
+
+TEST_F(RendererTest, RendersIntoAViewportAndLeavesTheRestOfTheFramebuffer) {
+  RenderOptions options;
+  options.msaa_samples = 1;
+  Renderer renderer(options);
+  const DrawList list = box_on_table();
+  // The left 200 columns of the framebuffer, as the window's view left of its sidebar.
+  const Viewport view{0, 0, 200, kHeight};
+  const Image expected = renderer.render_to_image(list, camera(), view.width, view.height);
+
+  TestFramebuffer target;
+  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GL_FRAMEBUFFER_COMPLETE);
+  const auto clear_to = [](float r, float g, float b) {
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(r, g, b, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  };
+  const auto at = [](const std::vector<std::uint8_t>& pixels, int x, int y_from_top) {
+    return pixels.data() + (static_cast<std::size_t>(kHeight - 1 - y_from_top) * kWidth + x) * 4;
+  };
+  // The view's pixels equal an image of the view's size.
+  const auto view_matches = [&](const std::vector<std::uint8_t>& pixels) {
+    int differing_rows = 0;
+    for (int y = 0; y < kHeight; ++y) {
+      differing_rows += !std::equal(expected.pixel(0, y), expected.pixel(0, y) + view.width * 4,
+                                    at(pixels, 0, y));
+    }
+    return differing_rows;
+  };
+
+  // With its own clear: the view as the image, the columns right of it
+  // untouched; the caller's scissor state and viewport come back.
+  clear_to(0.0f, 1.0f, 0.0f);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(1, 2, 3, 4);
+  glViewport(0, 0, 7, 5);
+  renderer.render(list, camera(), view);
+  EXPECT_TRUE(glIsEnabled(GL_SCISSOR_TEST));
+  GLint box[4] = {};
+  glGetIntegerv(GL_SCISSOR_BOX, box);
+  EXPECT_EQ(box[0], 1);
+  EXPECT_EQ(box[3], 4);
+  GLint viewport[4] = {};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  EXPECT_EQ(viewport[2], 7);
+  std::vector<std::uint8_t> pixels = target.read();
+  EXPECT_EQ(view_matches(pixels), 0);
+  for (const int x : {view.width, kWidth - 1}) {
+    for (const int y : {0, kHeight / 2, kHeight - 1}) {
+      const std::uint8_t* p = at(pixels, x, y);
+      EXPECT_EQ(p[0], 0) << x << ", " << y;
+      EXPECT_EQ(p[1], 255) << x << ", " << y;
+    }
+  }
+
+  // Without: the caller cleared to the background, and the result is the same.
+  const Rgba& background = renderer.options().background;
+  clear_to(background.r, background.g, background.b);
+  renderer.render(list, camera(), view, /*clear=*/false);
+  EXPECT_FALSE(glIsEnabled(GL_SCISSOR_TEST));
+  pixels = target.read();
+  EXPECT_EQ(view_matches(pixels), 0);
+  EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+
+  EXPECT_THROW(renderer.render(list, camera(), Viewport{-1, 0, 10, 10}), std::invalid_argument);
+  EXPECT_THROW(renderer.render(list, camera(), Viewport{0, 0, 0, 10}), std::invalid_argument);
 }
 
 TEST_F(RendererTest, RefusesBadSizesAndCameras) {

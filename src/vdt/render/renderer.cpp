@@ -282,19 +282,42 @@ Eigen::Matrix4f to_float(const Eigen::Matrix4d& M) {
   return M.cast<float>();
 }
 
+// Uniform locations of a lit program (-1 for those it does not have).
+struct LitUniforms {
+  GLint view_proj, eye, to_key, to_fill, key, fill, ambient, light_matrix, shadow_map, shadow_texel,
+      normal_offset, grid_spacing, grid_color;
+};
+
+LitUniforms locate_lit_uniforms(GLuint program) {
+  const auto at = [program](const char* name) { return glGetUniformLocation(program, name); };
+  return {at("u_view_proj"),  at("u_eye_W"),        at("u_to_key_W"),      at("u_to_fill_W"),
+          at("u_key"),        at("u_fill"),         at("u_ambient"),       at("u_light_matrix"),
+          at("u_shadow_map"), at("u_shadow_texel"), at("u_normal_offset"), at("u_grid_spacing"),
+          at("u_grid_color")};
+}
+
+// `source` with `#define name` lines inserted after its #version line.
+std::string with_defines(const char* source, const std::vector<const char*>& names) {
+  std::string text = source;
+  std::string defines;
+  for (const char* name : names) {
+    defines += std::string("#define ") + name + "\n";
+  }
+  text.insert(text.find('\n') + 1, defines);
+  return text;
+}
+
 }  // namespace
 
 // All GL objects and per-frame scratch space of a Renderer.
 struct Renderer::Gpu {
   // Programs and their uniform locations.
-  GLuint lit_program = 0;
+  GLuint lit_program = 0;    // solids
+  GLuint table_program = 0;  // the table: the lit program with VDT_TABLE
   GLuint shadow_program = 0;
   GLuint outline_program = 0;
   GLuint line_program = 0;
-  struct {
-    GLint view_proj, eye, to_key, to_fill, key, fill, ambient, light_matrix, shadow_map,
-        shadow_texel, normal_offset, grid_spacing, grid_color;
-  } lit{};
+  LitUniforms lit{}, table{};
   GLint shadow_light_matrix = -1;
   GLint outline_view_proj = -1, outline_viewport = -1, outline_width = -1, outline_color = -1;
   GLint line_view_proj = -1, line_viewport = -1;
@@ -319,12 +342,15 @@ struct Renderer::Gpu {
   std::vector<Instance> instances;
   std::vector<LineInstance> line_instances;
   std::vector<std::pair<double, int>> translucent_order;  // (distance behind the eye, solid)
-  std::array<Range, 3> opaque{}, highlighted{};
+  std::vector<std::pair<double, int>> opaque_order;       // (distance in front of the eye, solid)
+  std::vector<Range> opaque;                              // runs of one mesh, nearest first
+  std::array<Range, 3> highlighted{};
   Range table_range{}, translucent_range{};
   int opaque_lines = 0;
 
   ~Gpu() {
     glDeleteProgram(lit_program);
+    glDeleteProgram(table_program);
     glDeleteProgram(shadow_program);
     glDeleteProgram(outline_program);
     glDeleteProgram(line_program);
@@ -417,23 +443,26 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   gpu_ = std::make_unique<Gpu>();
   Gpu& gpu = *gpu_;
 
-  // Programs.
-  gpu.lit_program = link_program(internal::kLitVertexShader, internal::kLitFragmentShader, "lit");
+  // Programs: the lit fragment shader in two variants (solids, the table).
+  std::vector<const char*> lit_defines;
+  if (options_.soft_shadows) {
+    lit_defines.push_back("VDT_SOFT_SHADOWS");
+  }
+  gpu.lit_program =
+      link_program(internal::kLitVertexShader,
+                   with_defines(internal::kLitFragmentShader, lit_defines).c_str(), "lit");
+  lit_defines.push_back("VDT_TABLE");
+  gpu.table_program =
+      link_program(internal::kLitVertexShader,
+                   with_defines(internal::kLitFragmentShader, lit_defines).c_str(), "table");
   gpu.shadow_program =
       link_program(internal::kShadowVertexShader, internal::kShadowFragmentShader, "shadow");
   gpu.outline_program =
       link_program(internal::kOutlineVertexShader, internal::kOutlineFragmentShader, "outline");
   gpu.line_program =
       link_program(internal::kLineVertexShader, internal::kLineFragmentShader, "line");
-  const GLuint lit = gpu.lit_program;
-  gpu.lit = {
-      glGetUniformLocation(lit, "u_view_proj"),     glGetUniformLocation(lit, "u_eye_W"),
-      glGetUniformLocation(lit, "u_to_key_W"),      glGetUniformLocation(lit, "u_to_fill_W"),
-      glGetUniformLocation(lit, "u_key"),           glGetUniformLocation(lit, "u_fill"),
-      glGetUniformLocation(lit, "u_ambient"),       glGetUniformLocation(lit, "u_light_matrix"),
-      glGetUniformLocation(lit, "u_shadow_map"),    glGetUniformLocation(lit, "u_shadow_texel"),
-      glGetUniformLocation(lit, "u_normal_offset"), glGetUniformLocation(lit, "u_grid_spacing"),
-      glGetUniformLocation(lit, "u_grid_color")};
+  gpu.lit = locate_lit_uniforms(gpu.lit_program);
+  gpu.table = locate_lit_uniforms(gpu.table_program);
   gpu.shadow_light_matrix = glGetUniformLocation(gpu.shadow_program, "u_light_matrix");
   gpu.outline_view_proj = glGetUniformLocation(gpu.outline_program, "u_view_proj");
   gpu.outline_viewport = glGetUniformLocation(gpu.outline_program, "u_viewport_px");
@@ -508,19 +537,21 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   }
   glBindVertexArray(0);
 
-  // Shadow map: depth texture compared in the shader (sampler2DShadow); outside
-  // it the border depth 1 means "lit". A 1 x 1 map when shadows are off.
+  // Shadow map: depth texture compared in the shader (sampler2DShadow, the
+  // linear filter giving 2 x 2 PCF a tap). 16 bits are plenty over the light
+  // box (a few hundredths of a millimetre) and halve the bytes a lookup pulls
+  // through the cache, which is what a software rasteriser's frame time
+  // follows. The map's edge is always empty (the box has a margin), so
+  // clamping to it reads "lit" beyond the map. A 1 x 1 map when shadows are off.
   gpu.shadow_size = std::max(1, options_.shadow_map_size);
   glGenTextures(1, &gpu.shadow_texture);
   glBindTexture(GL_TEXTURE_2D, gpu.shadow_texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, gpu.shadow_size, gpu.shadow_size, 0,
-               GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT16, gpu.shadow_size, gpu.shadow_size, 0,
+               GL_DEPTH_COMPONENT, GL_UNSIGNED_SHORT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
-  const float border[] = {1.0f, 1.0f, 1.0f, 1.0f};
-  glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, border);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glBindTexture(GL_TEXTURE_2D, 0);
@@ -550,9 +581,21 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
 Renderer::~Renderer() = default;
 
 void Renderer::render(const DrawList& list, const Camera& camera, int width, int height) {
+  render(list, camera, Viewport{0, 0, width, height});
+}
+
+void Renderer::render(const DrawList& list, const Camera& camera, const Viewport& viewport,
+                      bool clear) {
+  const int width = viewport.width;
+  const int height = viewport.height;
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("Renderer: image size must be positive, got " +
                                 std::to_string(width) + " x " + std::to_string(height));
+  }
+  if (viewport.x < 0 || viewport.y < 0) {
+    throw std::invalid_argument("Renderer: viewport origin must not be negative, got (" +
+                                std::to_string(viewport.x) + ", " + std::to_string(viewport.y) +
+                                ")");
   }
   Gpu& gpu = *gpu_;
   // Camera matrices (these throw for a bad camera before any GL state changes).
@@ -560,17 +603,30 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
       camera.projection_matrix(static_cast<double>(width) / height) * camera.view_matrix();
   const Eigen::Matrix4d view = camera.view_matrix();
 
-  // Sort the solids into runs: opaque per mesh, highlighted per mesh (drawn
-  // again for the outline), the table, translucent back to front.
+  // Sort the solids into runs: opaque ones front to back (so depth testing
+  // skips the shading of what nearer ones hide; consecutive solids of one
+  // mesh share a draw call), highlighted per mesh (drawn again for the
+  // outline), the table, translucent back to front.
   gpu.instances.clear();
-  for (int mesh = 0; mesh < 3; ++mesh) {
-    gpu.opaque[mesh] = {mesh, static_cast<int>(gpu.instances.size()), 0};
-    for (const Solid& solid : list.solids) {
-      if (mesh_of(solid.shape) == mesh && !solid.color.translucent()) {
-        gpu.instances.push_back(make_instance(solid.X_WG, solid.size, solid.color));
-        ++gpu.opaque[mesh].count;
-      }
+  gpu.opaque_order.clear();
+  for (int i = 0; i < static_cast<int>(list.solids.size()); ++i) {
+    const Solid& solid = list.solids[i];
+    if (!solid.color.translucent()) {
+      const double depth = -(view * solid.X_WG.translation().homogeneous()).z();
+      gpu.opaque_order.emplace_back(depth, i);
     }
+  }
+  // Nearest first; ties by list order, so the result is deterministic.
+  std::sort(gpu.opaque_order.begin(), gpu.opaque_order.end());
+  gpu.opaque.clear();
+  for (const auto& [depth, i] : gpu.opaque_order) {
+    const Solid& solid = list.solids[i];
+    const int mesh = mesh_of(solid.shape);
+    if (gpu.opaque.empty() || gpu.opaque.back().mesh != mesh) {
+      gpu.opaque.push_back({mesh, static_cast<int>(gpu.instances.size()), 0});
+    }
+    gpu.instances.push_back(make_instance(solid.X_WG, solid.size, solid.color));
+    ++gpu.opaque.back().count;
   }
   for (int mesh = 0; mesh < 3; ++mesh) {
     gpu.highlighted[mesh] = {mesh, static_cast<int>(gpu.instances.size()), 0};
@@ -643,13 +699,17 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &caller_read_framebuffer);
   GLint caller_viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, caller_viewport);
+  GLint caller_scissor[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_SCISSOR_BOX, caller_scissor);
+  const GLboolean caller_scissor_test = glIsEnabled(GL_SCISSOR_TEST);
 
   // Upload this frame's instances (the buffers grow only when too small).
   glBindVertexArray(gpu.solid_vao);
   upload(gpu.instance_vbo, gpu.instance_capacity, gpu.instances);
   upload(gpu.line_vbo, gpu.line_capacity, gpu.line_instances);
 
-  // Fixed state the passes rely on (the GUI may have changed it).
+  // Fixed state the passes rely on (the GUI may have changed it); no scissor
+  // test, so the shadow pass clears its whole map.
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_BLEND);
@@ -721,11 +781,18 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   }
 
   // Pass 2: the caller's framebuffer, cleared to the background.
+  // The clear is kept to the viewport by the scissor box; the rest of the
+  // framebuffer (a GUI's panels, say) is left as it is.
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(caller_framebuffer));
-  glViewport(0, 0, width, height);
-  const Rgba& background = options_.background;
-  glClearColor(background.r, background.g, background.b, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glViewport(viewport.x, viewport.y, width, height);
+  if (clear) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(viewport.x, viewport.y, width, height);
+    const Rgba& background = options_.background;
+    glClearColor(background.r, background.g, background.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+  }
 
   // Lit solids and the table.
   const Eigen::Matrix4f view_proj_f = to_float(view_proj);
@@ -735,33 +802,38 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   Eigen::Vector3d to_fill_W(-to_key_W.x(), -to_key_W.y(), 0.5);
   to_fill_W.normalize();
   const Eigen::Vector3f to_fill_f = to_fill_W.cast<float>();
-  glUseProgram(gpu.lit_program);
-  glUniformMatrix4fv(gpu.lit.view_proj, 1, GL_FALSE, view_proj_f.data());
-  glUniform3fv(gpu.lit.eye, 1, eye_f.data());
-  glUniform3fv(gpu.lit.to_key, 1, to_key_f.data());
-  glUniform3fv(gpu.lit.to_fill, 1, to_fill_f.data());
-  glUniform1f(gpu.lit.key, options_.key_strength);
-  glUniform1f(gpu.lit.fill, options_.fill_strength);
-  glUniform1f(gpu.lit.ambient, options_.ambient_strength);
-  glUniformMatrix4fv(gpu.lit.light_matrix, 1, GL_FALSE, light_f.data());
+  const auto set_lighting = [&](GLuint program, const LitUniforms& u) {
+    glUseProgram(program);
+    glUniformMatrix4fv(u.view_proj, 1, GL_FALSE, view_proj_f.data());
+    glUniform3fv(u.eye, 1, eye_f.data());
+    glUniform3fv(u.to_key, 1, to_key_f.data());
+    glUniform3fv(u.to_fill, 1, to_fill_f.data());
+    glUniform1f(u.key, options_.key_strength);
+    glUniform1f(u.fill, options_.fill_strength);
+    glUniform1f(u.ambient, options_.ambient_strength);
+    glUniformMatrix4fv(u.light_matrix, 1, GL_FALSE, light_f.data());
+    glUniform1i(u.shadow_map, 0);
+    glUniform2f(u.shadow_texel, 1.0f / gpu.shadow_size, 1.0f / gpu.shadow_size);
+    glUniform1f(u.normal_offset, static_cast<float>(1.5 * texel_world));
+  };
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, gpu.shadow_texture);
-  glUniform1i(gpu.lit.shadow_map, 0);
-  glUniform2f(gpu.lit.shadow_texel, 1.0f / gpu.shadow_size, 1.0f / gpu.shadow_size);
-  glUniform1f(gpu.lit.normal_offset, static_cast<float>(1.5 * texel_world));
-  glUniform1f(gpu.lit.grid_spacing, 0.0f);
+  set_lighting(gpu.lit_program, gpu.lit);
   for (const Range& range : gpu.opaque) {
     gpu.draw(range);
   }
+  // The table after the solids on it, so depth testing skips what they hide.
   if (list.table) {
     const TablePlane& table = *list.table;
     const Rgba& grid = table.grid_color;
-    glUniform1f(gpu.lit.grid_spacing, static_cast<float>(table.grid_spacing));
-    glUniform4f(gpu.lit.grid_color, grid.r, grid.g, grid.b, grid.a);
+    set_lighting(gpu.table_program, gpu.table);
+    // No grid (spacing <= 0): any spacing, drawn with zero weight.
+    const bool has_grid = table.grid_spacing > 0.0;
+    glUniform1f(gpu.table.grid_spacing, has_grid ? static_cast<float>(table.grid_spacing) : 1.0f);
+    glUniform4f(gpu.table.grid_color, grid.r, grid.g, grid.b, has_grid ? grid.a : 0.0f);
     glDisable(GL_CULL_FACE);
     gpu.draw(gpu.table_range);
     glEnable(GL_CULL_FACE);
-    glUniform1f(gpu.lit.grid_spacing, 0.0f);
   }
 
   // Outlines of highlighted solids: their back faces pushed outwards.
@@ -843,6 +915,12 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   glBindVertexArray(0);
   glUseProgram(0);
   glViewport(caller_viewport[0], caller_viewport[1], caller_viewport[2], caller_viewport[3]);
+  glScissor(caller_scissor[0], caller_scissor[1], caller_scissor[2], caller_scissor[3]);
+  if (caller_scissor_test == GL_TRUE) {
+    glEnable(GL_SCISSOR_TEST);
+  } else {
+    glDisable(GL_SCISSOR_TEST);
+  }
 }
 
 Image Renderer::render_to_image(const DrawList& list, const Camera& camera, int width, int height) {

@@ -68,10 +68,23 @@ class HeadlessContext {
   std::unique_ptr<State> state_;
 };
 
+/// A rectangle of a framebuffer [pixels], origin at its lower left corner
+/// (OpenGL's convention).
+struct Viewport {
+  int x = 0;       ///< left edge, >= 0
+  int y = 0;       ///< bottom edge, >= 0
+  int width = 0;   ///< > 0
+  int height = 0;  ///< > 0
+};
+
 /// Lighting and quality settings, fixed for a Renderer's life.
 struct RenderOptions {
   int msaa_samples = 4;        ///< samples of the offscreen framebuffer; <= 1 disables MSAA
   int shadow_map_size = 2048;  ///< side of the key light's depth map [texels]; 0 disables shadows
+  /// Shadow edges from 4 PCF taps (a tent over 4 x 4 texels) instead of 1
+  /// (2 x 2 texels). The 4 taps cost a software rasteriser (llvmpipe) about
+  /// as much as the rest of the frame; the teaching window turns them off.
+  bool soft_shadows = true;
   /// Direction the key light shines in (from the light into the scene), in W;
   /// need not be unit length. Default: from above, behind-left of the
   /// front camera.
@@ -107,6 +120,17 @@ class Renderer {
   /// std::invalid_argument for a bad camera or size. A HeadlessContext has no
   /// window framebuffer: use render_to_image there.
   void render(const DrawList& list, const Camera& camera, int width, int height);
+  /// Draws into `viewport` of the framebuffer bound for drawing; the aspect
+  /// ratio is the viewport's. With `clear`, first clears that rectangle only
+  /// (the scissor box) to options().background and depth 1. Without, the
+  /// caller has done so: worth it when the viewport is part of a window,
+  /// since a software rasteriser (llvmpipe) clears a whole framebuffer for
+  /// free but a rectangle of it by drawing it. Restores the bound
+  /// framebuffers, viewport, scissor box and scissor test afterwards. Throws
+  /// std::invalid_argument for a bad camera, a non-positive size or a
+  /// negative origin.
+  void render(const DrawList& list, const Camera& camera, const Viewport& viewport,
+              bool clear = true);
 
   /// Draws into an own offscreen framebuffer (multisampled as set in the
   /// options) and reads it back. Throws std::invalid_argument for a bad

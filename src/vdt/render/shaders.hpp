@@ -3,7 +3,9 @@
 
 namespace vdt::render::internal {
 
-/// Lit solids and the table: Blinn-Phong, key light shadow map with PCF, grid.
+/// Lit solids and the table: Blinn-Phong, key light shadow map with PCF.
+/// Compile-time variants, #defined after the #version line: VDT_TABLE (the
+/// table's program: normal +-z, the grid) and VDT_SOFT_SHADOWS (4 PCF taps).
 extern const char* const kLitVertexShader;
 extern const char* const kLitFragmentShader;
 /// Depth-only pass from the key light.
