@@ -10,6 +10,7 @@
 #include <dlfcn.h>
 #include <link.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -156,7 +157,6 @@ GuiApp::GuiApp(const GuiOptions& options)
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;
   ImGui::StyleColorsDark();
-  ImGui::GetStyle().Alpha = 0.92f;
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
@@ -164,6 +164,7 @@ GuiApp::GuiApp(const GuiOptions& options)
   render::RenderOptions render_options;
   render_options.msaa_samples = 1;
   render_options.shadow_map_size = options_.shadow_map_size;
+  render_options.soft_shadows = false;  // one PCF tap: llvmpipe's frame time halves
   renderer_ = std::make_unique<render::Renderer>(render_options);
   viz::build_draw_list(controller_->session(), viz_, list_);
   frame_box_W_ = list_.bounds();
@@ -294,8 +295,30 @@ void GuiApp::set_view(render::CameraView view) {
   int width = options_.width, height = options_.height;
   if (window_)
     glfwGetFramebufferSize(window_, &width, &height);
-  const double aspect = height > 0 ? static_cast<double>(width) / height : 16.0 / 9.0;
+  const render::Viewport rect = view_viewport(width, height);
+  const double aspect =
+      rect.height > 0 ? static_cast<double>(rect.width) / rect.height : 16.0 / 9.0;
   camera_.set_view(view, frame_box_W_, aspect);
+}
+
+float GuiApp::sidebar_width() const {
+  if (options_.hide_panels)
+    return 0.0f;
+  int width = options_.width, height = options_.height;
+  if (window_)
+    glfwGetWindowSize(window_, &width, &height);
+  return sidebar_width_for(static_cast<float>(width));
+}
+
+render::Viewport GuiApp::view_viewport(int fb_width, int fb_height) const {
+  // The sidebar in framebuffer pixels (they differ from screen coordinates on
+  // high-density displays); the view keeps at least one pixel.
+  int window_width = options_.width, window_height = options_.height;
+  if (window_)
+    glfwGetWindowSize(window_, &window_width, &window_height);
+  const double scale = window_width > 0 ? static_cast<double>(fb_width) / window_width : 1.0;
+  const int sidebar = static_cast<int>(std::lround(sidebar_width() * scale));
+  return render::Viewport{0, 0, std::max(1, fb_width - sidebar), std::max(1, fb_height)};
 }
 
 void GuiApp::apply_script_events() {
@@ -486,7 +509,7 @@ void GuiApp::draw_view(int fb_width, int fb_height) {
   } else {
     viz::build_draw_list(controller_->session(), viz_, list_);
   }
-  renderer_->render(list_, camera_.camera(), fb_width, fb_height);
+  renderer_->render(list_, camera_.camera(), view_viewport(fb_width, fb_height), /*clear=*/false);
 }
 
 void GuiApp::write_screenshot(const std::string& path, int fb_width, int fb_height) {
@@ -535,6 +558,14 @@ int GuiApp::run() {
       draw_panels(*this);
     ImGui::Render();
     if (fb_width > 0 && fb_height > 0) {
+      // One clear of the whole window to the view's background (llvmpipe
+      // clears a whole framebuffer for free, a rectangle by drawing it); the
+      // sidebar draws its own background over its part.
+      const render::Rgba& background = renderer_->options().background;
+      glClearColor(background.r, background.g, background.b, 1.0f);
+      glClearDepth(1.0);
+      glDisable(GL_SCISSOR_TEST);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       draw_view(fb_width, fb_height);
       glViewport(0, 0, fb_width, fb_height);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -568,6 +599,8 @@ int GuiApp::run() {
     controller_->save_program(options_.save_program);
   if (options_.report_fps) {
     const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const TeachCounters& counters = controller_->session().counters();
+    const int rejected_goals = counters.out_of_reach + counters.joint_limit + counters.contact;
     nlohmann::ordered_json out = {{"frames", frame_},
                                   {"mean_fps", std::round(fps_ * 100) / 100},
                                   {"width", options_.width},
@@ -575,6 +608,7 @@ int GuiApp::run() {
                                   {"scene", options_.scene},
                                   {"gl_renderer", gl_renderer ? gl_renderer : ""},
                                   {"samples", controller_->session().counters().samples},
+                                  {"rejected_goals", rejected_goals},
                                   {"waypoints", controller_->program().waypoints.size()}};
     std::cout << out.dump() << std::endl;
   }

@@ -98,6 +98,9 @@ class GuiApp {
   ProgramReplay* replay() { return replay_ ? replay_.get() : nullptr; }
   UiState& ui() { return ui_; }
   double fps() const { return fps_; }
+  /// Width of the panels' sidebar at the window's right edge [screen
+  /// coordinates]; 0 with --hide-panels. The view is the rest of the window.
+  float sidebar_width() const;
   long frame() const { return frame_; }
   /// Seeks the replay to a time and shows it (a click on a problem).
   void show_replay_at(double t);
@@ -106,6 +109,8 @@ class GuiApp {
   struct MouseState;
   void apply_script_events();
   void make_sample();
+  /// The view's rectangle of the framebuffer: the window left of the sidebar.
+  render::Viewport view_viewport(int fb_width, int fb_height) const;
   void draw_view(int fb_width, int fb_height);
   void write_screenshot(const std::string& path, int fb_width, int fb_height);
   void set_view(render::CameraView view);
@@ -142,5 +147,9 @@ int run_gui(const GuiOptions& options);
 
 /// Draws the ImGui panels (panels.cpp).
 void draw_panels(GuiApp& app);
+
+/// The sidebar's width for a window `window_width` wide [screen coordinates]:
+/// a third of it, within [300, 420].
+float sidebar_width_for(float window_width);
 
 }  // namespace vdt::gui

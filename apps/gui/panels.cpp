@@ -3,6 +3,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -68,28 +69,20 @@ void view_overlay(GuiApp& app) {
     status_line(app.controller().session().state(), color, text);
   }
   const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const float view_width = vp->Size.x - app.sidebar_width();
   const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-  const ImVec2 at(vp->Pos.x + 0.5f * (vp->Size.x - size.x), vp->Pos.y + 8.0f);
+  const ImVec2 at(vp->Pos.x + 0.5f * (view_width - size.x), vp->Pos.y + 8.0f);
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   draw->AddRectFilled(ImVec2(at.x - 8, at.y - 4), ImVec2(at.x + size.x + 8, at.y + size.y + 4),
                       IM_COL32(20, 20, 24, 200), 4.0f);
   draw->AddText(at, ImGui::ColorConvertFloat4ToU32(color), text.c_str());
 }
 
-void robot_panel(GuiApp& app) {
+// The "Robot" tab: joints, tool pose, the teaching state, the view.
+void robot_tab(GuiApp& app) {
   const TeachSession& session = app.controller().session();
   const SessionState& s = session.state();
   const RobotModel& robot = session.robot();
-  ImGui::SetNextWindowPos(ImVec2(10, 40), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Robot");
-
-  ImVec4 color;
-  std::string text;
-  status_line(s, color, text);
-  ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextColored(color, "%s", text.c_str());
-  ImGui::PopTextWrapPos();
 
   // Joints: value and where it lies in its range.
   if (ImGui::CollapsingHeader("Joints [deg]", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -145,9 +138,7 @@ void robot_panel(GuiApp& app) {
         app.on_key(keys[i], true);
     }
     ImGui::Checkbox("show hand (H)", &app.ui().show_hand);
-    ImGui::Text("%.1f fps, frame %ld", app.fps(), app.frame());
   }
-  ImGui::End();
 }
 
 void waypoint_list(const Program& program) {
@@ -165,16 +156,16 @@ void waypoint_list(const Program& program) {
   ImGui::EndChild();
 }
 
-void program_panel(GuiApp& app) {
-  UiState& ui = app.ui();
+// Always shown, above the tabs: the robot's state, recording, frame rate.
+void sidebar_header(GuiApp& app) {
   const TeachController& ctl = app.controller();
   const Program& program = ctl.program();
-  const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->Size.x - 430, 40), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Program");
-
-  // Recording.
+  ImVec4 color;
+  std::string text;
+  status_line(ctl.session().state(), color, text);
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(color, "%s", text.c_str());
+  ImGui::PopTextWrapPos();
   ImGui::Text("%s: %zu waypoints, %zu gripper events", ctl.recording() ? "recording" : "stopped",
               program.waypoints.size(), program.events.size());
   if (ImGui::Button(ctl.recording() ? "Stop" : "Record"))
@@ -184,6 +175,15 @@ void program_panel(GuiApp& app) {
   std::snprintf(undo, sizeof undo, "Undo segment (%d)", ctl.segments());
   if (ImGui::Button(undo))
     app.execute({"undo"});
+  ImGui::SameLine();
+  ImGui::TextDisabled("%.1f fps", app.fps());
+}
+
+// The "Program" tab: waypoints, refine, verify and its replay, files.
+void program_tab(GuiApp& app) {
+  UiState& ui = app.ui();
+  const TeachController& ctl = app.controller();
+  const Program& program = ctl.program();
   if (ImGui::CollapsingHeader("Waypoints"))
     waypoint_list(program);
 
@@ -279,21 +279,59 @@ void program_panel(GuiApp& app) {
     if (ctl.playing_trace())
       ImGui::Text("playing a trace ...");
   }
-  if (!ui.status.empty()) {
-    ImGui::Separator();
-    ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextColored(ui.status_error ? kRejected : kFree, "%s", ui.status.c_str());
-    ImGui::PopTextWrapPos();
-  }
-  ImGui::End();
+}
+
+// The last command's outcome, at the foot of the sidebar.
+void status_footer(const UiState& ui) {
+  if (ui.status.empty())
+    return;
+  ImGui::Separator();
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(ui.status_error ? kRejected : kFree, "%s", ui.status.c_str());
+  ImGui::PopTextWrapPos();
 }
 
 }  // namespace
 
+float sidebar_width_for(float window_width) {
+  return std::clamp(0.32f * window_width, 300.0f, 420.0f);
+}
+
 void draw_panels(GuiApp& app) {
   view_overlay(app);
-  robot_panel(app);
-  program_panel(app);
+  // One sidebar docked to the right edge, full height: it never covers the
+  // view, which is drawn only in the rest of the window.
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const float width = app.sidebar_width();
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x - width, vp->Pos.y), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(width, vp->Size.y), ImGuiCond_Always);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                 ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar |
+                                 ImGuiWindowFlags_NoBringToFrontOnFocus;
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, IM_COL32(16, 16, 18, 255));  // opaque
+  ImGui::Begin("vdt", nullptr, flags);
+  ImGui::PopStyleColor();
+  sidebar_header(app);
+  // The tabs fill what the header and the status footer leave.
+  const float footer =
+      app.ui().status.empty() ? 0.0f : 3.0f * ImGui::GetTextLineHeightWithSpacing();
+  if (ImGui::BeginTabBar("tabs")) {
+    if (ImGui::BeginTabItem("Robot")) {
+      ImGui::BeginChild("robot", ImVec2(0, -footer));
+      robot_tab(app);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Program")) {
+      ImGui::BeginChild("program", ImVec2(0, -footer));
+      program_tab(app);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  status_footer(app.ui());
+  ImGui::End();
 }
 
 }  // namespace vdt::gui

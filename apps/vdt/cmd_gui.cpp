@@ -21,8 +21,10 @@ void add_gui_commands(CLI::App& app) {
       "the gripper; Alt+left- or right-drag orbits, middle-drag pans, Ctrl+wheel zooms, keys\n"
       "1-4 jump to front / side / top / iso, H shows or hides the hand. Each frame is one\n"
       "hand sample 1/60 s after the last (a simulated clock), through the teaching session\n"
-      "with the One Euro filter on. Panels: robot state, program (record, refine, verify with\n"
-      "replay, export, files, traces). docs/gui.md has the controls and the --script format.");
+      "with the One Euro filter on. Panels, in a sidebar at the window's right edge: the robot's\n"
+      "state, recording, and tabs Robot (joints, TCP, teaching state, view) and Program\n"
+      "(waypoints, refine, verify with replay, export, files, traces). docs/gui.md has the\n"
+      "controls and the --script format.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)")
       ->capture_default_str();
   cmd->add_option("--frames", o->frames,

@@ -1,10 +1,13 @@
 // Frame rate of the teaching window, `vdt gui`, at 1280 x 720 on the bundled
 // scenes: each iteration runs the window for a fixed number of frames (hand
 // sample through the session, draw list, shadow pass and scene, ImGui panels,
-// swap) and reads its --report-fps line. The peer in the same run is the
-// 60 fps budget: "budget_ratio" = fps / 60, > 1 is within it. Without a
-// DISPLAY the window runs under xvfb-run -a (Mesa llvmpipe on a machine
-// without GPU).
+// swap) and reads its --report-fps line. Idle: the operator's hand rests on
+// the robot's. Moving: teach_motion.jsonl holds the grasp and moves the bound
+// robot through a loop, so every frame draws a new arm, hand and shadow (the
+// run fails if the session refused any of its goals). The peer in the same
+// run is the 60 fps budget: "budget_ratio" = fps / 60, > 1 is within it.
+// Without a DISPLAY the window runs under xvfb-run -a (Mesa llvmpipe on a
+// machine without GPU).
 
 #include <benchmark/benchmark.h>
 
@@ -18,7 +21,7 @@
 namespace {
 
 constexpr double kBudgetFps = 60.0;
-constexpr int kFrames = 180;
+constexpr int kFrames = 300;  // the length of teach_motion.jsonl
 
 const char* const kScenes[] = {"pick_and_place", "experiment1", "experiment2", "experiment3"};
 
@@ -40,19 +43,26 @@ nlohmann::json run_gui(const std::string& args) {
   return nlohmann::json::parse(out);
 }
 
-// Args: scene index, shadow map side [texels] (0: no shadows), panels (1) or the bare view (0).
+// Args: scene index, shadow map side [texels] (0: no shadows), panels (1) or
+// the bare view (0), moving (1) or idle (0).
 void BM_GuiFrames(benchmark::State& state) {
   const std::string scene =
       std::string(VDT_SOURCE_DIR) + "/scenes/" + kScenes[state.range(0)] + ".json";
-  const std::string args = "--scene " + scene + " --size 1280x720 --frames " +
-                           std::to_string(kFrames) + " --report-fps --shadow-map " +
-                           std::to_string(state.range(1)) +
-                           (state.range(2) ? "" : " --hide-panels");
+  const bool moving = state.range(3) != 0;
+  const std::string args =
+      "--scene " + scene + " --size 1280x720 --frames " + std::to_string(kFrames) +
+      " --report-fps --shadow-map " + std::to_string(state.range(1)) +
+      (state.range(2) ? "" : " --hide-panels") +
+      (moving ? " --script " + std::string(VDT_SOURCE_DIR) + "/bench/gui/teach_motion.jsonl" : "");
   double fps_sum = 0;
   int runs = 0;
   std::string gl_renderer;
   for (auto _ : state) {
     const nlohmann::json report = run_gui(args);
+    if (moving && report.at("rejected_goals").get<int>() != 0) {
+      state.SkipWithError("the session refused goals of teach_motion.jsonl: the arm did not move");
+      return;
+    }
     fps_sum += report.at("mean_fps").get<double>();
     gl_renderer = report.at("gl_renderer").get<std::string>();
     ++runs;
@@ -60,15 +70,16 @@ void BM_GuiFrames(benchmark::State& state) {
   const double fps = runs ? fps_sum / runs : 0;
   state.counters["fps"] = fps;
   state.counters["budget_ratio"] = fps / kBudgetFps;
-  state.SetLabel(std::string(kScenes[state.range(0)]) +
-                 (state.range(1) ? " shadows " : " no shadows ") +
-                 (state.range(2) ? "panels" : "bare") + " / " + gl_renderer);
+  state.SetLabel(
+      std::string(kScenes[state.range(0)]) + (state.range(1) ? " shadows " : " no shadows ") +
+      (state.range(2) ? "panels " : "bare ") + (moving ? "moving" : "idle") + " / " + gl_renderer);
 }
 
 BENCHMARK(BM_GuiFrames)
-    ->ArgsProduct({{0, 1, 2, 3}, {1024}, {1}})
-    ->Args({0, 0, 1})
-    ->Args({0, 0, 0})
+    ->ArgNames({"scene", "shadow", "panels", "moving"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1024}, {1}, {0, 1}})
+    ->Args({0, 0, 1, 1})
+    ->Args({0, 1024, 0, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

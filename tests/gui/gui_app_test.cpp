@@ -121,24 +121,34 @@ TEST_F(GuiCli, ScriptedPickAndPlaceSavesAProgramThatVerifies) {
   EXPECT_TRUE(verdict["ok"].get<bool>());
   EXPECT_TRUE(verdict["goals"][0]["met"].get<bool>());
 
-  // The screenshot is the window's size, not blank, and shows the robot's orange links.
+  // The screenshot is the window's size, not blank, shows the robot's orange
+  // links in the view, and the sidebar right of it (410 pixels at this width)
+  // is dark with light text.
   int w = 0, h = 0, n = 0;
   unsigned char* pixels = stbi_load(png.c_str(), &w, &h, &n, 4);
   ASSERT_NE(pixels, nullptr) << png;
   EXPECT_EQ(w, 1280);
   EXPECT_EQ(h, 720);
   std::set<std::uint32_t> colours;
-  int robot_orange = 0;
+  int robot_orange = 0, sidebar_dark = 0, sidebar_text = 0;
+  const int sidebar_left = w - 410;
   for (int i = 0; i < w * h; ++i) {
     const unsigned char* p = pixels + 4 * i;
     colours.insert(p[0] | (p[1] << 8) | (p[2] << 16));
     double hue, sat, val;
     hsv(p, hue, sat, val);
-    robot_orange += hue > 22 && hue < 38 && sat > 0.6 && val > 0.25;
+    if (i % w < sidebar_left) {
+      robot_orange += hue > 22 && hue < 38 && sat > 0.6 && val > 0.25;
+    } else {
+      sidebar_dark += val < 0.15;
+      sidebar_text += sat < 0.2 && val > 0.7;
+    }
   }
   stbi_image_free(pixels);
-  EXPECT_GT(colours.size(), 1000u);
+  EXPECT_GT(colours.size(), 500u);
   EXPECT_GT(robot_orange, 2000);
+  EXPECT_GT(sidebar_dark, 410 * h / 3);
+  EXPECT_GT(sidebar_text, 2000);
 }
 
 TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAtAnySizeAndATraceVdtTeachReads) {
