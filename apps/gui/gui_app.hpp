@@ -93,6 +93,7 @@ class GuiApp {
   // What the panels read.
   const TeachController& controller() const { return *controller_; }
   const OperatorInput& input() const { return input_; }
+  const OrbitCamera& camera() const { return camera_; }
   const std::optional<VerifyReport>& report() const { return report_; }
   const std::optional<RefineResult>& refine_result() const { return refine_result_; }
   ProgramReplay* replay() { return replay_ ? replay_.get() : nullptr; }

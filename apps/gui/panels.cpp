@@ -39,13 +39,23 @@ const char* motion_name(GripperState::Motion m) {
                                               : "idle";
 }
 
+// Why the last goal was refused: the session's message, led by the reason's
+// name unless the message already starts with it.
+std::string reject_text(const SessionState& s) {
+  const std::string name = reject_name(s.last_reject);
+  const std::string& message = s.last_reject_message;
+  if (message.empty())
+    return name;
+  if (message.rfind(name, 0) == 0)
+    return message;
+  return name + ": " + message;
+}
+
 // The robot's state as one coloured line: free, bound, or rejected with the reason.
 void status_line(const SessionState& s, ImVec4& color, std::string& text) {
   if (s.last_reject != RejectReason::None) {
     color = kRejected;
-    text = std::string("REJECTED: ") + reject_name(s.last_reject);
-    if (!s.last_reject_message.empty())
-      text += " - " + s.last_reject_message;
+    text = "REJECTED: " + reject_text(s);
   } else if (s.bound) {
     color = kBound;
     text = "BOUND: the robot's hand follows the palm";
@@ -76,6 +86,31 @@ void view_overlay(GuiApp& app) {
   draw->AddRectFilled(ImVec2(at.x - 8, at.y - 4), ImVec2(at.x + size.x + 8, at.y + size.y + 4),
                       IM_COL32(20, 20, 24, 200), 4.0f);
   draw->AddText(at, ImGui::ColorConvertFloat4ToU32(color), text.c_str());
+
+  // A refused goal's reason also beside the robot's hand, where the eye is.
+  const TeachSession& session = app.controller().session();
+  const SessionState& s = session.state();
+  if (app.ui().show_replay || s.last_reject == RejectReason::None)
+    return;
+  const int view_w = static_cast<int>(view_width), view_h = static_cast<int>(vp->Size.y);
+  const auto pixel =
+      app.camera().camera().project_to_pixel(session.frames().X_WT.translation(), view_w, view_h);
+  if (!pixel)
+    return;
+  const std::string reason = reject_text(s);
+  const float wrap = std::min(440.0f, std::max(120.0f, view_width - 24.0f));
+  const ImVec2 box = ImGui::CalcTextSize(reason.c_str(), nullptr, false, wrap);
+  // Right of and below the hand, kept inside the view.
+  const float x = std::clamp(static_cast<float>(pixel->x()) + 16.0f, 8.0f,
+                             std::max(8.0f, view_width - box.x - 8.0f));
+  const float y = std::clamp(static_cast<float>(pixel->y()) + 16.0f, 40.0f,
+                             std::max(40.0f, vp->Size.y - box.y - 8.0f));
+  const ImVec2 label(vp->Pos.x + x, vp->Pos.y + y);
+  draw->AddRectFilled(ImVec2(label.x - 6, label.y - 3),
+                      ImVec2(label.x + box.x + 6, label.y + box.y + 3), IM_COL32(20, 20, 24, 210),
+                      4.0f);
+  draw->AddText(nullptr, 0.0f, label, ImGui::ColorConvertFloat4ToU32(kRejected), reason.c_str(),
+                nullptr, wrap);
 }
 
 // The "Robot" tab: joints, tool pose, the teaching state, the view.

@@ -151,6 +151,35 @@ TEST_F(GuiCli, ScriptedPickAndPlaceSavesAProgramThatVerifies) {
   EXPECT_GT(sidebar_text, 2000);
 }
 
+TEST_F(GuiCli, ARefusedGoalIsNamedBesideTheRobotsHand) {
+  // Bind, then lift the palm 400 mm: the goals are out of reach, so the
+  // robot stays and the reason is written in the rejection colour below the
+  // view's top line, left of the sidebar.
+  const std::string script = write("reach.jsonl",
+                                   "{\"frame\": 0, \"event\": \"key_down\", \"key\": \"space\"}\n"
+                                   "{\"frame\": 2, \"event\": \"palm_move\", \"dz_mm\": 400, "
+                                   "\"frames\": 10}\n");
+  const std::string png = (dir_ / "reach.png").string();
+  const CliRun r = run("gui --scene " + scene_ + " --script " + script +
+                       " --frames 30 --screenshot " + png + " --report-fps");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["rejected_goals"].get<int>(), 0) << r.out;
+
+  int w = 0, h = 0, n = 0;
+  unsigned char* pixels = stbi_load(png.c_str(), &w, &h, &n, 4);
+  ASSERT_NE(pixels, nullptr) << png;
+  // The label's text colour, (1.0, 0.35, 0.30) in 8 bits.
+  const auto label_colour = [](const unsigned char* p) {
+    return std::abs(p[0] - 255) <= 2 && std::abs(p[1] - 89) <= 3 && std::abs(p[2] - 77) <= 3;
+  };
+  int label = 0;
+  for (int y = 40; y < h; ++y)
+    for (int x = 0; x < w - 410; ++x)
+      label += label_colour(pixels + 4 * (y * w + x));
+  stbi_image_free(pixels);
+  EXPECT_GT(label, 100);
+}
+
 TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAtAnySizeAndATraceVdtTeachReads) {
   const test::GuiScript script = test::pick_and_place_script(scene_data_, robot_);
   const std::string script_path = write("s.jsonl", script.text);
