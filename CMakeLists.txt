@@ -18,7 +18,10 @@ option(VDT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(VDT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 -g1 (after, so over, the build type's -O and -g): the optimisation
+  # AddressSanitizer recommends, and line tables for its stack traces without
+  # full debug info; half the compile time of -O2 -g.
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

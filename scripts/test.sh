@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Runs the whole test suite on a fresh Debian 12 machine: installs the packages,
 # builds, and runs every test with CTest. With --sanitize, builds into
-# build-asan with AddressSanitizer and UndefinedBehaviorSanitizer instead.
+# build-asan with AddressSanitizer and UndefinedBehaviorSanitizer instead, as a
+# Debug build (assertions on) at -O1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 if [ "${1:-}" = "--sanitize" ]; then
-  export VDT_BUILD_DIR=build-asan VDT_BUILD_TYPE=RelWithDebInfo
+  export VDT_BUILD_DIR=build-asan VDT_BUILD_TYPE=Debug
   ./scripts/build.sh -DVDT_SANITIZE=ON -DVDT_BUILD_BENCHMARKS=OFF
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 else

@@ -420,9 +420,13 @@ void GuiApp::execute(const Command& c) {
     } else if (c.name == "verify") {
       report_ = controller_->verify();
       start_replay();
+      size_t goals_not_met = 0;
+      for (const GoalResult& g : report_->goals)
+        goals_not_met += !g.met;
       status = report_->ok()
                    ? "verify: ok"
-                   : "verify: " + std::to_string(report_->problems.size()) + " problem(s)";
+                   : "verify: " + std::to_string(report_->problems.size()) + " problem(s), " +
+                         std::to_string(goals_not_met) + " goal(s) not met";
       if (!report_->ok())
         ui_.status_error = true;
     } else if (c.name == "save_program") {

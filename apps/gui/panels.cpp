@@ -247,9 +247,11 @@ void program_tab(GuiApp& app) {
       ImGui::TextColored(report->ok() ? kBound : kRejected,
                          "%s: %zu problem(s), %ld configurations", report->ok() ? "OK" : "FAILED",
                          report->problems.size(), report->configurations_checked);
+      ImGui::PushTextWrapPos(0.0f);
       for (const GoalResult& g : report->goals)
         ImGui::TextColored(g.met ? kBound : kRejected, "goal %s: %s", g.met ? "met" : "not met",
                            g.detail.c_str());
+      ImGui::PopTextWrapPos();
       for (size_t i = 0; i < report->problems.size(); ++i) {
         const VerifyProblem& p = report->problems[i];
         char label[320];
@@ -316,6 +318,54 @@ void program_tab(GuiApp& app) {
   }
 }
 
+// The "Help" tab: the controls and the steps of a pick-and-place, so the
+// window can be used without the manual (docs/gui.md has the same).
+void help_tab() {
+  static const char* const kControls[][2] = {
+      {"left-drag", "move the palm in the view plane"},
+      {"wheel", "move the palm in depth (5 mm a notch)"},
+      {"Shift + left-drag", "turn the palm"},
+      {"Space / right button (held)", "grasp gesture: binds the robot's hand"},
+      {"C / O", "close / open the gripper"},
+      {"right-drag, Alt + left-drag", "orbit the camera"},
+      {"middle-drag", "pan the camera"},
+      {"Ctrl + wheel", "zoom"},
+      {"1 2 3 4", "front, side, top, iso view"},
+      {"H", "show or hide the operator's hand"},
+      {"Esc", "close the window"},
+  };
+  if (ImGui::CollapsingHeader("Controls", ImGuiTreeNodeFlags_DefaultOpen) &&
+      ImGui::BeginTable("controls", 2, ImGuiTableFlags_RowBg)) {
+    ImGui::TableSetupColumn("input", ImGuiTableColumnFlags_WidthFixed,
+                            ImGui::CalcTextSize("Space / right button (held)").x);
+    ImGui::TableSetupColumn("effect", ImGuiTableColumnFlags_WidthStretch);
+    for (const auto& row : kControls) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(row[0]);
+      ImGui::TableNextColumn();
+      ImGui::TextWrapped("%s", row[1]);
+    }
+    ImGui::EndTable();
+  }
+  if (ImGui::CollapsingHeader("Teaching a pick-and-place", ImGuiTreeNodeFlags_DefaultOpen)) {
+    static const char* const kSteps[] = {
+        "The palm starts on the robot's hand: hold Space to bind (the top line turns green).",
+        "Drag the palm over the object and down with the wheel until the object is between "
+        "the fingers (the green grasp zone).",
+        "Press C: the fingers close until they touch; the object now moves with the gripper.",
+        "Carry it to its place, press O to release it, then let go of Space.",
+        "Program tab: Stop freezes the program; Refine removes redundant points; Verify "
+        "replays it and lists problems (click one to jump to it); Export writes the "
+        "MOVEMASTER program.",
+        "Undo segment takes back the last bound segment; a red label beside the hand says why "
+        "a move was refused.",
+    };
+    for (size_t i = 0; i < sizeof kSteps / sizeof kSteps[0]; ++i)
+      ImGui::TextWrapped("%zu. %s", i + 1, kSteps[i]);
+  }
+}
+
 // The last command's outcome, at the foot of the sidebar.
 void status_footer(const UiState& ui) {
   if (ui.status.empty())
@@ -360,6 +410,12 @@ void draw_panels(GuiApp& app) {
     if (ImGui::BeginTabItem("Program")) {
       ImGui::BeginChild("program", ImVec2(0, -footer));
       program_tab(app);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Help")) {
+      ImGui::BeginChild("help", ImVec2(0, -footer));
+      help_tab();
       ImGui::EndChild();
       ImGui::EndTabItem();
     }
