@@ -29,9 +29,12 @@ std::string unit_number(double value) {
   if (tenths == 0)
     return "0";
   const long magnitude = std::labs(tenths);
-  std::string s = (tenths < 0 ? "-" : "") + std::to_string(magnitude / 10);
-  if (magnitude % 10 != 0)
-    s += "." + std::to_string(magnitude % 10);
+  std::string s = tenths < 0 ? "-" : "";
+  s += std::to_string(magnitude / 10);
+  if (magnitude % 10 != 0) {
+    s += '.';
+    s += std::to_string(magnitude % 10);
+  }
   return s;
 }
 
@@ -187,16 +190,26 @@ ExportResult export_csv(const Program& p) {
   std::string& t = r.text;
   t += "index,t_s,j1_deg,j2_deg,j3_deg,j4_deg,j5_deg,x_mm,y_mm,z_mm,pitch_deg,roll_deg,"
        "opening_mm,held,motion,event\n";
+  // Appends ",value". (Not t += "," + value: on "literal" + a temporary
+  // string GCC 12 warns falsely at -O3, -Wrestrict, bug 105329.)
+  const auto field = [&t](const std::string& value) {
+    t += ',';
+    t += value;
+  };
   size_t k = 0;
   for (size_t i = 0; i < p.waypoints.size(); ++i) {
     const Waypoint& w = p.waypoints[i];
-    t += std::to_string(i) + "," + fixed(w.t);
+    t += std::to_string(i);
+    field(fixed(w.t));
     for (double q : w.q)
-      t += "," + fixed(rad_to_deg(q));
+      field(fixed(rad_to_deg(q)));
     for (int c = 0; c < 3; ++c)
-      t += "," + fixed(m_to_mm(w.pose.p_WT[c]));
-    t += "," + fixed(rad_to_deg(w.pose.pitch)) + "," + fixed(rad_to_deg(w.pose.roll));
-    t += "," + fixed(m_to_mm(w.opening)) + "," + csv_field(w.held) + "," + motion_name(w.motion);
+      field(fixed(m_to_mm(w.pose.p_WT[c])));
+    field(fixed(rad_to_deg(w.pose.pitch)));
+    field(fixed(rad_to_deg(w.pose.roll)));
+    field(fixed(m_to_mm(w.opening)));
+    field(csv_field(w.held));
+    field(motion_name(w.motion));
     // Events at this waypoint: "close" or "close:object", several joined by ';'.
     std::string events;
     for (; k < p.events.size() && p.events[k].waypoint == static_cast<int>(i); ++k) {
@@ -206,7 +219,8 @@ ExportResult export_csv(const Program& p) {
       if (!p.events[k].object.empty())
         events += ":" + p.events[k].object;
     }
-    t += "," + csv_field(events) + "\n";
+    field(csv_field(events));
+    t += '\n';
   }
   return r;
 }

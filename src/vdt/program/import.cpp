@@ -112,8 +112,12 @@ class DriveUnit {
     } else if (c.name == "MJ") {
       expect_args(c, 5);
       Joints q = q_;
-      for (int j = 0; j < kNumJoints; ++j)
-        q[j] += deg_to_rad(number(c.args[j], "J" + std::to_string(j + 1) + " increment"));
+      for (int j = 0; j < kNumJoints; ++j) {
+        // std::string("J"), not "J" + a temporary: GCC 12 warns falsely on
+        // that at -O3 (-Wrestrict, bug 105329).
+        const std::string field = std::string("J") + std::to_string(j + 1) + " increment";
+        q[j] += deg_to_rad(number(c.args[j], field));
+      }
       for (int j = 0; j < kNumJoints; ++j)
         if (q[j] < model_.lower[j] - 1e-12 || q[j] > model_.upper[j] + 1e-12)
           fail("MJ takes J" + std::to_string(j + 1) + " to " + format1(rad_to_deg(q[j])) +

@@ -73,6 +73,14 @@ Vector3d read_unit_axis(const JsonReader& r, const std::string& key) {
   return axis.normalized();
 }
 
+// "J<number>", built without "J" + a temporary string, on which GCC 12 warns
+// falsely at -O3 (-Wrestrict, bug 105329).
+std::string joint_label(int number) {
+  std::string label = "J";
+  label += std::to_string(number);
+  return label;
+}
+
 std::string fmt_vec_mm(const Vector3d& v) {
   std::ostringstream ss;
   ss.precision(6);
@@ -100,7 +108,7 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
   }
   for (int j = 0; j < kNumJoints; ++j)
     if (comp[j] < 0)
-      fail("no component carries joint J" + std::to_string(j + 1));
+      fail("no component carries joint " + joint_label(j + 1));
 
   // Zero-pose world frames of every component.
   std::vector<Isometry3d> X_WL(model.components.size());
@@ -114,7 +122,7 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
     while (k >= 0 && k != comp[j - 1])
       k = model.components[k].parent;
     if (k < 0)
-      fail("J" + std::to_string(j + 1) + " does not descend from J" + std::to_string(j));
+      fail(joint_label(j + 1) + " does not descend from " + joint_label(j));
   }
   const auto origin = [&](int j) -> Vector3d { return X_WL[comp[j]].translation(); };
   const auto axis_W = [&](int j) -> Vector3d {
@@ -127,7 +135,7 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
     fail("J1 must lie on the Z axis");
   for (int j = 1; j <= 3; ++j)
     if ((axis_W(j) - Vector3d::UnitX()).norm() > kTol)
-      fail("J" + std::to_string(j + 1) +
+      fail(joint_label(j + 1) +
            " must turn about +X at the zero pose (link axis -y with the arm along +Y)");
   if ((axis_W(4) - Vector3d::UnitY()).norm() > kTol)
     fail("J5 must turn about the approach axis, +Y at the zero pose");
@@ -136,8 +144,8 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
   const auto along_y = [&](int a, int b) {
     const Vector3d d = origin(b) - origin(a);
     if (std::abs(d.x()) > kTol || std::abs(d.z()) > kTol || d.y() <= 0)
-      fail("J" + std::to_string(b + 1) + " must lie straight out along the arm from J" +
-           std::to_string(a + 1) + ", offset " + fmt_vec_mm(d));
+      fail(joint_label(b + 1) + " must lie straight out along the arm from " + joint_label(a + 1) +
+           ", offset " + fmt_vec_mm(d));
     return d.y();
   };
   model.dims.shoulder_height = origin(1).z();
