@@ -301,22 +301,22 @@ void GuiApp::set_view(render::CameraView view) {
   camera_.set_view(view, frame_box_W_, aspect);
 }
 
-float GuiApp::sidebar_width() const {
-  if (options_.hide_panels)
-    return 0.0f;
+int GuiApp::window_width() const {
   int width = options_.width, height = options_.height;
   if (window_)
     glfwGetWindowSize(window_, &width, &height);
-  return sidebar_width_for(static_cast<float>(width));
+  return width;
+}
+
+float GuiApp::sidebar_width() const {
+  return options_.hide_panels ? 0.0f : sidebar_width_for(static_cast<float>(window_width()));
 }
 
 render::Viewport GuiApp::view_viewport(int fb_width, int fb_height) const {
   // The sidebar in framebuffer pixels (they differ from screen coordinates on
   // high-density displays); the view keeps at least one pixel.
-  int window_width = options_.width, window_height = options_.height;
-  if (window_)
-    glfwGetWindowSize(window_, &window_width, &window_height);
-  const double scale = window_width > 0 ? static_cast<double>(fb_width) / window_width : 1.0;
+  const int width = window_width();
+  const double scale = width > 0 ? static_cast<double>(fb_width) / width : 1.0;
   const int sidebar = static_cast<int>(std::lround(sidebar_width() * scale));
   return render::Viewport{0, 0, std::max(1, fb_width - sidebar), std::max(1, fb_height)};
 }

@@ -110,6 +110,8 @@ class GuiApp {
   struct MouseState;
   void apply_script_events();
   void make_sample();
+  /// The window's width [screen coordinates] (the option's before it opens).
+  int window_width() const;
   /// The view's rectangle of the framebuffer: the window left of the sidebar.
   render::Viewport view_viewport(int fb_width, int fb_height) const;
   void draw_view(int fb_width, int fb_height);

@@ -1,6 +1,6 @@
 // The renderer alone on the bundled scenes, drawn as the teaching window
 // draws them: no multisampling, a 1024-texel shadow map of one PCF tap (the
-// second arg 2 is the 4-tap soft shadows of rendered pictures), the iso view, and
+// third arg 4 is the 4-tap soft shadows of rendered pictures), the iso view, and
 // the window's view rectangle at 1280 x 720 (870 x 720, left of the 410-pixel
 // sidebar). Headless, with the read-back of each frame (which the window does
 // not do), so this is a lower bound of what the window's 3D view allows. The
