@@ -159,6 +159,28 @@ TEST_F(RendererTest, BoxShadowDarkensTheTable) {
   EXPECT_NEAR(luminance(pixel_at(hard_shadow, p_WShadow)), shadowed, 8);
 }
 
+TEST_F(RendererTest, TableGridLinesShowAndAZeroSpacingHidesThem) {
+  // Along a row of pixels across the table, the grid's lines make the
+  // luminance vary; with grid_spacing 0 the row is one plain colour. (llvmpipe
+  // also gives a plain table when the 0 reaches the shader, where dividing by
+  // it is undefined, so this does not prove the renderer's guard against it.)
+  const auto row_spread = [&](double spacing) {
+    DrawList list = box_on_table(false);
+    list.table->grid_spacing = spacing;
+    const Image image = renderer_->render_to_image(list, camera(), kWidth, kHeight);
+    const int y = kHeight * 3 / 4;
+    int lo = 255, hi = 0;
+    for (int x = kWidth / 4; x < kWidth * 3 / 4; ++x) {
+      lo = std::min(lo, luminance(image.pixel(x, y)));
+      hi = std::max(hi, luminance(image.pixel(x, y)));
+    }
+    EXPECT_GT(lo, 40) << "spacing " << spacing;
+    return hi - lo;
+  };
+  EXPECT_GT(row_spread(0.05), 6);
+  EXPECT_LE(row_spread(0.0), 2);
+}
+
 TEST_F(RendererTest, TranslucentItemsDoNotHideOpaqueOnesBehind) {
   // A translucent blue box between the camera and the red one.
   DrawList list = box_on_table();
