@@ -7,7 +7,7 @@ function(vdt_add_test module)
     return()
   endif()
   add_executable(test_${module} ${sources})
-  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${module} PRIVATE ${ARGN} vdt::test_support GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     VDT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     VDT_SOURCE_DATA_DIR="${VDT_SOURCE_DATA_DIR}"
@@ -15,7 +15,8 @@ function(vdt_add_test module)
   gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module IN ITEMS core robot hand world render program teach viz verify experiment cli gui)
+add_subdirectory(support)
+foreach(module IN ITEMS core robot hand world render program sim teach viz verify workflow experiment cli gui)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

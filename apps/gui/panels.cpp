@@ -19,18 +19,11 @@ const ImVec4 kFree{0.85f, 0.85f, 0.85f, 1.0f};
 const ImVec4 kBound{0.35f, 0.95f, 0.45f, 1.0f};
 const ImVec4 kRejected{1.0f, 0.35f, 0.30f, 1.0f};
 
-const char* reject_name(RejectReason r) {
-  switch (r) {
-    case RejectReason::OutOfReach:
-      return "out of reach";
-    case RejectReason::JointLimit:
-      return "joint limit";
-    case RejectReason::Contact:
-      return "contact";
-    case RejectReason::None:
-      break;
-  }
-  return "none";
+// The reason's name (the session's one table), with spaces for the window.
+std::string reject_name(RejectReason r) {
+  std::string name(to_string(r));
+  std::replace(name.begin(), name.end(), '_', ' ');
+  return name;
 }
 
 const char* motion_name(GripperState::Motion m) {
@@ -256,7 +249,7 @@ void program_tab(GuiApp& app) {
         const VerifyProblem& p = report->problems[i];
         char label[320];
         std::snprintf(label, sizeof label, "%7.3f s  wp %d  %s: %s##problem%zu", p.t, p.waypoint,
-                      p.kind.c_str(), p.message.c_str(), i);
+                      std::string(to_string(p.kind)).c_str(), p.message.c_str(), i);
         if (ImGui::Selectable(label))
           app.show_replay_at(p.t);
       }

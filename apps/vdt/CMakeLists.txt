@@ -11,7 +11,7 @@ target_sources(vdt PRIVATE cmd_verify.cpp)
 target_link_libraries(vdt PRIVATE vdt::verify)
 # Teaching: vdt teach.
 target_sources(vdt PRIVATE cmd_teach.cpp)
-target_link_libraries(vdt PRIVATE vdt::teach)
+target_link_libraries(vdt PRIVATE vdt::workflow)
 # The virtual operator: vdt operator.
 target_sources(vdt PRIVATE cmd_operator.cpp)
 target_link_libraries(vdt PRIVATE vdt::experiment)

@@ -10,10 +10,9 @@
 #include "commands.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/hand/trace.hpp"
 #include "vdt/program/journal.hpp"
 #include "vdt/program/program_io.hpp"
-#include "vdt/teach/session.hpp"
+#include "vdt/workflow/teach_run.hpp"
 
 namespace vdt::cli {
 
@@ -26,10 +25,6 @@ struct TeachCliOptions {
   double grip_speed_mm_s = 40;
   double dropout_hold_s = 0.5;
 };
-
-nlohmann::ordered_json vec_json(const Vector3d& v, double scale) {
-  return {tidy(v.x() * scale), tidy(v.y() * scale), tidy(v.z() * scale)};
-}
 
 int run_recover(const TeachCliOptions& o) {
   const JournalRecovery rec = recover_journal(o.recover);
@@ -60,60 +55,35 @@ int run_teach(const TeachCliOptions& o) {
   options.dropout_hold = o.dropout_hold_s;
   for (const std::string& w : aux_line_warnings(scene, options.aux))
     std::fprintf(stderr, "warning: %s\n", w.c_str());
-  TeachSession session(std::move(robot), std::move(scene), options);
 
-  // The journal: flushed per waypoint, so a killed session can be recovered.
-  Program header = session.program();
-  header.source = "vdt teach --input " + o.input;
-  const std::string journal_path = o.journal.empty() ? o.out + ".journal" : o.journal;
-  JournalWriter journal;
-  journal.open(journal_path, header);
-  session.on_waypoint = [&](const Waypoint& w) { journal.append_waypoint(w); };
-  session.on_event = [&](const GripperEvent& e) { journal.append_event(e); };
-
-  // Steps, sample by sample, with progress on stderr for long traces.
   std::ifstream in(o.input, std::ios::binary);
   if (!in)
     throw InputError({o.input}, "cannot open file");
-  hand::TraceReader reader(in, o.input, o.skip_bad_lines);
-  size_t reported_skips = 0;
-  while (auto sample = reader.next()) {
-    session.step(*sample);
-    for (; reported_skips < reader.skipped().size(); ++reported_skips)
-      std::fprintf(stderr, "warning: skipped %s\n", reader.skipped()[reported_skips].what());
-    if (!o.quiet && session.counters().samples % 20000 == 0)
-      std::fprintf(stderr, "teach: %d samples, t = %.1f s, %d waypoints\n",
-                   session.counters().samples, sample->t, session.counters().waypoints);
-  }
-  for (; reported_skips < reader.skipped().size(); ++reported_skips)
-    std::fprintf(stderr, "warning: skipped %s\n", reader.skipped()[reported_skips].what());
+  workflow::TeachRunOptions run;
+  run.trace_name = o.input;
+  run.skip_bad_lines = o.skip_bad_lines;
+  run.journal_path = o.journal.empty() ? o.out + ".journal" : o.journal;
+  run.warn = [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); };
+  if (!o.quiet)
+    run.progress = [](const TeachSession& s) {
+      std::fprintf(stderr, "teach: %d samples, t = %.1f s, %d waypoints\n", s.counters().samples,
+                   s.state().t, s.counters().waypoints);
+    };
+  const workflow::TeachRun taught =
+      workflow::teach_from_trace(std::move(robot), std::move(scene), in, options, run);
 
   // The program, written atomically; the journal has served its purpose.
-  Program program = session.program();
-  program.source = header.source;
-  save_program(o.out, program);
-  journal.close();
+  save_program(o.out, taught.program);
   if (o.journal.empty())
-    std::remove(journal_path.c_str());
+    std::remove(run.journal_path.c_str());
 
-  const TeachCounters& c = session.counters();
-  nlohmann::ordered_json objects = nlohmann::ordered_json::object();
-  for (size_t i = 0; i < session.scene().objects.size(); ++i) {
-    const ObjectPlacement p = placement(session.object_pose(static_cast<int>(i)));
-    objects[session.scene().objects[i].name] = {{"position", vec_json(p.position, kMmPerM)},
-                                                {"rpy", vec_json(p.rpy, 180.0 / kPi)}};
-  }
-  print_json(
-      {{"samples", c.samples},
-       {"waypoints", c.waypoints},
-       {"grasps", c.grasps},
-       {"rejected",
-        {{"out_of_reach", c.out_of_reach}, {"joint_limit", c.joint_limit}, {"contact", c.contact}}},
-       {"objects", objects},
-       {"aux_captures", c.aux_captures},
-       {"dropouts", c.dropouts},
-       {"skipped_lines", reader.skipped().size()}});
-  return kExitOk;
+  const nlohmann::ordered_json summary =
+      workflow::teach_summary_json(*taught.session, taught.skipped_lines);
+  print_json(summary);
+  if (const std::string failure = workflow::teach_failure(*taught.session); !failure.empty())
+    std::fprintf(stderr, "error: %s\n", failure.c_str());
+  const bool failed = summary.contains("failure") || !summary["problems"].empty();
+  return failed ? kExitFailed : kExitOk;
 }
 
 }  // namespace
@@ -125,7 +95,12 @@ void add_teach_commands(CLI::App& app) {
       "Run a direct-teaching session headless: feed a hand-sensor trace (JSON Lines,\n"
       "format vdt-hand-trace) through the teaching loop in a scene and write the taught\n"
       "program. Prints one JSON summary on stdout (samples, waypoints, grasps, rejected\n"
-      "goals, final object poses in mm and deg). While it runs, a journal OUT.journal is\n"
+      "goals, final object poses in mm and deg, \"events\": rejections, contacts, grasps,\n"
+      "releases and drops, and \"problems\": what `vdt verify` of the program would report,\n"
+      "unmet goals included). Teaching refuses what verification refuses: a motion that\n"
+      "would collide as replayed, and opening the gripper where a finger would strike\n"
+      "something. Exits 1 when the program has problems or the operator's hand never\n"
+      "grasped the robot's hand, 2 on bad input. While it runs, a journal OUT.journal is\n"
       "flushed per waypoint; `vdt teach --recover JOURNAL --out PROGRAM.json` turns the\n"
       "journal of a killed session back into a program.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)");
@@ -144,7 +119,8 @@ void add_teach_commands(CLI::App& app) {
   cmd->add_flag("--no-contacts", o->no_contacts,
                 "Turn contact constraints off: the arm and held parts may pass through objects");
   cmd->add_flag("--no-aux-lines", o->no_aux, "Turn the auxiliary-line constraints off");
-  cmd->add_option("--grip-speed", o->grip_speed_mm_s, "Gripper closing speed [mm/s]")
+  cmd->add_option("--grip-speed", o->grip_speed_mm_s,
+                  "Speed the fingers are shown moving at [mm/s] (GC and GO act at once)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--dropout-hold", o->dropout_hold_s,

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "teach/trace_builder.hpp"
+#include "support/trace_builder.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/world/scene.hpp"

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "trace_builder.hpp"
+#include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
 
 namespace vdt {

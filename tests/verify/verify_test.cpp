@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "teach/trace_builder.hpp"
+#include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
@@ -111,7 +111,7 @@ TEST_F(Verify, ACollisionIsReportedWithPartsAndDepth) {
                          [](const VerifyProblem& pr) { return pr.parts[0] == "object2"; });
   ASSERT_NE(it, r.problems.end());
   const VerifyProblem& c = *it;
-  EXPECT_EQ(c.kind, "collision");
+  EXPECT_EQ(c.kind, ProblemKind::Collision);
   EXPECT_EQ(c.waypoint, 3);
   EXPECT_EQ(c.parts[0], "object2");
   EXPECT_EQ(c.parts[1], "object1");
@@ -120,7 +120,8 @@ TEST_F(Verify, ACollisionIsReportedWithPartsAndDepth) {
   // A lasting collision is one problem, not one per step.
   int collisions = 0;
   for (const auto& pr : r.problems)
-    collisions += pr.kind == "collision" && pr.parts[0] == "object2" && pr.parts[1] == "object1";
+    collisions +=
+        pr.kind == ProblemKind::Collision && pr.parts[0] == "object2" && pr.parts[1] == "object1";
   EXPECT_EQ(collisions, 1);
 }
 
@@ -143,7 +144,7 @@ TEST_F(Verify, AJointPastItsRangeIsReported) {
   const VerifyReport r = verify_program(p, scene, robot);
   bool found = false;
   for (const auto& pr : r.problems)
-    if (pr.kind == "joint_limit") {
+    if (pr.kind == ProblemKind::JointLimit) {
       found = true;
       EXPECT_EQ(pr.parts[0], "J4");
       EXPECT_NEAR(pr.value, 0, deg_to_rad(0.6));  // caught within one 0.5 deg step
@@ -159,7 +160,7 @@ TEST_F(Verify, AReleaseHighAboveItsSupportIsADrop) {
   ASSERT_FALSE(r.ok());
   bool dropped = false;
   for (const auto& pr : r.problems)
-    if (pr.kind == "dropped") {
+    if (pr.kind == ProblemKind::Dropped) {
       dropped = true;
       EXPECT_NEAR(pr.value, 0.1 - 0.005 - 0.030, 1e-4);  // from 65 mm down onto object1's top
     }
@@ -176,7 +177,7 @@ TEST_F(Verify, AGraspOfNothingAndAnUnmetGoalFail) {
   ASSERT_FALSE(r.ok());
   bool grasp = false;
   for (const auto& pr : r.problems)
-    grasp = grasp || pr.kind == "grasp";
+    grasp = grasp || pr.kind == ProblemKind::Grasp;
   EXPECT_TRUE(grasp);
   EXPECT_FALSE(r.goals[0].met);
   EXPECT_GT(r.goals[0].error, 0.05);

@@ -14,10 +14,13 @@ class ProgramState : public ::testing::Test {
   void SetUp() override {
     scene_ = load_scene(test::default_scene_path());
     robot_ = load_scene_robot(scene_);
-    // Start, go down to object2 and grasp it, lift and swing it, put it down.
+    // Start, go down to object2 and grasp it (GC), swing it, let go (GO), return.
     const Joints q0 = scene_.initial_joints;
-    Joints q1 = q0, q2 = q0;
-    q1[1] -= 0.1;
+    const IkResult down =
+        solve_ik(robot_, Pose5{Vector3d(0.25, 0.25, 0.010), -kPi / 2, kPi / 4}, q0);
+    ASSERT_TRUE(down.ok());
+    const Joints q1 = down.q;
+    Joints q2 = q1;
     q2[0] += 0.5;
     add(0.0, q0, 0.06, "");
     add(1.0, q1, 0.06, "");
@@ -25,6 +28,8 @@ class ProgramState : public ::testing::Test {
     add(4.0, q2, 0.02, "object2");
     add(5.0, q2, 0.06, "");
     add(6.0, q0, 0.06, "");
+    program_.events.push_back({2.0, 2, GripperAction::Close, "object2"});
+    program_.events.push_back({5.0, 4, GripperAction::Open, "object2"});
   }
   void add(double t, const Joints& q, double opening, const std::string& held) {
     Waypoint w;
@@ -42,37 +47,44 @@ class ProgramState : public ::testing::Test {
   std::vector<Isometry3d> X_WO_;
 };
 
-TEST_F(ProgramState, InterpolatesJointsAndOpeningLinearly) {
+TEST_F(ProgramState, InterpolatesJointsAndRunsTheGripperEvents) {
   const ProgramInstant at = program_state_at(robot_, program_, scene_, 1.5, X_WO_);
   EXPECT_EQ(at.segment, 1);
   for (int k = 0; k < kNumJoints; ++k)
     EXPECT_NEAR(at.q[k], program_.waypoints[1].q[k], 1e-12);  // q1 -> q1
-  EXPECT_NEAR(at.finger_travel[0], 0.5 * 0.04, 1e-12);
-  EXPECT_NEAR(at.finger_travel[1], 0.5 * 0.04, 1e-12);
+  // Before the GC at waypoint 2 the fingers are fully open (the waypoints'
+  // openings are not interpolated: GC and GO act at their waypoints).
+  EXPECT_NEAR(at.finger_travel[0], 0.5 * robot_.max_opening, 1e-12);
+  EXPECT_NEAR(at.finger_travel[1], 0.5 * robot_.max_opening, 1e-12);
   EXPECT_EQ(at.held, -1);
 
   const ProgramInstant mid = program_state_at(robot_, program_, scene_, 3.0, X_WO_);
-  EXPECT_NEAR(mid.q[0], scene_.initial_joints[0] + 0.25, 1e-12);
+  EXPECT_NEAR(mid.q[0], program_.waypoints[2].q[0] + 0.25, 1e-12);
+  // Closed on the 20 mm cube: each finger stopped about 10 mm (and more, on its edges) from T.
+  EXPECT_LT(mid.finger_travel[0], 0.5 * robot_.max_opening);
+  EXPECT_GT(mid.finger_travel[0], 0.009);
   // The ends are exact.
   const ProgramInstant last = program_state_at(robot_, program_, scene_, 6.0, X_WO_);
   EXPECT_EQ(last.q, scene_.initial_joints);
   EXPECT_EQ(last.segment, 5);
   const ProgramInstant first = program_state_at(robot_, program_, scene_, 0.0, X_WO_);
   EXPECT_EQ(first.q, scene_.initial_joints);
+  EXPECT_EQ(last.held, -1);
+  EXPECT_NEAR(last.finger_travel[0], 0.5 * robot_.max_opening, 1e-12);
 }
 
 TEST_F(ProgramState, HeldObjectRidesWithTheGripperAndStaysWhereLeft) {
   program_state_at(robot_, program_, scene_, 0.5, X_WO_);
   ASSERT_EQ(X_WO_.size(), 2u);
   EXPECT_TRUE(X_WO_[1].isApprox(scene_.objects[1].X_WO));
-  // From the grasp at t = 2 on, object2 keeps its pose in T.
+  // From the GC at t = 2 on, object2 keeps its pose in T.
   const Isometry3d X_TO =
       tool_pose(robot_, program_.waypoints[2].q).inverse() * scene_.objects[1].X_WO;
   const ProgramInstant at = program_state_at(robot_, program_, scene_, 3.0, X_WO_);
   EXPECT_EQ(at.held, 1);
   EXPECT_TRUE(X_WO_[1].isApprox(tool_pose(robot_, at.q) * X_TO, 1e-12));
   EXPECT_TRUE(X_WO_[0].isApprox(scene_.objects[0].X_WO));
-  // Released at t = 5: it stays where the arm left it at t = 4.
+  // Released at t = 5 on the table: it stays where the arm left it.
   const Isometry3d X_WO_left = tool_pose(robot_, program_.waypoints[3].q) * X_TO;
   program_state_at(robot_, program_, scene_, 5.5, X_WO_);
   EXPECT_TRUE(X_WO_[1].isApprox(X_WO_left, 1e-12));

@@ -1,7 +1,9 @@
 #include "vdt/teach/session.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "vdt/core/units.hpp"
 
@@ -22,7 +24,31 @@ RejectReason reason_of(const IkResult& r) {
   return r.failure == IkFailure::JointLimit ? RejectReason::JointLimit : RejectReason::OutOfReach;
 }
 
+// The one table of reject reasons and their names.
+constexpr std::array<std::pair<RejectReason, std::string_view>, 5> kRejectReasons{{
+    {RejectReason::None, "none"},
+    {RejectReason::OutOfReach, "out_of_reach"},
+    {RejectReason::JointLimit, "joint_limit"},
+    {RejectReason::Contact, "contact"},
+    {RejectReason::GripperBlocked, "gripper_blocked"},
+}};
+
+// Teaching refuses a replayed step whose overlap passes this share of
+// verification's tolerance, so that a program rounded in its file still passes.
+constexpr double kMotionToleranceShare = 0.5;
+// Most slide iterations pushing a slid pose out of what it penetrates.
+constexpr int kMaxSlideIterations = 16;
+// Checks of the way from the contact to the slid pose.
+constexpr int kSlidePathChecks = 4;
+
 }  // namespace
+
+std::string_view to_string(RejectReason reason) {
+  for (const auto& [r, name] : kRejectReasons)
+    if (r == reason)
+      return name;
+  return "none";
+}
 
 TeachSession::TeachSession(RobotModel robot, Scene scene, TeachOptions options)
     : robot_(std::move(robot)),
@@ -32,11 +58,14 @@ TeachSession::TeachSession(RobotModel robot, Scene scene, TeachOptions options)
       filter_(options.filter_params) {
   check_scene_start(robot_, scene_);
   world_ = std::make_unique<CollisionWorld>(robot_, scene_.objects);
+  probe_world_ = std::make_unique<CollisionWorld>(*world_);
   rules_ = std::make_unique<RobotCollisionRules>(robot_, *world_);
+  probe_frames_.resize(robot_);
   aux_ = AuxLineConstraint(scene_, options_.aux);
   object_poses_.resize(scene_.objects.size());
   frames_.resize(robot_);
   state_.gripper.travel = {0.5 * robot_.max_opening, 0.5 * robot_.max_opening};
+  state_.shown_travel = state_.gripper.travel;
   apply(scene_.initial_joints);
   state_.hand = hand::pose_hand(hand_model_, hand::HandSample{});
   // The program's header.
@@ -62,22 +91,43 @@ bool TeachSession::configuration_free(const Joints& q) {
   forward_kinematics(robot_, q, state_.gripper.travel, frames_);
   world_->set_robot(frames_);
   pose_held_object();
-  return !rules_->first_collision(*world_, state_.gripper.held).has_value();
+  const std::optional<ContactPair> hit = rules_->first_collision(*world_, state_.gripper.held);
+  if (hit)
+    last_pair_ = *hit;
+  return !hit.has_value();
 }
 
-bool TeachSession::path_free(const Isometry3d& from, const Isometry3d& to) {
-  // Intermediate poses at most kPathStep apart, so nothing is passed through.
-  constexpr double kPathStep = 0.002;
-  const int n = static_cast<int>((to.translation() - from.translation()).norm() / kPathStep);
-  const Joints q_keep = state_.q;
+bool TeachSession::motion_free(const Joints& q_to) {
+  // The motion as verification replays it (sim/motion.hpp). With contacts on,
+  // both ends are checked strictly already; the steps between them may not
+  // overlap more than a share of verification's tolerance. With contacts off,
+  // every step's collisions become problems.
+  const Joints q_from = state_.q;
+  const double tolerance = kMotionToleranceShare * options_.penetration_tolerance;
   bool free = true;
-  for (int k = 1; k <= n && free; ++k) {
-    Joints q;
-    RejectReason reason;
-    free = try_pose(interpolate_pose(from, to.translation(), to.linear(),
-                                     static_cast<double>(k) / (n + 1), q_keep[0]),
-                    q, reason);
-  }
+  for_each_motion_step(
+      robot_, q_from, q_to, Motion::Joint, options_.motion, [&](const Joints& q, double s) {
+        if (options_.contacts && s >= 1.0)
+          return true;
+        forward_kinematics(robot_, q, state_.gripper.travel, frames_);
+        world_->set_robot(frames_);
+        pose_held_object();
+        if (!options_.contacts) {
+          collisions_.check(*world_, *rules_, state_.gripper.held, options_.penetration_tolerance,
+                            state_.t, static_cast<int>(program_.waypoints.size()), problems_);
+          return true;
+        }
+        ContactPair pair;
+        Vector3d push;
+        double depth = 0;
+        if (rules_->deepest_penetration(*world_, state_.gripper.held, &pair, &push, &depth) &&
+            depth > tolerance) {
+          last_pair_ = pair;
+          free = false;
+        }
+        return free;
+      });
+  apply(q_from);
   return free;
 }
 
@@ -138,9 +188,13 @@ void TeachSession::step(const hand::HandSample& sample) {
 }
 
 void TeachSession::bind_or_unbind() {
+  const AlignedBox3d palm = hand::palm_box_world(state_.hand);
+  const AlignedBox3d& robot_hand = world_->aabb(robot_.hand_index);
+  nearest_approach_ =
+      std::min(nearest_approach_, std::sqrt(palm.squaredExteriorDistance(robot_hand)));
   if (!state_.bound && state_.gesture == hand::Gesture::Grasp) {
     // Paper section 3.2: the palm's box touches the robot hand's box.
-    if (hand::palm_box_world(state_.hand).intersects(world_->aabb(robot_.hand_index))) {
+    if (palm.intersects(robot_hand)) {
       state_.bound = true;
       state_.X_PT = state_.X_WP.inverse() * frames_.X_WT;
       ++counters_.bindings;
@@ -152,45 +206,48 @@ void TeachSession::bind_or_unbind() {
   }
 }
 
-void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
+Isometry3d TeachSession::constrain_goal(const Isometry3d& X_WT_operator) {
   Isometry3d goal = X_WT_operator;
-
   // Auxiliary lines: the held part's goal is constrained to the hole's axis.
   const int held = state_.gripper.held;
-  if (held >= 0) {
-    for (size_t i = 0; i < object_poses_.size(); ++i)
-      object_poses_[i] = object_pose(static_cast<int>(i));
-    const Isometry3d& X_TO = state_.gripper.X_TO;
-    bool captured = false;
-    const Isometry3d X_WO_goal =
-        aux_.constrain(held, object_pose(held), goal * X_TO, object_poses_, &captured);
-    if (captured)
-      ++counters_.aux_captures;
-    goal = X_WO_goal * X_TO.inverse();
-    if (aux_.state().mode != AuxState::Mode::Free && !aux_.lines(held).segments.empty()) {
-      // The 5-axis projection may turn the part about the vertical; shift the
-      // tool so the part's axis point stays where the constraint put it.
-      const Vector3d p_O = aux_.lines(held).segments.front().a;
-      const Vector3d want = X_WO_goal * p_O;
-      for (int k = 0; k < 4; ++k) {
-        const Isometry3d P = project_to_5dof(goal, state_.q[0]);
-        goal = P;
-        goal.translation() += want - (P * X_TO) * p_O;
-      }
-    }
-  } else {
+  if (held < 0) {
     aux_.reset();
+    state_.aux = aux_.state();
+    return goal;
+  }
+  for (size_t i = 0; i < object_poses_.size(); ++i)
+    object_poses_[i] = object_pose(static_cast<int>(i));
+  const Isometry3d& X_TO = state_.gripper.X_TO;
+  bool captured = false;
+  const Isometry3d X_WO_goal =
+      aux_.constrain(held, object_pose(held), goal * X_TO, object_poses_, &captured);
+  if (captured)
+    ++counters_.aux_captures;
+  goal = X_WO_goal * X_TO.inverse();
+  if (aux_.state().mode != AuxState::Mode::Free && !aux_.lines(held).segments.empty()) {
+    // The 5-axis projection may turn the part about the vertical; shift the
+    // tool so the part's axis point stays where the constraint put it.
+    const Vector3d p_O = aux_.lines(held).segments.front().a;
+    const Vector3d want = X_WO_goal * p_O;
+    for (int k = 0; k < 4; ++k) {
+      const Isometry3d P = project_to_5dof(goal, state_.q[0]);
+      goal = P;
+      goal.translation() += want - (P * X_TO) * p_O;
+    }
   }
   state_.aux = aux_.state();
+  return goal;
+}
+
+void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
+  const Isometry3d goal = constrain_goal(X_WT_operator);
 
   // Step 4-6: project to five axes, solve, check ranges and contacts, move.
   const Isometry3d target = project_to_5dof(goal, state_.q[0]);
   Joints q;
   RejectReason reason = RejectReason::None;
-  const Isometry3d X_now = frames_.X_WT;
-  if (try_pose(target, q, reason) && path_free(X_now, target)) {
-    apply(q);
-    record_waypoint();
+  if (try_pose(target, q, reason) && motion_free(q)) {
+    move_to(q);
     return;
   }
   apply(state_.q);
@@ -199,17 +256,24 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
   if (reason != RejectReason::Contact) {
     state_.last_reject = reason;
     (reason == RejectReason::JointLimit ? counters_.joint_limit : counters_.out_of_reach)++;
+    note_reject(reason, {}, state_.last_reject_message);
     return;
   }
+  ++counters_.contact;
+  state_.last_reject = RejectReason::Contact;
+  state_.last_reject_message = "contact";
+  note_reject(RejectReason::Contact, {world_->name(last_pair_.a), world_->name(last_pair_.b)},
+              "a motion cut back at first contact");
+  slide_along_contact(target);
+}
 
+void TeachSession::slide_along_contact(const Isometry3d& target) {
   // A contact: cut the motion back to first contact, then slide the rest of it
   // along the touched face. The slid pose is pushed out of anything it
   // penetrates (along the contact normals, by the depths: a proxy that stays
   // on the faces, as haptic rendering's god-object does), so pushing a held
   // part into a corner leaves it touching both faces.
-  ++counters_.contact;
-  state_.last_reject = RejectReason::Contact;
-  state_.last_reject_message = "contact";
+  const int held = state_.gripper.held;
   const Joints q_start = state_.q;
   const Isometry3d X_start = frames_.X_WT;
   const auto pose_at = [&](double s) {
@@ -217,7 +281,8 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
   };
   // First contact along the commanded motion, by bisection.
   double lo = 0, hi = 1;
-  Joints q_contact = q_start;
+  Joints q, q_contact = q_start;
+  RejectReason reason = RejectReason::None;
   const double length = std::max((target.translation() - X_start.translation()).norm(), 1e-9);
   while ((hi - lo) * length > options_.contact_resolution) {
     const double mid = 0.5 * (lo + hi);
@@ -231,108 +296,151 @@ void TeachSession::follow_goal(const Isometry3d& X_WT_operator) {
   const Isometry3d contact_pose = pose_at(lo);
   // The face touched: the push direction out of it, just past first contact.
   Vector3d normal = Vector3d::Zero();
-  {
-    const IkResult ik = solve_ik(robot_, pose_at(hi), q_start);
+  if (const IkResult ik = solve_ik(robot_, pose_at(hi), q_start); ik.ok()) {
     ContactPair pair;
     double depth = 0;
-    if (ik.ok()) {
-      configuration_free(ik.q);
-      rules_->deepest_penetration(*world_, held, &pair, &normal, &depth);
-    }
+    configuration_free(ik.q);
+    rules_->deepest_penetration(*world_, held, &pair, &normal, &depth);
   }
   apply(q_contact);
-  bool slid = false;
-  if (normal.norm() > 0.5) {
-    // The rest of the motion without its part into the face.
-    Vector3d rest = target.translation() - contact_pose.translation();
-    if (rest.dot(normal) < 0)
-      rest -= rest.dot(normal) * normal;
-    Isometry3d proxy = contact_pose;
-    proxy.translation() += rest;
+  Joints q_slid;
+  const bool slid = normal.norm() > 0.5 && slide_pose(contact_pose, target, normal, q_slid);
+  // The motion recorded runs from the start; it must pass as verification replays it.
+  apply(q_start);
+  if (slid && motion_free(q_slid))
+    move_to(q_slid);
+  else if (lo > 0 && motion_free(q_contact))
+    move_to(q_contact);
+}
+
+bool TeachSession::slide_pose(const Isometry3d& contact_pose, const Isometry3d& target,
+                              const Vector3d& normal, Joints& q_slid) {
+  // The rest of the motion without its part into the face.
+  const int held = state_.gripper.held;
+  const Joints q_contact = state_.q;
+  Vector3d rest = target.translation() - contact_pose.translation();
+  if (rest.dot(normal) < 0)
+    rest -= rest.dot(normal) * normal;
+  Isometry3d proxy = contact_pose;
+  proxy.translation() += rest;
+  proxy = project_to_5dof(proxy, q_contact[0]);
+  // Push the slid pose out of what it penetrates.
+  bool resolved = false;
+  for (int iter = 0; iter < kMaxSlideIterations && rest.norm() > options_.contact_resolution;
+       ++iter) {
+    const IkResult ik = solve_ik(robot_, proxy, q_contact);
+    if (!ik.ok())
+      break;
+    configuration_free(ik.q);
+    ContactPair pair;
+    Vector3d push;
+    double depth = 0;
+    if (!rules_->deepest_penetration(*world_, held, &pair, &push, &depth)) {
+      resolved = true;
+      q_slid = ik.q;
+      break;
+    }
+    proxy.translation() += push * (depth + 0.1 * options_.contact_resolution);
     proxy = project_to_5dof(proxy, q_contact[0]);
-    // Push the slid pose out of what it penetrates.
-    Joints q_proxy = q_contact;
-    bool resolved = false;
-    for (int iter = 0; iter < 16 && rest.norm() > options_.contact_resolution; ++iter) {
-      const IkResult ik = solve_ik(robot_, proxy, q_contact);
-      if (!ik.ok())
-        break;
-      configuration_free(ik.q);
-      ContactPair pair;
-      Vector3d push;
-      double depth = 0;
-      if (!rules_->deepest_penetration(*world_, held, &pair, &push, &depth)) {
-        resolved = true;
-        q_proxy = ik.q;
-        break;
-      }
-      proxy.translation() += push * (depth + 0.1 * options_.contact_resolution);
-      proxy = project_to_5dof(proxy, q_contact[0]);
-    }
-    apply(q_contact);
-    // The way from the contact to the slid pose must be free too.
-    if (resolved) {
-      bool path_free = true;
-      constexpr int kChecks = 4;
-      for (int k = 1; k < kChecks && path_free; ++k)
-        path_free = try_pose(interpolate_pose(contact_pose, proxy.translation(), proxy.linear(),
-                                              static_cast<double>(k) / kChecks, q_contact[0]),
-                             q, reason);
-      apply(q_contact);
-      if (path_free) {
-        apply(q_proxy);
-        slid = true;
-      }
-    }
   }
-  if (slid || lo > 0)
-    record_waypoint();
+  apply(q_contact);
+  if (!resolved)
+    return false;
+  // The way from the contact to the slid pose must be free too.
+  Joints q;
+  RejectReason reason;
+  bool path_free = true;
+  for (int k = 1; k < kSlidePathChecks && path_free; ++k)
+    path_free = try_pose(interpolate_pose(contact_pose, proxy.translation(), proxy.linear(),
+                                          static_cast<double>(k) / kSlidePathChecks, q_contact[0]),
+                         q, reason);
+  apply(q_contact);
+  return path_free;
+}
+
+void TeachSession::move_to(const Joints& q) {
+  apply(q);
+  record_waypoint();
 }
 
 void TeachSession::run_gripper(double dt, const hand::HandSample& sample) {
-  GripperState& g = state_.gripper;
-  const double half_max = 0.5 * robot_.max_opening;
   // The keys (paper section 3.3: a pre-determined key closes the fingers).
-  if (sample.grip_open) {
-    const std::string released = g.held >= 0 ? scene_.objects[g.held].name : std::string();
-    if (g.held >= 0)
-      release();
-    g.motion = GripperState::Motion::Opening;
-    g.touching = {false, false};
-    record_event(GripperAction::Open, released);
-  } else if (sample.grip_close && g.held < 0 && g.motion != GripperState::Motion::Closing) {
-    g.motion = GripperState::Motion::Closing;
-    g.touching = {false, false};
-    g.touched_object = {-1, -1};
-  }
-
-  if (g.motion == GripperState::Motion::Closing) {
-    // Each finger moves towards the other until it touches an object.
-    const bool done = close_fingers(robot_, *world_, state_.q, g, 0.5 * options_.grip_speed * dt,
-                                    options_.contact_resolution, frames_);
-    apply(state_.q);
-    if (done) {
-      g.motion = GripperState::Motion::Idle;
-      if (attach_grasped(robot_, scene_, *world_, frames_.X_WT, g) >= 0)
-        ++counters_.grasps;
-      record_event(GripperAction::Close, g.held >= 0 ? scene_.objects[g.held].name : std::string());
-    }
-  } else if (g.motion == GripperState::Motion::Opening) {
-    for (int f = 0; f < 2; ++f)
-      g.travel[f] = std::min(half_max, g.travel[f] + 0.5 * options_.grip_speed * dt);
-    if (g.travel[0] >= half_max && g.travel[1] >= half_max)
-      g.motion = GripperState::Motion::Idle;
-    apply(state_.q);
-  }
+  // They act bound or not, as the drive unit's keys do.
+  if (sample.grip_open)
+    open_gripper_now();
+  else if (sample.grip_close && state_.gripper.held < 0)
+    close_gripper_now();
+  animate_fingers(dt);
 }
 
-void TeachSession::release() {
+void TeachSession::close_gripper_now() {
+  // GC: the fingers close until they touch (sim/gripper.hpp), here and now.
   GripperState& g = state_.gripper;
-  const int o = g.held;
-  g.held = -1;
+  const int held = close_gripper(robot_, scene_, *world_, state_.q, g, GripperOptions{}, frames_);
+  apply(state_.q);
+  const std::string name = held >= 0 ? scene_.objects[held].name : std::string();
+  if (held >= 0)
+    ++counters_.grasps;
+  record_event(GripperAction::Close, name);
+  const std::string unbound = state_.bound ? "" : " (pressed while the robot's hand was not bound)";
+  if (held >= 0)
+    note("grasp", {name}, "grasped " + name + unbound);
+  else
+    note("grasp", {}, "the fingers closed on nothing" + unbound);
+}
+
+void TeachSession::open_gripper_now() {
+  // GO opens the fingers fully at once (the real hand does): refused while a
+  // finger would strike something, so that verification's replay of GO passes.
+  if (options_.contacts) {
+    probe_world_->copy_poses_from(*world_);
+    GripperState probe = state_.gripper;
+    open_gripper(robot_, scene_, *probe_world_, state_.q, probe, GripperOptions{}, probe_frames_);
+    if (const auto hit = rules_->first_collision(*probe_world_, -1)) {
+      const std::string a = world_->name(hit->a), b = world_->name(hit->b);
+      ++counters_.gripper_blocked;
+      state_.last_reject = RejectReason::GripperBlocked;
+      state_.last_reject_message = "opening the gripper here would drive " + a + " into " + b;
+      note_reject(RejectReason::GripperBlocked, {a, b},
+                  state_.last_reject_message + "; move the part to where the jaws can open");
+      return;
+    }
+  }
+  GripperState& g = state_.gripper;
+  const std::string name = g.held >= 0 ? scene_.objects[g.held].name : std::string();
+  const Release r = open_gripper(robot_, scene_, *world_, state_.q, g, GripperOptions{}, frames_);
   aux_.reset();
   state_.aux = aux_.state();
-  settle_object(*world_, o, options_.contact_resolution);
+  apply(state_.q);
+  record_event(GripperAction::Open, name);
+  const std::string unbound = state_.bound ? "" : " (pressed while the robot's hand was not bound)";
+  note("release", name.empty() ? std::vector<std::string>{} : std::vector<std::string>{name},
+       (name.empty() ? std::string("opened holding nothing") : "released " + name) + unbound);
+  Problem drop;
+  if (dropped_problem(scene_, r, state_.t, static_cast<int>(program_.waypoints.size()) - 1,
+                      options_.drop_tolerance, &drop)) {
+    problems_.push_back(drop);
+    note("drop", {name}, drop.message);
+  }
+  if (!options_.contacts)
+    collisions_.check(*world_, *rules_, -1, options_.penetration_tolerance, state_.t,
+                      static_cast<int>(program_.waypoints.size()) - 1, problems_);
+}
+
+void TeachSession::animate_fingers(double dt) {
+  // The fingers as drawn follow the simulated ones at the gripper's speed.
+  GripperState& g = state_.gripper;
+  const double step = 0.5 * options_.grip_speed * dt;
+  bool moving = false;
+  for (int f = 0; f < 2; ++f) {
+    const double d = g.travel[f] - state_.shown_travel[f];
+    state_.shown_travel[f] += std::clamp(d, -step, step);
+    moving = moving || std::abs(g.travel[f] - state_.shown_travel[f]) > 0;
+  }
+  g.motion = !moving ? GripperState::Motion::Idle
+             : state_.shown_travel[0] + state_.shown_travel[1] > g.opening()
+                 ? GripperState::Motion::Closing
+                 : GripperState::Motion::Opening;
 }
 
 void TeachSession::record_waypoint() {
@@ -364,6 +472,46 @@ void TeachSession::record_event(GripperAction action, const std::string& object)
   program_.events.push_back(e);
   if (on_event)
     on_event(e);
+}
+
+void TeachSession::note(const std::string& kind, std::vector<std::string> objects,
+                        const std::string& reason, const std::string& cause) {
+  if (static_cast<int>(events_.size()) >= options_.max_events) {
+    ++events_dropped_;
+    return;
+  }
+  events_.push_back({state_.t, state_.t, kind, cause, std::move(objects), reason, 1});
+}
+
+void TeachSession::note_reject(RejectReason reason, std::vector<std::string> objects,
+                               const std::string& message) {
+  // A streak: the same cause on the same parts, samples less than kStreakGap apart.
+  const std::string cause(to_string(reason));
+  const std::string kind = reason == RejectReason::Contact ? "contact" : "rejected";
+  if (streak_event_ >= 0) {
+    TeachEvent& e = events_[streak_event_];
+    if (e.kind == kind && e.cause == cause && e.objects == objects &&
+        state_.t - e.t_end <= kStreakGap) {
+      e.t_end = state_.t;
+      ++e.samples;
+      return;
+    }
+  }
+  const bool kept = static_cast<int>(events_.size()) < options_.max_events;
+  note(kind, std::move(objects), message.empty() ? cause : message, cause);
+  streak_event_ = kept ? static_cast<long>(events_.size()) - 1 : -1;
+}
+
+std::vector<Problem> TeachSession::problems() const {
+  std::vector<Problem> out = problems_;
+  const int last = static_cast<int>(program_.waypoints.size()) - 1;
+  for (Problem& p : floating_problems(scene_, *world_, state_.gripper.held, state_.t, last,
+                                      options_.resting_tolerance))
+    out.push_back(std::move(p));
+  for (Problem& p : unmet_goal_problems(check_goals(scene_, *world_, options_.resting_tolerance),
+                                        state_.t, last))
+    out.push_back(std::move(p));
+  return out;
 }
 
 std::vector<ContactPair> TeachSession::touching_pairs(double margin) const {

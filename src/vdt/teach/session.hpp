@@ -5,19 +5,30 @@
 /// point, project it to the five axes, solve the inverse kinematics, keep the
 /// arm and what it holds out of the objects (cut back to first contact, then
 /// slide along the touched faces), run the gripper, and record.
+///
+/// Teaching refuses what verification refuses: every recorded motion is
+/// checked as sim/motion.hpp replays it (the steps verification checks), and
+/// the gripper follows sim/gripper.hpp: GC closes at once until the fingers
+/// touch, and GO, which opens the fingers fully, is refused while a finger
+/// would strike something. What verification would still report (a dropped
+/// or floating part, an unmet goal) is the session's problems().
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vdt/hand/gesture.hpp"
 #include "vdt/hand/hand_model.hpp"
 #include "vdt/hand/one_euro.hpp"
 #include "vdt/program/program.hpp"
+#include "vdt/sim/checks.hpp"
+#include "vdt/sim/gripper.hpp"
+#include "vdt/sim/motion.hpp"
 #include "vdt/teach/aux_lines.hpp"
-#include "vdt/teach/gripper.hpp"
 #include "vdt/world/collision.hpp"
 
 namespace vdt {
@@ -27,27 +38,50 @@ struct TeachOptions {
   hand::GestureParams gesture;           ///< grasp / open thresholds on the mean flex
   bool filter = false;                   ///< One Euro filter on the palm pose
   hand::PoseFilterParams filter_params;  ///< its parameters
-  double grip_speed = 0.040;             ///< closing and opening speed of the gripper [m/s]
+  double grip_speed = 0.040;             ///< the speed the fingers are shown moving at [m/s]
   double dropout_hold = 0.5;             ///< keep the binding this long through a dropout [s]
   bool contacts = true;                  ///< contact constraints; off: parts may pass through
   double contact_resolution = 1e-6;      ///< how close to first contact a cut motion stops [m]
   AuxLineOptions aux;                    ///< auxiliary-line constraints (paper section 3.5)
+  MotionOptions motion;                  ///< the replay's steps, as verification checks them
+  double penetration_tolerance = kPenetrationTolerance;  ///< as verification's [m]
+  double drop_tolerance = kDropTolerance;                ///< as verification's [m]
+  double resting_tolerance = kRestingTolerance;          ///< as verification's [m]
+  int max_events = 1000;                                 ///< events kept; the rest are counted
 };
 
-/// Why a sample's goal was not (fully) followed.
-enum class RejectReason { None, OutOfReach, JointLimit, Contact };
+/// Why a sample's goal (or a gripper key) was not (fully) followed.
+enum class RejectReason { None, OutOfReach, JointLimit, Contact, GripperBlocked };
+
+/// The reason's name in summaries and the window ("out_of_reach", ...; "none").
+std::string_view to_string(RejectReason reason);
+
+/// Something that happened while teaching, for `vdt teach`'s summary.
+struct TeachEvent {
+  double t = 0;                      ///< when it began [s]
+  double t_end = 0;                  ///< its last sample [s] (a streak's)
+  std::string kind;                  ///< "rejected", "contact", "grasp", "release" or "drop"
+  std::string cause;                 ///< rejected / contact: the RejectReason's name
+  std::vector<std::string> objects;  ///< the parts involved
+  std::string reason;                ///< one line (mm, deg): the streak's first
+  int samples = 1;                   ///< samples of a rejection or contact streak
+};
+
+/// Rejections of one cause (and parts) less than this apart are one streak [s].
+inline constexpr double kStreakGap = 0.25;
 
 /// Counters of a session, as in `vdt teach`'s summary.
 struct TeachCounters {
   int samples = 0;
   int waypoints = 0;
-  int grasps = 0;        ///< objects attached to the gripper
-  int out_of_reach = 0;  ///< goals the arm cannot reach
-  int joint_limit = 0;   ///< goals past a joint range
-  int contact = 0;       ///< motions cut back by a contact
-  int dropouts = 0;      ///< invalid sensor samples
-  int bindings = 0;      ///< times the robot's hand was bound
-  int aux_captures = 0;  ///< auxiliary-line captures
+  int grasps = 0;           ///< objects attached to the gripper
+  int out_of_reach = 0;     ///< goals the arm cannot reach
+  int joint_limit = 0;      ///< goals past a joint range
+  int contact = 0;          ///< motions cut back by a contact
+  int gripper_blocked = 0;  ///< GO refused: a finger would strike something
+  int dropouts = 0;         ///< invalid sensor samples
+  int bindings = 0;         ///< times the robot's hand was bound
+  int aux_captures = 0;     ///< auxiliary-line captures
 };
 
 /// Everything a viewer shows of a session; read-only for clients.
@@ -55,8 +89,9 @@ struct SessionState {
   double t = 0;  ///< time of the last sample [s]
   Joints q{};    ///< the robot's joints [rad]
   GripperState gripper;
-  Isometry3d X_WP = Isometry3d::Identity();  ///< operator palm (filtered when filtering)
-  hand::HandPose hand;                       ///< the 19 hand parts
+  std::array<double, 2> shown_travel{0.03, 0.03};  ///< fingers as drawn, moving at grip_speed [m]
+  Isometry3d X_WP = Isometry3d::Identity();        ///< operator palm (filtered when filtering)
+  hand::HandPose hand;                             ///< the 19 hand parts
   hand::Gesture gesture = hand::Gesture::Open;
   bool bound = false;                        ///< the robot's hand follows the palm
   Isometry3d X_PT = Isometry3d::Identity();  ///< tool in palm, fixed at binding
@@ -85,6 +120,17 @@ class TeachSession {
   const Isometry3d& object_pose(int i) const { return world_->pose(world_->object_body(i)); }
   /// The program recorded so far.
   const Program& program() const { return program_; }
+  /// What happened, one entry per rejection streak, contact streak, grasp,
+  /// release and drop (at most options().max_events; events_dropped() more).
+  const std::vector<TeachEvent>& events() const { return events_; }
+  long events_dropped() const { return events_dropped_; }
+  /// The problems verification of the program so far would report, in its
+  /// schema: parts dropped, collisions (only with contacts off), and at the
+  /// present state the parts resting on nothing and each unmet goal.
+  std::vector<Problem> problems() const;
+  /// The closest the operator's palm box came to the robot hand's box [m]
+  /// over the valid samples (0 once they touched); infinity before any.
+  double nearest_hand_approach() const { return nearest_approach_; }
   /// Pairs (moving part, other) closer than `margin` [m] now, for viewers.
   std::vector<ContactPair> touching_pairs(double margin = 5e-5) const;
   const TeachOptions& options() const { return options_; }
@@ -95,15 +141,26 @@ class TeachSession {
 
  private:
   void bind_or_unbind();
+  Isometry3d constrain_goal(const Isometry3d& X_WT_operator);
   void follow_goal(const Isometry3d& X_WT_goal);
+  void slide_along_contact(const Isometry3d& target);
+  bool slide_pose(const Isometry3d& contact_pose, const Isometry3d& target, const Vector3d& normal,
+                  Joints& q_slid);
   bool try_pose(const Isometry3d& X_WT, Joints& q_out, RejectReason& reason);
-  bool path_free(const Isometry3d& from, const Isometry3d& to);
   bool configuration_free(const Joints& q);
+  bool motion_free(const Joints& q_to);
+  void move_to(const Joints& q);
   void apply(const Joints& q);
   void run_gripper(double dt, const hand::HandSample& sample);
-  void release();
+  void close_gripper_now();
+  void open_gripper_now();
+  void animate_fingers(double dt);
   void record_waypoint();
   void record_event(GripperAction action, const std::string& object);
+  void note(const std::string& kind, std::vector<std::string> objects, const std::string& reason,
+            const std::string& cause = "");
+  void note_reject(RejectReason reason, std::vector<std::string> objects,
+                   const std::string& message);
   void pose_held_object();
 
   RobotModel robot_;
@@ -113,13 +170,22 @@ class TeachSession {
   hand::GestureRecognizer gesture_;
   hand::PoseFilter filter_;
   std::unique_ptr<CollisionWorld> world_;
+  std::unique_ptr<CollisionWorld> probe_world_;  // a copy to try GO in
   std::unique_ptr<RobotCollisionRules> rules_;
   AuxLineConstraint aux_;
   RobotFrames frames_;
+  RobotFrames probe_frames_;
   SessionState state_;
   TeachCounters counters_;
   Program program_;
   std::vector<Isometry3d> object_poses_;  // scratch for the aux constraint
+  std::vector<TeachEvent> events_;
+  long events_dropped_ = 0;
+  long streak_event_ = -1;         // the last streak's entry in events_, or -1
+  ContactPair last_pair_;          // the pair of the last collision found
+  std::vector<Problem> problems_;  // drops and (contacts off) collisions
+  CollisionTracker collisions_;    // with contacts off
+  double nearest_approach_ = std::numeric_limits<double>::infinity();
   double last_valid_t_ = 0;
   bool started_ = false;
 };

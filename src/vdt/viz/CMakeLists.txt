@@ -4,4 +4,4 @@
 # is called by the clients (vdt render, the GUI).
 add_library(vdt_viz scene_draw.cpp program_state.cpp)
 add_library(vdt::viz ALIAS vdt_viz)
-target_link_libraries(vdt_viz PUBLIC vdt::teach vdt::render)
+target_link_libraries(vdt_viz PUBLIC vdt::teach vdt::sim vdt::render)

@@ -6,8 +6,42 @@
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/sim/cell.hpp"
 
 namespace vdt::viz {
+
+namespace {
+// Times this close outside the program's range are at its ends [s].
+constexpr double kTimeSlack = 1e-9;
+}  // namespace
+
+namespace {
+
+// The waypoints' held names must name scene objects.
+void check_held_names(const Program& program, const Scene& scene) {
+  for (size_t k = 0; k < program.waypoints.size(); ++k) {
+    const std::string& held = program.waypoints[k].held;
+    if (!held.empty() && scene.find(held) < 0)
+      throw InputError({"", 0, "waypoints[" + std::to_string(k) + "].held"},
+                       "object \"" + held + "\" is not in the scene " + scene.source);
+  }
+}
+
+// Joints at fraction s of the motion from a to b, as sim/motion.hpp moves the arm.
+Joints joints_between(const RobotModel& robot, const Waypoint& a, const Waypoint& b, double s) {
+  Joints q;
+  if (b.motion == Motion::Straight && s > 0) {
+    const IkResult ik =
+        straight_motion_at(robot, tool_pose(robot, a.q), tool_pose(robot, b.q), s, a.q);
+    if (ik.ok())
+      return ik.q;
+  }
+  for (int k = 0; k < kNumJoints; ++k)
+    q[k] = (1 - s) * a.q[k] + s * b.q[k];
+  return q;
+}
+
+}  // namespace
 
 ProgramInstant program_state_at(const RobotModel& robot, const Program& program, const Scene& scene,
                                 double t, std::vector<Isometry3d>& X_WO) {
@@ -15,52 +49,40 @@ ProgramInstant program_state_at(const RobotModel& robot, const Program& program,
   if (w.empty())
     throw InputError({"", 0, "--time"}, "the program has no waypoints");
   const double t_first = w.front().t, t_last = w.back().t;
-  if (!std::isfinite(t) || t < t_first - 1e-9 || t > t_last + 1e-9) {
+  if (!std::isfinite(t) || t < t_first - kTimeSlack || t > t_last + kTimeSlack) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%g s lies outside the program's time range [%g, %g] s", t,
                   t_first, t_last);
     throw InputError({"", 0, "--time"}, buf);
   }
+  check_held_names(program, scene);
   // The segment [w[i].t, w[i + 1].t] holding t (the last waypoint at its time).
   const auto after = std::upper_bound(w.begin(), w.end(), t,
                                       [](double time, const Waypoint& p) { return time < p.t; });
   const int i = std::max(0, static_cast<int>(after - w.begin()) - 1);
   const int j = std::min(i + 1, static_cast<int>(w.size()) - 1);
 
-  // Joints and opening, linear in time between w[i] and w[j].
+  // The cell replayed through waypoint i and its gripper events (sim/cell.hpp).
+  Cell cell(robot, scene);
+  const EventsByWaypoint events = index_events(program);
+  const auto ignore = [](const GripperEvent&, auto&&) {};
+  for (int k = 0; k <= i; ++k) {
+    cell.pose(w[k].q);
+    const auto [first, last] = events.equal_range(k);
+    cell.run_events(first, last, GripperOptions{}, ignore, ignore);
+  }
+  // Then along the motion to w[j], in time.
   ProgramInstant out;
   out.segment = i;
   const double span = w[j].t - w[i].t;
   const double s = span > 0 ? std::clamp((t - w[i].t) / span, 0.0, 1.0) : 0.0;
-  for (int k = 0; k < kNumJoints; ++k)
-    out.q[k] = (1 - s) * w[i].q[k] + s * w[j].q[k];
-  const double opening = (1 - s) * w[i].opening + s * w[j].opening;
-  out.finger_travel = {0.5 * opening, 0.5 * opening};
-
-  // Objects: replay the held runs up to waypoint i, then ride along to t.
+  out.q = joints_between(robot, w[i], w[j], s);
+  cell.pose(out.q);
+  out.finger_travel = cell.gripper.travel;
+  out.held = cell.gripper.held;
   X_WO.resize(scene.objects.size());
   for (size_t k = 0; k < scene.objects.size(); ++k)
-    X_WO[k] = scene.objects[k].X_WO;
-  int held = -1;
-  Isometry3d X_TO = Isometry3d::Identity();
-  for (int k = 0; k <= i; ++k) {
-    int now = -1;
-    if (!w[k].held.empty()) {
-      now = scene.find(w[k].held);
-      if (now < 0)
-        throw InputError({"", 0, "waypoints[" + std::to_string(k) + "].held"},
-                         "object \"" + w[k].held + "\" is not in the scene " + scene.source);
-    }
-    const Isometry3d X_WT = tool_pose(robot, w[k].q);
-    if (now >= 0 && now != held)
-      X_TO = X_WT.inverse() * X_WO[now];
-    if (now >= 0)
-      X_WO[now] = X_WT * X_TO;
-    held = now;
-  }
-  if (held >= 0)
-    X_WO[held] = tool_pose(robot, out.q) * X_TO;
-  out.held = held;
+    X_WO[k] = cell.object_pose(static_cast<int>(k));
   return out;
 }
 

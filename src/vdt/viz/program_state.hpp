@@ -14,21 +14,20 @@ namespace vdt::viz {
 
 /// The robot at one time of a program.
 struct ProgramInstant {
-  Joints q{};                                 ///< joints [rad], interpolated linearly
-  std::array<double, 2> finger_travel{0, 0};  ///< each finger, half the opening [m]
+  Joints q{};                                 ///< joints [rad]
+  std::array<double, 2> finger_travel{0, 0};  ///< each finger's travel from the centre [m]
   int held = -1;                              ///< scene object riding with the gripper, -1 none
   int segment = 0;                            ///< waypoint at or before t
 };
 
-/// The program's state at time `t` [s]: joints and opening interpolated
-/// linearly between the two waypoints bracketing t, and the scene's objects in
-/// `X_WO` (resized to one pose per object, [m]). Objects start at the scene's
-/// poses; an object named in a waypoint's `held` rides rigidly with T from the
-/// first waypoint of that run on (and during the segment after each waypoint
-/// that holds it), and stays where it was left afterwards. No settling and no
-/// physics: a picture, not a verification. Throws InputError (field "--time")
-/// for a program without waypoints or a t outside [first, last waypoint time],
-/// and (field "waypoints[i].held") for a held object the scene lacks.
+/// The program's state at time `t` [s], as the robot cell simulation
+/// (sim/) replays it: the gripper events up to the waypoint at or before t
+/// grasp and release (a released part settles), then the arm moves towards
+/// the next waypoint (joints linear in time; a straight segment along its
+/// line). The scene's objects in `X_WO` (resized to one pose per object,
+/// [m]). Throws InputError (field "--time") for a program without waypoints
+/// or a t outside [first, last waypoint time], and (field
+/// "waypoints[i].held") for a held object the scene lacks.
 ProgramInstant program_state_at(const RobotModel& robot, const Program& program, const Scene& scene,
                                 double t, std::vector<Isometry3d>& X_WO);
 

@@ -279,8 +279,12 @@ DrawLayout build_draw_list(const TeachSession& session, const VizOptions& option
                                                                  : RobotStatus::Free;
   const int held = s.gripper.held;
   const int captured_hole = s.aux.mode != AuxState::Mode::Free ? s.aux.hole_object : -1;
+  // The fingers as shown (moving at the gripper's speed towards the simulated ones).
+  RobotFrames shown;
+  shown.resize(session.robot());
+  forward_kinematics(session.robot(), s.q, s.shown_travel, shown);
   const DrawLayout layout = build_common(
-      session.robot(), session.scene(), session.frames(), status, s.gripper.travel,
+      session.robot(), session.scene(), shown, status, s.shown_travel,
       [&](int i) -> const Isometry3d& { return session.object_pose(i); },
       session.counters().samples > 0 ? &s.hand : nullptr, session.options().aux, held,
       captured_hole, options, list);

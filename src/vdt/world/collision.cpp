@@ -7,6 +7,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include <cstdio>
@@ -163,32 +164,53 @@ std::vector<CollisionShape> component_shapes(const Component& c) {
   return shapes;
 }
 
-CollisionWorld::CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects) {
+CollisionModel::CollisionModel(const RobotModel& robot, const std::vector<SceneObject>& objects) {
   for (const Component& c : robot.components)
-    bodies_.push_back({c.name, component_shapes(c), {}, {}, {}});
-  num_robot_ = static_cast<int>(bodies_.size());
+    bodies.push_back({c.name, component_shapes(c)});
+  num_robot = static_cast<int>(bodies.size());
   for (const SceneObject& o : objects)
-    bodies_.push_back({o.name, object_shapes(o), {}, {}, {}});
-  for (Body& b : bodies_)
-    b.shape_aabbs.resize(b.shapes.size());
+    bodies.push_back({o.name, object_shapes(o)});
+}
+
+CollisionWorld::CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects)
+    : CollisionWorld(std::make_shared<const CollisionModel>(robot, objects), objects) {}
+
+CollisionWorld::CollisionWorld(std::shared_ptr<const CollisionModel> model,
+                               const std::vector<SceneObject>& objects)
+    : model_(std::move(model)), num_robot_(model_->num_robot) {
+  assert(static_cast<int>(model_->bodies.size()) == num_robot_ + static_cast<int>(objects.size()));
+  bodies_.resize(model_->bodies.size());
+  for (size_t i = 0; i < bodies_.size(); ++i)
+    bodies_[i].shape_aabbs.resize(model_->bodies[i].shapes.size());
   for (int i = 0; i < num_bodies(); ++i)
     set_pose(i, Isometry3d::Identity());
   for (size_t i = 0; i < objects.size(); ++i)
     set_pose(object_body(static_cast<int>(i)), objects[i].X_WO);
 }
 
+void CollisionWorld::copy_poses_from(const CollisionWorld& other) {
+  assert(other.model_ == model_);
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_[i].X_WB = other.bodies_[i].X_WB;
+    bodies_[i].aabb = other.bodies_[i].aabb;
+    std::copy(other.bodies_[i].shape_aabbs.begin(), other.bodies_[i].shape_aabbs.end(),
+              bodies_[i].shape_aabbs.begin());
+  }
+}
+
 CollisionWorld::~CollisionWorld() = default;
 
 const std::string& CollisionWorld::name(int body) const {
-  return body == kTable ? table_name_ : bodies_[body].name;
+  return body == kTable ? table_name_ : model_->bodies[body].name;
 }
 
 void CollisionWorld::set_pose(int body, const Isometry3d& X_WB) {
   Body& b = bodies_[body];
+  const std::vector<CollisionShape>& body_shapes = shapes(body);
   b.X_WB = X_WB;
   b.aabb.setEmpty();
-  for (size_t k = 0; k < b.shapes.size(); ++k) {
-    b.shape_aabbs[k] = world_box(b.shapes[k], X_WB * b.shapes[k].X_BG);
+  for (size_t k = 0; k < body_shapes.size(); ++k) {
+    b.shape_aabbs[k] = world_box(body_shapes[k], X_WB * body_shapes[k].X_BG);
     b.aabb.extend(b.shape_aabbs[k]);
   }
 }
@@ -200,10 +222,10 @@ void CollisionWorld::set_robot(const RobotFrames& frames) {
 
 double CollisionWorld::table_clearance(int body) const {
   const Body& b = bodies_[body];
-  if (b.shapes.empty())
+  if (shapes(body).empty())
     return 1e300;
   double z = 1e300;
-  for (const CollisionShape& s : b.shapes)
+  for (const CollisionShape& s : shapes(body))
     z = std::min(z, lowest_z(s, b.X_WB * s.X_BG));
   return z;
 }
@@ -219,16 +241,16 @@ bool CollisionWorld::collide(int a, int b) const {
     return false;
   fcl::CollisionRequestd request;
   request.gjk_solver_type = fcl::GST_INDEP;
-  for (size_t i = 0; i < A.shapes.size(); ++i) {
+  for (size_t i = 0; i < shapes(a).size(); ++i) {
     if (!A.shape_aabbs[i].intersects(B.aabb))
       continue;
-    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
-    for (size_t j = 0; j < B.shapes.size(); ++j) {
+    const Isometry3d X_WGa = A.X_WB * shapes(a)[i].X_BG;
+    for (size_t j = 0; j < shapes(b).size(); ++j) {
       if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
         continue;
       fcl::CollisionResultd result;
-      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
-                   B.X_WB * B.shapes[j].X_BG, request, result);
+      fcl::collide(shapes(a)[i].geometry.get(), X_WGa, shapes(b)[j].geometry.get(),
+                   B.X_WB * shapes(b)[j].X_BG, request, result);
       if (result.isCollision())
         return true;
     }
@@ -264,14 +286,14 @@ bool CollisionWorld::deepest_contact(int a, int b, Vector3d* push_a, double* dep
   request.gjk_solver_type = fcl::GST_INDEP;
   bool hit = false;
   *depth = 0;
-  for (size_t i = 0; i < A.shapes.size(); ++i) {
-    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
-    for (size_t j = 0; j < B.shapes.size(); ++j) {
+  for (size_t i = 0; i < shapes(a).size(); ++i) {
+    const Isometry3d X_WGa = A.X_WB * shapes(a)[i].X_BG;
+    for (size_t j = 0; j < shapes(b).size(); ++j) {
       if (!A.shape_aabbs[i].intersects(B.shape_aabbs[j]))
         continue;
       fcl::CollisionResultd result;
-      fcl::collide(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
-                   B.X_WB * B.shapes[j].X_BG, request, result);
+      fcl::collide(shapes(a)[i].geometry.get(), X_WGa, shapes(b)[j].geometry.get(),
+                   B.X_WB * shapes(b)[j].X_BG, request, result);
       if (!result.isCollision() || result.numContacts() == 0)
         continue;
       const auto& c = result.getContact(0);
@@ -293,7 +315,7 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
     const Body& A = bodies_[a];
     double best = 1e300;
     Vector3d lowest = Vector3d::Zero();
-    for (const CollisionShape& s : A.shapes) {
+    for (const CollisionShape& s : shapes(a)) {
       const Isometry3d X_WG = A.X_WB * s.X_BG;
       const double z = lowest_z(s, X_WG);
       if (z < best) {
@@ -314,9 +336,9 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
   request.gjk_solver_type = fcl::GST_INDEP;
   request.distance_tolerance = 1e-9;
   double best = 1e300;
-  for (size_t i = 0; i < A.shapes.size(); ++i) {
-    const Isometry3d X_WGa = A.X_WB * A.shapes[i].X_BG;
-    for (size_t j = 0; j < B.shapes.size(); ++j) {
+  for (size_t i = 0; i < shapes(a).size(); ++i) {
+    const Isometry3d X_WGa = A.X_WB * shapes(a)[i].X_BG;
+    for (size_t j = 0; j < shapes(b).size(); ++j) {
       // Boxes farther apart than the best distance so far cannot be nearer.
       const AlignedBox3d& ba = A.shape_aabbs[i];
       const AlignedBox3d& bb = B.shape_aabbs[j];
@@ -324,8 +346,8 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
       if (gap.norm() >= best)
         continue;
       fcl::DistanceResultd result;
-      fcl::distance(A.shapes[i].geometry.get(), X_WGa, B.shapes[j].geometry.get(),
-                    B.X_WB * B.shapes[j].X_BG, request, result);
+      fcl::distance(shapes(a)[i].geometry.get(), X_WGa, shapes(b)[j].geometry.get(),
+                    B.X_WB * shapes(b)[j].X_BG, request, result);
       const double d = std::max(0.0, result.min_distance);
       if (d < best) {
         best = d;

@@ -43,15 +43,42 @@ std::vector<CollisionShape> object_shapes(const SceneObject& object);
 /// Shapes of a robot component in its frame L.
 std::vector<CollisionShape> component_shapes(const Component& component);
 
-/// The robot and the objects as collision bodies.
+/// The immutable half of a collision world (as Pinocchio's Model): each
+/// body's name and convex shapes. Shared by every CollisionWorld built from it.
+struct CollisionModel {
+  /// A body's fixed description.
+  struct BodyModel {
+    std::string name;                    ///< "hand", "object2", ...
+    std::vector<CollisionShape> shapes;  ///< in the body frame B
+  };
+  /// Bodies 0 .. robot.components.size()-1 are the robot's components, then
+  /// one body per object, in the scene's order.
+  CollisionModel(const RobotModel& robot, const std::vector<SceneObject>& objects);
+  std::vector<BodyModel> bodies;
+  int num_robot = 0;
+};
+
+/// The robot and the objects as collision bodies: a shared CollisionModel and
+/// this world's poses and bounding boxes (the Data half). Copying a world
+/// copies only the poses, so probing a change is a copy, not a pose-and-restore.
 class CollisionWorld {
  public:
   /// Bodies 0 .. robot.components.size()-1 are the robot's components, then
-  /// one body per object, in the scene's order.
+  /// one body per object, in the scene's order; objects at their scene poses.
   CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects);
+  /// A world over an existing model, every object at `objects`' poses.
+  CollisionWorld(std::shared_ptr<const CollisionModel> model,
+                 const std::vector<SceneObject>& objects);
   ~CollisionWorld();
-  CollisionWorld(const CollisionWorld&) = delete;
-  CollisionWorld& operator=(const CollisionWorld&) = delete;
+  CollisionWorld(const CollisionWorld&) = default;
+  CollisionWorld& operator=(const CollisionWorld&) = default;
+  CollisionWorld(CollisionWorld&&) = default;
+  CollisionWorld& operator=(CollisionWorld&&) = default;
+
+  /// The shared shapes.
+  const std::shared_ptr<const CollisionModel>& model() const { return model_; }
+  /// Copies every body's pose and box from `other` (same model), allocating nothing.
+  void copy_poses_from(const CollisionWorld& other);
 
   int num_bodies() const { return static_cast<int>(bodies_.size()); }
   int num_robot_bodies() const { return num_robot_; }
@@ -83,12 +110,12 @@ class CollisionWorld {
 
  private:
   struct Body {
-    std::string name;
-    std::vector<CollisionShape> shapes;
     Isometry3d X_WB = Isometry3d::Identity();
     AlignedBox3d aabb;
     std::vector<AlignedBox3d> shape_aabbs;
   };
+  const std::vector<CollisionShape>& shapes(int body) const { return model_->bodies[body].shapes; }
+  std::shared_ptr<const CollisionModel> model_;
   std::vector<Body> bodies_;
   int num_robot_ = 0;
   std::string table_name_ = "table";

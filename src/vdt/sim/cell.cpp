@@ -1,0 +1,32 @@
+#include "vdt/sim/cell.hpp"
+
+namespace vdt {
+
+EventsByWaypoint index_events(const Program& program) {
+  EventsByWaypoint events;
+  for (const GripperEvent& e : program.events)
+    events.emplace(e.waypoint, &e);
+  return events;
+}
+
+Cell::Cell(const RobotModel& robot, const Scene& scene)
+    : world(robot, scene.objects), rules(robot, world), robot_(&robot), scene_(&scene) {
+  frames.resize(robot);
+  gripper.travel = {0.5 * robot.max_opening, 0.5 * robot.max_opening};
+  pose(scene.initial_joints);
+}
+
+void Cell::pose(const Joints& joints) {
+  q = joints;
+  pose_robot(*robot_, world, q, gripper, frames);
+}
+
+int Cell::close(const GripperOptions& options) {
+  return close_gripper(*robot_, *scene_, world, q, gripper, options, frames);
+}
+
+Release Cell::open(const GripperOptions& options) {
+  return open_gripper(*robot_, *scene_, world, q, gripper, options, frames);
+}
+
+}  // namespace vdt

@@ -1,0 +1,41 @@
+#include "vdt/sim/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vdt {
+
+int joint_motion_steps(const RobotModel& robot, const Joints& q0, const Joints& q1,
+                       const MotionOptions& options) {
+  Joints mid;
+  double dq = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    mid[j] = 0.5 * (q0[j] + q1[j]);
+    dq = std::max(dq, std::abs(q1[j] - q0[j]));
+  }
+  const Vector3d p0 = tool_pose(robot, q0).translation();
+  const Vector3d pm = tool_pose(robot, mid).translation();
+  const Vector3d p1 = tool_pose(robot, q1).translation();
+  const double path = (pm - p0).norm() + (p1 - pm).norm();
+  return std::max(
+      1,
+      static_cast<int>(std::ceil(std::max(path / options.max_step, dq / options.max_joint_step))));
+}
+
+int straight_motion_steps(const Isometry3d& X0, const Isometry3d& X1,
+                          const MotionOptions& options) {
+  const double length = (X1.translation() - X0.translation()).norm();
+  const double angle = rotation_angle_between(X0.linear(), X1.linear());
+  return std::max(1, static_cast<int>(std::ceil(
+                         std::max(length / options.max_step, angle / options.max_joint_step))));
+}
+
+IkResult straight_motion_at(const RobotModel& robot, const Isometry3d& X0, const Isometry3d& X1,
+                            double s, const Joints& q_prev) {
+  Isometry3d X = Isometry3d::Identity();
+  X.translation() = X0.translation() + s * (X1.translation() - X0.translation());
+  X.linear() = Quaterniond(X0.linear()).slerp(s, Quaterniond(X1.linear())).toRotationMatrix();
+  return solve_ik(robot, project_to_5dof(X, q_prev[0]), q_prev);
+}
+
+}  // namespace vdt

@@ -1,0 +1,51 @@
+#pragma once
+/// The pipeline after teaching, as `vdt refine` / `verify` / `export`, the
+/// experiments and the window run it: refinement with shortcuts replayed in
+/// the scene, verification by replay, and the export for the drive unit
+/// written together with its metadata.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vdt/program/export.hpp"
+#include "vdt/program/refine.hpp"
+#include "vdt/verify/verify.hpp"
+
+namespace vdt::workflow {
+
+/// Settings of the pipeline.
+struct PipelineOptions {
+  RefineOptions refine;
+  VerifyOptions verify;
+  ExportOptions export_options;
+};
+
+/// What the pipeline produced.
+struct PipelineResult {
+  RefineResult refined;   ///< the refined program
+  VerifyReport report;    ///< its verification
+  ExportResult exported;  ///< its export (check ok())
+};
+
+/// Refines `program` (shortcuts replayed in `scene`), verifies the refined
+/// program and exports it. Pure: writes nothing.
+PipelineResult refine_verify_export(const Program& program, const Scene& scene,
+                                    const RobotModel& robot, const PipelineOptions& options = {});
+
+/// The refinement's shortcut check: replayed in `scene` when the program has
+/// one, else the joint ranges only (`warning` then says so).
+ShortcutCheck shortcut_check_for(const Program& program, const Scene* scene,
+                                 const RobotModel& robot, std::string* warning);
+
+/// Writes files that belong together so that they change together or not at
+/// all: each goes to a temporary file created exclusively beside its target,
+/// then all are renamed; when a rename fails, the targets renamed already get
+/// their old contents back. Throws InputError naming the file.
+void write_files_together(const std::vector<std::pair<std::string, std::string>>& files);
+
+/// Writes an export: the text at `path` and, for MOVEMASTER, its metadata at
+/// `path`.meta.json, as one pair. Returns the paths written.
+std::vector<std::string> write_export(const std::string& path, const ExportResult& exported);
+
+}  // namespace vdt::workflow

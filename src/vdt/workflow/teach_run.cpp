@@ -1,0 +1,137 @@
+#include "vdt/workflow/teach_run.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "vdt/core/units.hpp"
+#include "vdt/program/journal.hpp"
+
+namespace vdt::workflow {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+double tidy(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
+
+J vec_json(const Vector3d& v, double scale) {
+  return {tidy(v.x() * scale), tidy(v.y() * scale), tidy(v.z() * scale)};
+}
+
+J events_json(const TeachSession& session) {
+  J events = J::array();
+  for (const TeachEvent& e : session.events()) {
+    J je = {{"t", tidy(e.t)}, {"kind", e.kind}, {"objects", e.objects}, {"reason", e.reason}};
+    if (!e.cause.empty())
+      je["cause"] = e.cause;
+    if (e.samples > 1) {
+      je["samples"] = e.samples;
+      je["until"] = tidy(e.t_end);
+    }
+    events.push_back(je);
+  }
+  return events;
+}
+
+}  // namespace
+
+TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
+                          const TeachOptions& options, const TeachRunOptions& run) {
+  TeachRun out;
+  out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
+  TeachSession& session = *out.session;
+  // The journal: flushed per waypoint, so a killed session can be recovered.
+  Program header = session.program();
+  header.source = "vdt teach --input " + run.trace_name;
+  JournalWriter journal;
+  if (!run.journal_path.empty()) {
+    journal.open(run.journal_path, header);
+    session.on_waypoint = [&](const Waypoint& w) { journal.append_waypoint(w); };
+    session.on_event = [&](const GripperEvent& e) { journal.append_event(e); };
+  }
+  // Steps, sample by sample.
+  hand::TraceReader reader(in, run.trace_name, run.skip_bad_lines);
+  size_t reported = 0;
+  const auto report_skips = [&] {
+    for (; reported < reader.skipped().size(); ++reported)
+      if (run.warn)
+        run.warn(std::string("skipped ") + reader.skipped()[reported].what());
+  };
+  while (auto sample = reader.next()) {
+    session.step(*sample);
+    report_skips();
+    if (run.progress && session.counters().samples % kProgressSamples == 0)
+      run.progress(session);
+  }
+  report_skips();
+  session.on_waypoint = nullptr;
+  session.on_event = nullptr;
+  if (!run.journal_path.empty())
+    journal.close();
+  out.program = session.program();
+  out.program.source = header.source;
+  out.skipped_lines = reader.skipped().size();
+  return out;
+}
+
+TeachRun teach_from_samples(RobotModel robot, Scene scene,
+                            const std::vector<hand::HandSample>& samples,
+                            const TeachOptions& options) {
+  TeachRun out;
+  out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
+  for (const hand::HandSample& s : samples)
+    out.session->step(s);
+  out.program = out.session->program();
+  return out;
+}
+
+std::string teach_failure(const TeachSession& session) {
+  if (session.counters().bindings > 0)
+    return "";
+  char buf[160];
+  const double d = session.nearest_hand_approach();
+  if (std::isfinite(d))
+    std::snprintf(buf, sizeof buf,
+                  "the operator's hand never grasped the robot's hand (nearest approach %.1f mm)",
+                  m_to_mm(d));
+  else
+    std::snprintf(buf, sizeof buf,
+                  "the operator's hand never grasped the robot's hand (no valid sample)");
+  return buf;
+}
+
+J teach_summary_json(const TeachSession& session, size_t skipped_lines) {
+  const TeachCounters& c = session.counters();
+  J objects = J::object();
+  for (size_t i = 0; i < session.scene().objects.size(); ++i) {
+    const ObjectPlacement p = placement(session.object_pose(static_cast<int>(i)));
+    objects[session.scene().objects[i].name] = {{"position", vec_json(p.position, kMmPerM)},
+                                                {"rpy", vec_json(p.rpy, 180.0 / kPi)}};
+  }
+  J problems = J::array();
+  for (const Problem& p : session.problems())
+    problems.push_back(problem_to_json(p));
+  J summary = {{"samples", c.samples},
+               {"waypoints", c.waypoints},
+               {"grasps", c.grasps},
+               {"rejected",
+                {{"out_of_reach", c.out_of_reach},
+                 {"joint_limit", c.joint_limit},
+                 {"contact", c.contact},
+                 {"gripper_blocked", c.gripper_blocked}}},
+               {"objects", objects},
+               {"aux_captures", c.aux_captures},
+               {"dropouts", c.dropouts},
+               {"skipped_lines", skipped_lines},
+               {"bindings", c.bindings},
+               {"events", events_json(session)},
+               {"events_not_listed", session.events_dropped()},
+               {"problems", problems}};
+  if (const std::string failure = teach_failure(session); !failure.empty())
+    summary["failure"] = failure;
+  return summary;
+}
+
+}  // namespace vdt::workflow

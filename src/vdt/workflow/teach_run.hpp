@@ -1,0 +1,59 @@
+#pragma once
+/// Teaching from a hand-sensor trace, as `vdt teach`, the experiments and the
+/// window's scripted runs do it: every sample through a TeachSession, the
+/// journal appended per waypoint and event, and the summary with its events
+/// and problems.
+
+#include <functional>
+#include <istream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "vdt/hand/trace.hpp"
+#include "vdt/teach/session.hpp"
+
+namespace vdt::workflow {
+
+/// Where a teaching run writes and what it reports.
+struct TeachRunOptions {
+  std::string trace_name;       ///< the trace's file name, for messages and the program's source
+  bool skip_bad_lines = false;  ///< skip malformed trace lines (reported) instead of stopping
+  std::string journal_path;     ///< append the journal here; empty: no journal
+  std::function<void(const std::string&)> warn;       ///< a skipped line, ...; may be empty
+  std::function<void(const TeachSession&)> progress;  ///< every kProgressSamples samples
+};
+
+/// Samples between two progress calls.
+inline constexpr int kProgressSamples = 20000;
+
+/// A finished teaching run.
+struct TeachRun {
+  std::unique_ptr<TeachSession> session;  ///< the session after the last sample
+  Program program;                        ///< its program, with its source set
+  size_t skipped_lines = 0;               ///< malformed lines skipped
+};
+
+/// Teaches from the trace read from `in` (format vdt-hand-trace). Throws
+/// InputError for a malformed line (unless skipped) or a journal that cannot
+/// be written.
+TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
+                          const TeachOptions& options, const TeachRunOptions& run);
+
+/// Teaches from samples in memory (the virtual operator's).
+TeachRun teach_from_samples(RobotModel robot, Scene scene,
+                            const std::vector<hand::HandSample>& samples,
+                            const TeachOptions& options);
+
+/// Why the run failed as a teaching, or empty: "the operator's hand never
+/// grasped the robot's hand (nearest approach N mm)" when it never bound.
+std::string teach_failure(const TeachSession& session);
+
+/// `vdt teach`'s summary: samples, waypoints, grasps, rejected goals, final
+/// object poses (mm, deg), aux captures, dropouts, skipped lines, then
+/// "events" (at most the session's cap, "events_not_listed" the rest) and
+/// "problems" in `vdt verify`'s schema.
+nlohmann::ordered_json teach_summary_json(const TeachSession& session, size_t skipped_lines);
+
+}  // namespace vdt::workflow

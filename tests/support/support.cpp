@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "support/cli_runner.hpp"
+#include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+
+namespace vdt::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir(const std::string& tag) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = "vdt_test_" + std::to_string(::getpid());
+  if (info)
+    name += std::string("_") + info->test_suite_name() + "_" + info->name();
+  if (!tag.empty())
+    name += "_" + tag;
+  for (char& c : name)
+    if (c == '/')
+      c = '_';
+  path_ = fs::temp_directory_path() / name;
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+CliRun run_vdt(const std::string& args, const fs::path& dir) {
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
+}
+
+Json box_json(const std::string& name, const Vector3d& size_mm, const Vector3d& position_mm,
+              bool movable, double yaw_deg) {
+  return {{"name", name},
+          {"shape", "box"},
+          {"size", {size_mm.x(), size_mm.y(), size_mm.z()}},
+          {"position", {position_mm.x(), position_mm.y(), position_mm.z()}},
+          {"rpy", {0, 0, yaw_deg}},
+          {"movable", movable}};
+}
+
+Json scene_json(const Joints& q0, const Json& objects, const Json& goals) {
+  Json joints = Json::array();
+  for (double q : q0)
+    joints.push_back(q * 180.0 / 3.14159265358979323846);
+  return {{"format", "vdt-scene"},
+          {"version", 1},
+          {"units", {{"length", "mm"}, {"angle", "deg"}}},
+          {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
+          {"objects", objects},
+          {"goals", goals}};
+}
+
+Json on_top_of_json(const std::string& object, const std::string& support, double tolerance_mm) {
+  return {
+      {"type", "on_top_of"}, {"object", object}, {"support", support}, {"tolerance", tolerance_mm}};
+}
+
+Json open_box_json(const Vector3d& c, double inner, double wall, double height) {
+  constexpr double kFloorMm = 4;
+  const double outer = inner + 2 * wall, off = 0.5 * (inner + wall);
+  Json objects = Json::array();
+  objects.push_back(box_json("box_floor", {outer, outer, kFloorMm}, {c.x(), c.y(), 0}, false));
+  objects.push_back(
+      box_json("box_wall_w", {wall, outer, height}, {c.x() - off, c.y(), kFloorMm}, false));
+  objects.push_back(
+      box_json("box_wall_e", {wall, outer, height}, {c.x() + off, c.y(), kFloorMm}, false));
+  objects.push_back(
+      box_json("box_wall_s", {inner, wall, height}, {c.x(), c.y() - off, kFloorMm}, false));
+  objects.push_back(
+      box_json("box_wall_n", {inner, wall, height}, {c.x(), c.y() + off, kFloorMm}, false));
+  return objects;
+}
+
+Scene build_scene(const Json& json, const std::string& name) {
+  return parse_scene(json, name);
+}
+
+}  // namespace vdt::test

@@ -1,0 +1,1 @@
+vdt_add_test(workflow vdt::workflow vdt::experiment)
