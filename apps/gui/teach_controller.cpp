@@ -3,6 +3,7 @@
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/workflow/pipeline.hpp"
 
 namespace vdt::gui {
 
@@ -115,8 +116,9 @@ RobotModel TeachController::program_robot() const {
 RefineResult TeachController::refine(const RefineOptions& options) {
   const Program p = program();
   const Scene scene = program_scene();
+  const RobotModel robot = program_robot();
   RefineResult result =
-      refine_program(p, options, replay_shortcut_check(p, scene, program_robot()));
+      refine_program(p, options, workflow::shortcut_check_for(p, &scene, robot, nullptr));
   frozen_ = result.program;
   return result;
 }
@@ -131,9 +133,8 @@ ExportResult TeachController::export_to(const std::string& path, ExportFormat fo
   ExportResult result = export_program(program(), program_robot(), options);
   if (!result.ok())
     return result;
-  write_file_atomically(path, result.text);
-  if (!result.meta.empty())
-    write_file_atomically(path + ".meta.json", result.meta);
+  // The program and its metadata change together or not at all.
+  workflow::write_export(path, result);
   return result;
 }
 

@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -14,7 +15,7 @@
 #include "vdt/program/import.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/program/refine.hpp"
-#include "vdt/verify/verify.hpp"
+#include "vdt/workflow/pipeline.hpp"
 
 namespace vdt::cli {
 
@@ -97,15 +98,14 @@ void add_program_commands(CLI::App& app) {
       std::cerr << "error: " << ex->program << ": " << res.failure << "\n";
       return kExitUnreachable;
     }
-    write_file_atomically(ex->output, res.text);
+    // The program and its metadata change together or not at all.
+    workflow::write_export(ex->output, res);
     nlohmann::ordered_json report = {{"output", ex->output},
                                      {"format", ex->format},
                                      {"points", program.waypoints.size()},
                                      {"events", program.events.size()}};
-    if (!res.meta.empty()) {
-      write_file_atomically(ex->output + ".meta.json", res.meta);
+    if (!res.meta.empty())
       report["meta"] = ex->output + ".meta.json";
-    }
     print_json(report);
     return kExitOk;
   });
@@ -169,14 +169,14 @@ void add_program_commands(CLI::App& app) {
     options.tolerance_rad = deg_to_rad(rf->tolerance_deg);
     // Shortcuts are replayed against the program's scene (collisions and
     // ranges); a program without a scene gets the joint-range check only.
-    ShortcutCheck check = joint_range_check(model);
-    if (program.scene.is_object()) {
-      const Scene scene = parse_scene(program.scene, rf->program + " (embedded scene)");
-      check = replay_shortcut_check(program, scene, model);
-    } else {
-      std::cerr << "warning: " << rf->program
-                << " embeds no scene: shortcuts are checked for joint ranges only\n";
-    }
+    std::optional<Scene> scene;
+    if (program.scene.is_object())
+      scene = parse_scene(program.scene, rf->program + " (embedded scene)");
+    std::string warning;
+    const ShortcutCheck check =
+        workflow::shortcut_check_for(program, scene ? &*scene : nullptr, model, &warning);
+    if (!warning.empty())
+      std::cerr << "warning: " << rf->program << ": " << warning << "\n";
     RefineResult res = refine_program(program, options, check);
     res.program.source += "; vdt refine --tolerance-mm " + nlohmann::json(rf->tolerance_mm).dump() +
                           " --tolerance-deg " + nlohmann::json(rf->tolerance_deg).dump();

@@ -10,6 +10,7 @@
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/sim/task.hpp"
 #include "vdt/verify/verify.hpp"
 
 namespace vdt::cli {
@@ -22,20 +23,16 @@ struct VerifyCliOptions {
 };
 
 int run_verify(const VerifyCliOptions& o) {
-  const Program program = load_program(o.program);
-  // The scene: given, or the one embedded in the program.
-  const Scene scene = o.scene.empty() ? parse_scene(program.scene, o.program + " (embedded scene)")
-                                      : load_scene(o.scene);
-  const RobotModel robot = load_program_robot(program);
-  if (!program.robot_hash.empty() && program.robot_hash != robot.content_hash)
-    std::fprintf(stderr, "warning: %s was taught with robot description %s, %s is %s\n",
-                 o.program.c_str(), program.robot_hash.c_str(), robot.source_path.c_str(),
-                 robot.content_hash.c_str());
+  // The program, its scene (given, or the one embedded) and robot, hash-checked.
+  const Task task = load_task(o.program, o.scene);
+  for (const std::string& w : task.warnings)
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const Scene& scene = task_scene(task, o.program);
   VerifyOptions options;
   options.max_step = mm_to_m(o.max_step_mm);
   options.max_joint_step = deg_to_rad(o.max_joint_step_deg);
   options.penetration_tolerance = mm_to_m(o.tolerance_mm);
-  const VerifyReport report = verify_program(program, scene, robot, options);
+  const VerifyReport report = verify_program(task.program, scene, task.robot, options);
   const nlohmann::ordered_json json = report_to_json(report, scene);
   print_json(json);
   if (!o.report.empty())

@@ -15,8 +15,9 @@
 #include "vdt/render/camera.hpp"
 #include "vdt/render/renderer.hpp"
 #include "vdt/teach/session.hpp"
-#include "vdt/verify/verify.hpp"
 #include "vdt/viz/scene_draw.hpp"
+#include "vdt/workflow/pipeline.hpp"
+#include "vdt/workflow/teach_run.hpp"
 
 namespace vdt::experiment {
 
@@ -43,12 +44,11 @@ struct Taught {
 
 Taught teach(const RobotModel& robot, const Scene& scene,
              const std::vector<hand::HandSample>& trace, const TeachOptions& options) {
-  TeachSession session(robot, scene, options);
   Taught out;
   int grasps = 0, captures = 0;
   size_t events = 0;
-  for (size_t i = 0; i < trace.size(); ++i) {
-    session.step(trace[i]);
+  // The key moments, seen after each sample.
+  const auto after_step = [&](size_t i, const TeachSession& session) {
     if (session.counters().grasps > grasps)
       out.grasp_samples.push_back(static_cast<int>(i));
     if (session.counters().aux_captures > captures)
@@ -59,11 +59,13 @@ Taught teach(const RobotModel& robot, const Scene& scene,
         out.release_samples.push_back(static_cast<int>(i));
     grasps = session.counters().grasps;
     captures = session.counters().aux_captures;
-  }
-  out.program = session.program();
-  out.counters = session.counters();
+  };
+  const workflow::TeachRun run =
+      workflow::teach_from_samples(robot, scene, trace, options, after_step);
+  out.program = run.program;
+  out.counters = run.session->counters();
   for (size_t i = 0; i < scene.objects.size(); ++i)
-    out.final_poses.push_back(session.object_pose(static_cast<int>(i)));
+    out.final_poses.push_back(run.session->object_pose(static_cast<int>(i)));
   return out;
 }
 
@@ -239,25 +241,21 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
         "vdt experiment " + std::to_string(opt.experiment) + " trial " + std::to_string(k + 1);
     save_program((dir / "program.json").string(), taught.program);
 
-    // 3. Refinement, shortcuts replayed against the scene.
-    const RefineResult refined = refine_program(
-        taught.program, RefineOptions{}, replay_shortcut_check(taught.program, scene, robot));
+    // 3-5. Refinement (shortcuts replayed in the scene), verification of the
+    // refined program, and the program for the real robot: the pipeline every
+    // client runs (workflow/pipeline.hpp).
+    const workflow::PipelineResult pipeline =
+        workflow::refine_verify_export(taught.program, scene, robot);
+    const RefineResult& refined = pipeline.refined;
+    const VerifyReport& report = pipeline.report;
+    const ExportResult& ex = pipeline.exported;
     save_program((dir / "refined.json").string(), refined.program);
-
-    // 4. Verification of the refined program.
-    const VerifyReport report = verify_program(refined.program, scene, robot);
     const J report_json = report_to_json(report, scene);
     write_file_atomically((dir / "verify.json").string(), report_json.dump(2) + "\n");
     const bool ok = report.ok();
     success += ok;
-
-    // 5. The program for the real robot.
-    ExportOptions eo;
-    const ExportResult ex = export_program(refined.program, robot, eo);
-    if (ex.ok()) {
-      write_file_atomically((dir / "program.txt").string(), ex.text);
-      write_file_atomically((dir / "program.txt.meta.json").string(), ex.meta);
-    }
+    if (ex.ok())
+      workflow::write_export((dir / "program.txt").string(), ex);
 
     J result = {
         {"trial", k + 1},

@@ -104,30 +104,33 @@ bool TeachSession::motion_free(const Joints& q_to) {
   // every step's collisions become problems.
   const Joints q_from = state_.q;
   const double tolerance = kMotionToleranceShare * options_.penetration_tolerance;
-  bool free = true;
-  for_each_motion_step(
-      robot_, q_from, q_to, Motion::Joint, options_.motion, [&](const Joints& q, double s) {
-        if (options_.contacts && s >= 1.0)
-          return true;
-        forward_kinematics(robot_, q, state_.gripper.travel, frames_);
-        world_->set_robot(frames_);
-        pose_held_object();
-        if (!options_.contacts) {
-          collisions_.check(*world_, *rules_, state_.gripper.held, options_.penetration_tolerance,
-                            state_.t, static_cast<int>(program_.waypoints.size()), problems_);
-          return true;
-        }
-        ContactPair pair;
-        Vector3d push;
-        double depth = 0;
-        if (rules_->deepest_penetration(*world_, state_.gripper.held, &pair, &push, &depth) &&
-            depth > tolerance) {
-          last_pair_ = pair;
-          free = false;
-        }
-        return free;
-      });
-  apply(q_from);
+  const int next_waypoint = static_cast<int>(program_.waypoints.size());
+  bool free = true, posed = false;
+  const auto visit = [&](const Joints& q, double s) {
+    if (options_.contacts && s >= 1.0)
+      return true;
+    posed = true;
+    forward_kinematics(robot_, q, state_.gripper.travel, frames_);
+    world_->set_robot(frames_);
+    pose_held_object();
+    if (!options_.contacts) {
+      collisions_.check(*world_, *rules_, state_.gripper.held, options_.penetration_tolerance,
+                        state_.t, next_waypoint, problems_);
+      return true;
+    }
+    ContactPair pair;
+    Vector3d push;
+    double depth = 0;
+    if (rules_->deepest_penetration(*world_, state_.gripper.held, &pair, &push, &depth) &&
+        depth > tolerance) {
+      last_pair_ = pair;
+      free = false;
+    }
+    return free;
+  };
+  for_each_motion_step(robot_, q_from, q_to, Motion::Joint, options_.motion, visit);
+  if (posed)
+    apply(q_from);
   return free;
 }
 

@@ -80,7 +80,8 @@ struct Replay {
            {},
            failure->excess(),
            "straight line leaves the reach: " + failure->message(cell.robot())});
-    cell.pose(w.q);
+    // The events act at the waypoint's joints (the world is posed at the last step).
+    cell.q = w.q;
   }
 
   // The events at one waypoint; a GO is checked where the fingers opened to.

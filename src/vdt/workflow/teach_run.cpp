@@ -78,11 +78,14 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
 
 TeachRun teach_from_samples(RobotModel robot, Scene scene,
                             const std::vector<hand::HandSample>& samples,
-                            const TeachOptions& options) {
+                            const TeachOptions& options, const AfterStep& after_step) {
   TeachRun out;
   out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
-  for (const hand::HandSample& s : samples)
-    out.session->step(s);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    out.session->step(samples[i]);
+    if (after_step)
+      after_step(i, *out.session);
+  }
   out.program = out.session->program();
   return out;
 }

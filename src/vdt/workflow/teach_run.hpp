@@ -41,10 +41,13 @@ struct TeachRun {
 TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
                           const TeachOptions& options, const TeachRunOptions& run);
 
+/// Called after each sample with its index and the session.
+using AfterStep = std::function<void(size_t, const TeachSession&)>;
+
 /// Teaches from samples in memory (the virtual operator's).
 TeachRun teach_from_samples(RobotModel robot, Scene scene,
                             const std::vector<hand::HandSample>& samples,
-                            const TeachOptions& options);
+                            const TeachOptions& options, const AfterStep& after_step = {});
 
 /// Why the run failed as a teaching, or empty: "the operator's hand never
 /// grasped the robot's hand (nearest approach N mm)" when it never bound.
