@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/render/renderer.hpp"
 
@@ -133,7 +134,7 @@ GuiApp::GuiApp(const GuiOptions& options)
   // The window with an OpenGL 3.3 core context.
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit())
-    throw std::runtime_error("cannot initialise GLFW (no display?): " + g_glfw_error);
+    throw EnvironmentError("cannot initialise GLFW (no display?): " + g_glfw_error);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -143,7 +144,7 @@ GuiApp::GuiApp(const GuiOptions& options)
   window_ = glfwCreateWindow(options_.width, options_.height, title.c_str(), nullptr, nullptr);
   if (!window_) {
     glfwTerminate();
-    throw std::runtime_error("cannot open an OpenGL 3.3 core window: " + g_glfw_error);
+    throw EnvironmentError("cannot open an OpenGL 3.3 core window: " + g_glfw_error);
   }
   glfwMakeContextCurrent(window_);
   keep_gl_drivers_loaded();

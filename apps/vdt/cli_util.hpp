@@ -15,6 +15,7 @@ enum ExitCode : int {
   kExitFailed = 1,       ///< the check ran and something failed (e.g. verification)
   kExitBadInput = 2,     ///< bad arguments or a bad input file
   kExitUnreachable = 3,  ///< a pose the robot cannot take
+  kExitEnvironment = 4,  ///< the machine lacks something (EGL / GL display)
 };
 
 /// The action a subcommand runs after parsing; returns the exit code.

@@ -6,6 +6,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
 
 #ifndef VDT_VERSION
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
   } catch (const vdt::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const vdt::EnvironmentError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitEnvironment;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

@@ -196,6 +196,63 @@ std::string experiment_scene_path(int n) {
   return (data.parent_path() / "scenes" / ("experiment" + std::to_string(n) + ".json")).string();
 }
 
+namespace {
+
+// summary.md, for a person: the summary's figures beside the paper's.
+std::string summary_markdown(const ExperimentOptions& opt, const std::string& scene_path,
+                             const J& summary, const J& goals,
+                             const std::vector<std::string>& pictures) {
+  const int success = summary["success"].get<int>();
+  const int inserted_aux = opt.experiment == 3 ? summary["inserted"]["aux_lines"].get<int>() : 0;
+  const int inserted_no_aux =
+      opt.experiment == 3 ? summary["inserted"]["no_aux_lines"].get<int>() : 0;
+  std::ostringstream md;
+  md << "# Experiment " << opt.experiment << "\n\n";
+  md << "Scene `" << scene_path << "`, " << opt.trials << " trials, seeds " << opt.seed << ".."
+     << opt.seed + opt.trials - 1
+     << ". Each trial: virtual operator trace, teaching with the One Euro "
+     << "filter, refinement, verification of the refined program, MOVEMASTER export (files in "
+        "trialN/).\n\n";
+  md << "Goals met (verification of the refined program) in **" << success << " of " << opt.trials
+     << "** trials.\n\n";
+  if (opt.experiment == 1) {
+    md << "| goal | mean error (mm) | largest (mm) |\n|---|---|---|\n";
+    for (const auto& g : goals)
+      md << "| " << g["object"].get<std::string>() << " on its support, off centre | " << g["mean"]
+         << " | " << g["max"] << " |\n";
+    md << "\nThe paper reports the task done (Fig. 8) without placement errors.\n";
+  }
+  if (opt.experiment == 2) {
+    const auto& gm = summary["gap_mm"];
+    md << "| gap to | paper (by eye) | ours, by eye (no contacts): mean / largest | ours, contact "
+          "constraints: "
+          "mean / largest |\n|---|---|---|---|\n";
+    for (const auto& [name, paper] : gm["paper"].items())
+      md << "| " << name << " | " << paper << " mm | " << gm["vision_only"][name]["mean"] << " / "
+         << gm["vision_only"][name]["max"] << " mm | " << gm["contact"][name]["mean"] << " / "
+         << gm["contact"][name]["max"] << " mm |\n";
+    md << "\nGaps are the distance between the pole and each plate at the end (magnitudes; an "
+          "overlap counts "
+          "by its depth). Goal: mean of at most 0.1 mm with contact constraints.\n";
+  }
+  if (opt.experiment == 3) {
+    md << "| | inserted |\n|---|---|\n| with auxiliary lines | " << inserted_aux << " of "
+       << opt.trials << " |\n| without (same traces) | " << inserted_no_aux << " of " << opt.trials
+       << " |\n";
+    md << "\nThe paper shows the insertion succeeding with auxiliary lines (Fig. 10).\n";
+  }
+  if (!pictures.empty()) {
+    md << "\n## Storyboard (trial 1)\n\n";
+    for (const std::string& p : pictures) {
+      const std::string file = p.substr(0, p.find(':'));
+      md << "- " << p.substr(p.find(':') + 2) << ": ![](" << file << ")\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace
+
 nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
   if (opt.experiment < 1 || opt.experiment > 3)
     throw InputError({"", 0, "experiment"},
@@ -341,50 +398,8 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
   summary["pictures"] = pictures;
   write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
 
-  // summary.md, for a person.
-  std::ostringstream md;
-  md << "# Experiment " << opt.experiment << "\n\n";
-  md << "Scene `" << scene_path << "`, " << opt.trials << " trials, seeds " << opt.seed << ".."
-     << opt.seed + opt.trials - 1
-     << ". Each trial: virtual operator trace, teaching with the One Euro "
-     << "filter, refinement, verification of the refined program, MOVEMASTER export (files in "
-        "trialN/).\n\n";
-  md << "Goals met (verification of the refined program) in **" << success << " of " << opt.trials
-     << "** trials.\n\n";
-  if (opt.experiment == 1) {
-    md << "| goal | mean error (mm) | largest (mm) |\n|---|---|---|\n";
-    for (const auto& g : goals)
-      md << "| " << g["object"].get<std::string>() << " on its support, off centre | " << g["mean"]
-         << " | " << g["max"] << " |\n";
-    md << "\nThe paper reports the task done (Fig. 8) without placement errors.\n";
-  }
-  if (opt.experiment == 2) {
-    const auto& gm = summary["gap_mm"];
-    md << "| gap to | paper (by eye) | ours, by eye (no contacts): mean / largest | ours, contact "
-          "constraints: "
-          "mean / largest |\n|---|---|---|---|\n";
-    for (const auto& [name, paper] : gm["paper"].items())
-      md << "| " << name << " | " << paper << " mm | " << gm["vision_only"][name]["mean"] << " / "
-         << gm["vision_only"][name]["max"] << " mm | " << gm["contact"][name]["mean"] << " / "
-         << gm["contact"][name]["max"] << " mm |\n";
-    md << "\nGaps are the distance between the pole and each plate at the end (magnitudes; an "
-          "overlap counts "
-          "by its depth). Goal: mean of at most 0.1 mm with contact constraints.\n";
-  }
-  if (opt.experiment == 3) {
-    md << "| | inserted |\n|---|---|\n| with auxiliary lines | " << inserted_aux << " of "
-       << opt.trials << " |\n| without (same traces) | " << inserted_no_aux << " of " << opt.trials
-       << " |\n";
-    md << "\nThe paper shows the insertion succeeding with auxiliary lines (Fig. 10).\n";
-  }
-  if (!pictures.empty()) {
-    md << "\n## Storyboard (trial 1)\n\n";
-    for (const std::string& p : pictures) {
-      const std::string file = p.substr(0, p.find(':'));
-      md << "- " << p.substr(p.find(':') + 2) << ": ![](" << file << ")\n";
-    }
-  }
-  write_file_atomically((out / "summary.md").string(), md.str());
+  write_file_atomically((out / "summary.md").string(),
+                        summary_markdown(opt, scene_path, summary, goals, pictures));
   return summary;
 }
 

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "vdt/core/environment_error.hpp"
 #include "vdt/render/renderer.hpp"
 
 namespace vdt::render {
@@ -60,8 +61,8 @@ std::string egl_error_name(EGLint code) {
 
 // Throws "EGL: <call> failed (<code>)" with the current EGL error.
 [[noreturn]] void throw_egl_error(const std::string& call, const std::string& detail = "") {
-  throw std::runtime_error("EGL: " + call + " failed (" + egl_error_name(eglGetError()) + ")" +
-                           (detail.empty() ? "" : ": " + detail));
+  throw EnvironmentError("EGL: " + call + " failed (" + egl_error_name(eglGetError()) + ")" +
+                         (detail.empty() ? "" : ": " + detail));
 }
 
 // True when the space-separated extension string lists `name`.
@@ -140,7 +141,7 @@ HeadlessContext::HeadlessContext() : state_(std::make_unique<State>()) {
     state_->platform = "default";
   }
   if (display == EGL_NO_DISPLAY) {
-    throw std::runtime_error("EGL: no display could be initialised: " + failure);
+    throw EnvironmentError("EGL: no display could be initialised: " + failure);
   }
   state_->display = display;
 
@@ -151,7 +152,7 @@ HeadlessContext::HeadlessContext() : state_(std::make_unique<State>()) {
     }
     const char* display_extensions = eglQueryString(display, EGL_EXTENSIONS);
     if (!has_extension(display_extensions, "EGL_KHR_surfaceless_context")) {
-      throw std::runtime_error("EGL: the display lacks EGL_KHR_surfaceless_context");
+      throw EnvironmentError("EGL: the display lacks EGL_KHR_surfaceless_context");
     }
 
     // A config is needed unless EGL_KHR_no_config_context says otherwise.
@@ -164,7 +165,7 @@ HeadlessContext::HeadlessContext() : state_(std::make_unique<State>()) {
         throw_egl_error("eglChooseConfig");
       }
       if (config_count == 0) {
-        throw std::runtime_error("EGL: eglChooseConfig found no OpenGL config");
+        throw EnvironmentError("EGL: eglChooseConfig found no OpenGL config");
       }
     }
 

@@ -1,0 +1,54 @@
+// The shared checks: one table of problem kinds used both ways; drops,
+// floating parts and unmet goals in verify's schema.
+
+#include "vdt/sim/checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/scene_builder.hpp"
+
+namespace vdt {
+namespace {
+
+TEST(Checks, ProblemKindsRoundTripThroughTheirNames) {
+  for (ProblemKind k :
+       {ProblemKind::JointLimit, ProblemKind::Unreachable, ProblemKind::Collision,
+        ProblemKind::Dropped, ProblemKind::Floating, ProblemKind::Grasp, ProblemKind::GoalUnmet}) {
+    ProblemKind back = ProblemKind::Collision;
+    ASSERT_TRUE(problem_kind_from_string(to_string(k), &back)) << to_string(k);
+    EXPECT_EQ(back, k);
+  }
+  ProblemKind k;
+  EXPECT_FALSE(problem_kind_from_string("collided", &k));
+  EXPECT_EQ(to_string(GoalType::OnTopOf), "on_top_of");
+}
+
+TEST(Checks, FloatingDroppedAndUnmetGoalsAreProblems) {
+  const RobotModel robot = load_robot_model("rv-m1");
+  Json objects = Json::array({test::box_json("a", {30, 30, 30}, {0, 300, 0}, true),
+                              test::box_json("b", {20, 20, 20}, {100, 300, 0}, true)});
+  const Scene scene = test::build_scene(
+      test::scene_json(Joints{}, objects, Json::array({test::on_top_of_json("b", "a", 2)})));
+  CollisionWorld world(robot, scene.objects);
+  EXPECT_TRUE(floating_problems(scene, world, -1, 0, 0, kRestingTolerance).empty());
+  // b lifted 10 mm: floating, and not on a.
+  Isometry3d X = world.pose(world.object_body(1));
+  X.translation().z() += 0.010;
+  world.set_pose(world.object_body(1), X);
+  const auto floating = floating_problems(scene, world, -1, 1.0, 3, kRestingTolerance);
+  ASSERT_EQ(floating.size(), 1u);
+  EXPECT_EQ(floating[0].parts[0], "b");
+  EXPECT_EQ(problem_to_json(floating[0])["kind"], "floating");
+  const auto unmet = unmet_goal_problems(check_goals(scene, world), 1.0, 3);
+  ASSERT_EQ(unmet.size(), 1u);
+  EXPECT_EQ(problem_to_json(unmet[0])["kind"], "goal_unmet");
+  // A 10 mm fall outside a hole is a drop; 3 mm is not.
+  Problem p;
+  EXPECT_TRUE(dropped_problem(scene, Release{1, 0.010, false}, 0, 0, kDropTolerance, &p));
+  EXPECT_EQ(p.kind, ProblemKind::Dropped);
+  EXPECT_FALSE(dropped_problem(scene, Release{1, 0.003, false}, 0, 0, kDropTolerance, &p));
+  EXPECT_FALSE(dropped_problem(scene, Release{1, 0.010, true}, 0, 0, kDropTolerance, &p));
+}
+
+}  // namespace
+}  // namespace vdt
