@@ -191,13 +191,14 @@ void TeachSession::step(const hand::HandSample& sample) {
 }
 
 void TeachSession::bind_or_unbind() {
-  const AlignedBox3d palm = hand::palm_box_world(state_.hand);
-  const AlignedBox3d& robot_hand = world_->aabb(robot_.hand_index);
-  nearest_approach_ =
-      std::min(nearest_approach_, std::sqrt(palm.squaredExteriorDistance(robot_hand)));
-  if (!state_.bound && state_.gesture == hand::Gesture::Grasp) {
-    // Paper section 3.2: the palm's box touches the robot hand's box.
-    if (palm.intersects(robot_hand)) {
+  if (!state_.bound) {
+    // Paper section 3.2: binding needs the palm's box to touch the robot
+    // hand's box; the nearest approach is kept for the summary.
+    const AlignedBox3d palm = hand::palm_box_world(state_.hand);
+    const AlignedBox3d& robot_hand = world_->aabb(robot_.hand_index);
+    nearest_approach_ =
+        std::min(nearest_approach_, std::sqrt(palm.squaredExteriorDistance(robot_hand)));
+    if (state_.gesture == hand::Gesture::Grasp && palm.intersects(robot_hand)) {
       state_.bound = true;
       state_.X_PT = state_.X_WP.inverse() * frames_.X_WT;
       ++counters_.bindings;
