@@ -300,5 +300,24 @@ TEST_F(Session, ScenesOverlappingAtTheStartAreRefused) {
   }
 }
 
+TEST_F(Session, AGapInTheSamplesRestartsTheFilter) {
+  TeachOptions options;
+  options.filter = true;
+  auto session = make(scene_json(Json::array()), options);
+  hand::HandSample s;
+  s.flex_count = 5;
+  s.X_WP = make_pose(Vector3d(0.2, 0, 0.1));
+  for (int i = 0; i < 10; ++i, s.t += 0.01)
+    session->step(s);
+  // A jump after a short gap is smoothed; after a gap over 0.25 s it is taken as is.
+  s.X_WP.translation().x() = 0.3;
+  session->step(s);
+  EXPECT_LT(session->state().X_WP.translation().x(), 0.29);
+  s.t += options.filter_reset_gap + 0.01;
+  s.X_WP.translation().x() = 0.35;
+  session->step(s);
+  EXPECT_DOUBLE_EQ(session->state().X_WP.translation().x(), 0.35);
+}
+
 }  // namespace
 }  // namespace vdt

@@ -22,7 +22,7 @@ constexpr int kVersion = 1;
 // are normalised (files written with 9 decimals are within 1e-8).
 constexpr double kQuaternionNormTolerance = 0.05;
 // Sample lines are about 200 bytes; anything much longer is not a trace.
-constexpr size_t kMaxLineBytes = 64 * 1024;
+constexpr size_t kMaxLineBytes = kMaxTraceLineBytes;
 constexpr const char* kKeyGripClose = "grip_close";
 constexpr const char* kKeyGripOpen = "grip_open";
 
@@ -151,6 +151,57 @@ double HandSample::joint_flex(int finger, int joint) const {
   return 0.0;
 }
 
+// ---------------------------------------------------------------- one line
+
+TraceHeader parse_trace_header(const std::string& text, const InputLocation& where) {
+  if (text.size() > kMaxLineBytes)
+    throw InputError(where, "header line too long");
+  const Json json = parse_line(text, where);
+  const JsonReader header(json, where);
+
+  // Format name and version first: they say whether the rest can be read.
+  const std::string format = header.string("format");
+  if (format != kFormat)
+    header.fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"");
+  const Json& version = header.raw("version");
+  if (!(version.is_number_integer() && version == kVersion))
+    header.fail("version", "unsupported version " + describe_json(version) + ", expected " +
+                               std::to_string(kVersion));
+  check_units(header, "mm", "deg");
+  TraceHeader out;
+  out.source = header.string_or("source", "");
+  out.scene = header.string_or("scene", "");
+  header.finish();
+  return out;
+}
+
+HandSample parse_trace_sample(const std::string& text, const InputLocation& where,
+                              std::string* token) {
+  if (is_blank(text))
+    throw InputError(where, "blank line");
+  if (text.size() > kMaxLineBytes)
+    throw InputError(where, "line too long (" + std::to_string(text.size()) + " bytes)");
+  const Json json = parse_line(text, where);
+  const JsonReader sample(json, where);
+
+  HandSample s;
+  s.t = sample.number("t");
+  s.valid = sample.boolean_or("valid", true);
+
+  // A valid sample needs palm and flex; an invalid one may omit them, and
+  // values it does carry are checked for shape only, then dropped.
+  if (s.valid || sample.has("palm"))
+    s.X_WP = read_palm(sample, s.valid);
+  if (s.valid || sample.has("flex"))
+    read_flex(sample, s.valid, s);
+  read_keys(sample, s);
+  // A stream sample may carry the session's token; a trace line may not.
+  if (token != nullptr)
+    *token = sample.string_or("token", "");
+  sample.finish();
+  return s;
+}
+
 // ---------------------------------------------------------------- reading
 
 TraceReader::TraceReader(std::istream& in, std::string name, bool skip_bad_lines)
@@ -174,51 +225,16 @@ bool TraceReader::read_line() {
 void TraceReader::read_header() {
   if (!read_line())
     throw InputError({name_, 1, ""}, "empty trace: missing the header line");
-  const InputLocation where{name_, line_, ""};
-  if (text_.size() > kMaxLineBytes)
-    throw InputError(where, "header line too long");
-  const Json json = parse_line(text_, where);
-  const JsonReader header(json, where);
-
-  // Format name and version first: they say whether the rest can be read.
-  const std::string format = header.string("format");
-  if (format != kFormat)
-    header.fail("format", "expected \"" + std::string(kFormat) + "\", got \"" + format + "\"");
-  const Json& version = header.raw("version");
-  if (!(version.is_number_integer() && version == kVersion))
-    header.fail("version", "unsupported version " + describe_json(version) + ", expected " +
-                               std::to_string(kVersion));
-  check_units(header, "mm", "deg");
-  header_.source = header.string_or("source", "");
-  header_.scene = header.string_or("scene", "");
-  header.finish();
+  header_ = parse_trace_header(text_, {name_, line_, ""});
 }
 
 HandSample TraceReader::parse_sample() const {
   const InputLocation where{name_, line_, ""};
-  if (is_blank(text_))
-    throw InputError(where, "blank line");
-  if (text_.size() > kMaxLineBytes)
-    throw InputError(where, "line too long (" + std::to_string(text_.size()) + " bytes)");
-  const Json json = parse_line(text_, where);
-  const JsonReader sample(json, where);
-
-  HandSample s;
-  s.t = sample.number("t");
-  s.valid = sample.boolean_or("valid", true);
-
-  // A valid sample needs palm and flex; an invalid one may omit them, and
-  // values it does carry are checked for shape only, then dropped.
-  if (s.valid || sample.has("palm"))
-    s.X_WP = read_palm(sample, s.valid);
-  if (s.valid || sample.has("flex"))
-    read_flex(sample, s.valid, s);
-  read_keys(sample, s);
-  sample.finish();
-
+  HandSample s = parse_trace_sample(text_, where);
   if (has_previous_ && !(s.t > previous_t_))
-    sample.fail("t", "time " + show(s.t) + " s is not after the previous sample's " +
-                         show(previous_t_) + " s");
+    throw InputError(
+        {name_, line_, "t"},
+        "time " + show(s.t) + " s is not after the previous sample's " + show(previous_t_) + " s");
   return s;
 }
 

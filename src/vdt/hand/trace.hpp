@@ -4,6 +4,7 @@
 /// Files hold millimetres; a HandSample holds metres, radians and seconds.
 
 #include <array>
+#include <cstddef>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -43,6 +44,21 @@ struct TraceHeader {
   std::string source;  ///< what produced the trace (device, tool); empty: absent
   std::string scene;   ///< scene the trace was recorded in; empty: absent
 };
+
+/// The longest line a trace may hold, and the largest stream message [bytes].
+inline constexpr size_t kMaxTraceLineBytes = 64 * 1024;
+
+/// Parses and checks a header line (`text` without its line ending). Throws
+/// InputError at `where` (file and line) naming the field.
+TraceHeader parse_trace_header(const std::string& text, const InputLocation& where);
+
+/// Parses and checks one sample line (`text` without its line ending); the
+/// time order against earlier samples is the caller's. When `token` is not
+/// null the optional string field "token" (of a stream sample) is accepted and
+/// stored there ("" when absent); otherwise it is an unknown field. Throws
+/// InputError at `where` naming the field.
+HandSample parse_trace_sample(const std::string& text, const InputLocation& where,
+                              std::string* token = nullptr);
 
 /// Reads a trace from a stream line by line. The header is read and checked
 /// by the constructor (a bad header always throws InputError). Each error

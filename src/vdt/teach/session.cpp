@@ -117,6 +117,9 @@ void TeachSession::step(const hand::HandSample& sample) {
     return;
   }
   state_.sensor_valid = true;
+  // A long gap since the last valid sample restarts the filter.
+  if (options_.filter && sample.t - last_valid_t_ > options_.filter_reset_gap)
+    filter_.reset();
   last_valid_t_ = sample.t;
 
   // Step 1: pose the operator's hand (filtered palm when asked).

@@ -1,0 +1,98 @@
+#pragma once
+/// The hand-sample stream (format "vdt-hand-stream", version 1, described in
+/// docs/hand.md): one `vdt-hand-trace` sample line per UDP datagram or
+/// WebSocket text message, with an optional "token" field. This header holds
+/// the pure part: from a message's bytes to a sample or the reason it is
+/// dropped, and the time and token rules of a stream. No sockets, no clock.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "vdt/hand/trace.hpp"
+
+namespace vdt::hand {
+
+/// Why a stream message was not used.
+enum class DropReason {
+  None,       ///< not dropped
+  Malformed,  ///< not a valid trace sample line (or a bad trace header)
+  Late,       ///< t before the last used sample's
+  Duplicate,  ///< t equal to the last used sample's
+  Oversize,   ///< longer than the trace format's 64 KiB line limit
+  Token,      ///< missing or wrong token while a token is required
+};
+/// Number of DropReason values other than None.
+inline constexpr int kDropReasonCount = 5;
+
+/// Name of a reason as in summaries: "malformed", "late", "duplicate",
+/// "oversize", "token" ("none" for None).
+const char* drop_reason_name(DropReason reason);
+
+/// What one message holds, before any time rule.
+struct StreamMessage {
+  enum class Kind {
+    Sample,  ///< a sample line: `sample` and `token` are set
+    Header,  ///< a valid trace header line (optional first message)
+    Drop,    ///< unusable: `reason` (Malformed or Oversize) and `detail`
+  };
+  Kind kind = Kind::Drop;
+  HandSample sample;
+  std::string token;  ///< the sample's "token" field; empty when absent
+  DropReason reason = DropReason::None;
+  std::string detail;  ///< the parser's message for a drop
+};
+
+/// Parses one message. One trailing "\n" or "\r\n" is allowed. A message over
+/// kMaxTraceLineBytes is Oversize; anything that is neither a valid sample line
+/// nor a valid trace header is Malformed. Never throws for any input bytes.
+StreamMessage parse_stream_message(std::string_view bytes);
+
+/// Counts of dropped messages, indexed by DropReason (None unused).
+struct StreamDrops {
+  std::array<std::uint64_t, kDropReasonCount + 1> count{};
+  std::uint64_t& operator[](DropReason r) { return count[static_cast<size_t>(r)]; }
+  std::uint64_t operator[](DropReason r) const { return count[static_cast<size_t>(r)]; }
+  /// Sum over all reasons.
+  std::uint64_t total() const;
+};
+
+/// The rules of one stream: parse each message, check the token when one is
+/// required, and use samples in device time only (a sample older than the
+/// last used one is Late, an equal t is Duplicate). Counts everything.
+class StreamGate {
+ public:
+  /// `token` empty: samples need no token (and any token they carry is
+  /// ignored); otherwise only samples whose "token" equals it are used.
+  explicit StreamGate(std::string token = "");
+
+  /// The sample to use, or nullopt (a header, or a drop: see last_drop()).
+  std::optional<HandSample> accept(std::string_view bytes);
+
+  /// Messages seen, including headers and drops.
+  std::uint64_t received() const { return received_; }
+  /// Samples passed on.
+  std::uint64_t used() const { return used_; }
+  /// Drop counts by reason.
+  const StreamDrops& drops() const { return drops_; }
+  /// Reason and message of the last drop (None before any).
+  DropReason last_drop() const { return last_drop_; }
+  const std::string& last_drop_detail() const { return last_drop_detail_; }
+  /// Time of the last used sample [s]; nullopt before any.
+  std::optional<double> last_t() const { return last_t_; }
+
+ private:
+  std::optional<HandSample> drop(DropReason reason, std::string detail);
+
+  std::string token_;
+  std::uint64_t received_ = 0;
+  std::uint64_t used_ = 0;
+  StreamDrops drops_;
+  DropReason last_drop_ = DropReason::None;
+  std::string last_drop_detail_;
+  std::optional<double> last_t_;
+};
+
+}  // namespace vdt::hand

@@ -1,0 +1,104 @@
+// stream_trace (declared in sample_source.hpp): a trace file sent as a device
+// would send it, one datagram per sample at its time.
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "vdt/hand/sample_source.hpp"
+
+namespace vdt::hand {
+
+namespace {
+
+// The gap put between two passes of a looped trace when it has a single
+// sample [s] (otherwise its last sample period is used).
+constexpr double kSingleSampleLoopGap = 1.0 / 60.0;
+
+struct TraceLines {
+  std::string header;
+  std::vector<std::string> lines;  // sample lines as written
+  std::vector<HandSample> samples;
+};
+
+// Reads the trace with the trace parser, keeping each line's bytes.
+TraceLines read_lines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError({path, 0, ""}, "cannot open file");
+  TraceLines out;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r')
+      text.pop_back();
+    if (line == 1) {
+      parse_trace_header(text, {path, line, ""});
+      out.header = text;
+      continue;
+    }
+    HandSample s = parse_trace_sample(text, {path, line, ""});
+    if (!out.samples.empty() && !(s.t > out.samples.back().t))
+      throw InputError({path, line, "t"}, "time is not after the previous sample's");
+    out.samples.push_back(s);
+    out.lines.push_back(text);
+  }
+  if (line == 0)
+    throw InputError({path, 1, ""}, "empty trace: missing the header line");
+  return out;
+}
+
+}  // namespace
+
+StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double rate, bool loop,
+                              const std::atomic<bool>* stop) {
+  if (!(rate > 0))
+    throw std::invalid_argument("stream_trace: rate must be positive, got " + std::to_string(rate));
+  const TraceLines trace = read_lines(path);
+  StreamSendResult result;
+  sender.send(trace.header);
+  if (trace.samples.empty())
+    return result;
+
+  // Times of a later pass are shifted by the trace's length plus one period.
+  const double t0 = trace.samples.front().t;
+  const size_t n = trace.samples.size();
+  const double period =
+      n > 1 ? trace.samples[n - 1].t - trace.samples[n - 2].t : kSingleSampleLoopGap;
+  const double pass_length = trace.samples.back().t - t0 + period;
+  const auto start = LiveClock::now();
+  std::ostringstream line;
+  TraceWriter writer(line);
+  writer.write_header();
+  for (int pass = 0; pass == 0 || loop; ++pass) {
+    for (size_t i = 0; i < n; ++i) {
+      if (stop != nullptr && stop->load())
+        return result;
+      const double t = trace.samples[i].t + pass * pass_length;
+      std::this_thread::sleep_until(start + std::chrono::duration_cast<LiveClock::duration>(
+                                                std::chrono::duration<double>((t - t0) / rate)));
+      // The first pass sends the bytes of the file; later ones re-written.
+      std::string bytes = trace.lines[i];
+      if (pass > 0) {
+        HandSample s = trace.samples[i];
+        s.t = t;
+        line.str("");
+        writer.write(s);
+        bytes = line.str();
+        bytes.pop_back();
+      }
+      if (sender.send(bytes))
+        ++result.datagrams;
+      else
+        ++result.failed;
+      result.duration_s = t - t0;
+    }
+  }
+  return result;
+}
+
+}  // namespace vdt::hand
