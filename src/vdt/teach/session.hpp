@@ -27,15 +27,15 @@ struct TeachOptions {
   hand::GestureParams gesture;           ///< grasp / open thresholds on the mean flex
   bool filter = false;                   ///< One Euro filter on the palm pose
   hand::PoseFilterParams filter_params;  ///< its parameters
+  double grip_speed = 0.040;             ///< closing and opening speed of the gripper [m/s]
+  double dropout_hold = 0.5;             ///< keep the binding this long through a dropout [s]
+  bool contacts = true;                  ///< contact constraints; off: parts may pass through
+  double contact_resolution = 1e-6;      ///< how close to first contact a cut motion stops [m]
+  AuxLineOptions aux;                    ///< auxiliary-line constraints (paper section 3.5)
   /// A gap between two valid samples longer than this restarts the filter, so
   /// that a stalled live stream does not drag the palm on its return [s]
   /// (vdt-hand-stream rule, docs/hand.md).
   double filter_reset_gap = 0.25;
-  double grip_speed = 0.040;         ///< closing and opening speed of the gripper [m/s]
-  double dropout_hold = 0.5;         ///< keep the binding this long through a dropout [s]
-  bool contacts = true;              ///< contact constraints; off: parts may pass through
-  double contact_resolution = 1e-6;  ///< how close to first contact a cut motion stops [m]
-  AuxLineOptions aux;                ///< auxiliary-line constraints (paper section 3.5)
 };
 
 /// Why a sample's goal was not (fully) followed.
