@@ -4,7 +4,6 @@
 #include <netdb.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <spnav.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -21,6 +20,9 @@
 #include <vector>
 
 #include "vdt/core/error.hpp"
+
+// Last: libspnav pulls in Xlib, whose macros (None, Bool) clash with C++ names.
+#include <spnav.h>
 
 namespace vdt::hand {
 

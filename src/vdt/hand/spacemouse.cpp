@@ -1,9 +1,10 @@
 #include "vdt/hand/spacemouse.hpp"
 
-#include <spnav.h>
-
 #include <stdexcept>
 #include <string>
+
+// Last: libspnav pulls in Xlib, whose macros (None, Bool) clash with C++ names.
+#include <spnav.h>
 
 namespace vdt::hand {
 
