@@ -21,4 +21,6 @@ target_link_libraries(vdt PRIVATE vdt::viz)
 # The teaching window: vdt gui.
 target_sources(vdt PRIVATE cmd_gui.cpp)
 target_link_libraries(vdt PRIVATE vdt::gui)
+# Live input: vdt stream.
+target_sources(vdt PRIVATE cmd_stream.cpp)
 target_compile_definitions(vdt PRIVATE VDT_VERSION="${PROJECT_VERSION}")

@@ -159,7 +159,7 @@ class UdpSource final : public SampleSource {
         const size_t kept = std::min(static_cast<size_t>(n), buffer_.size());
         const LiveClock::time_point arrival = LiveClock::now();
         if (auto s = gate_.accept(std::string_view(buffer_.data(), kept)))
-          return LiveSample{std::move(*s), arrival};
+          return LiveSample{std::move(*s), gate_.last_line(), arrival};
         continue;
       }
       const double left = seconds_between(LiveClock::now(), deadline);
@@ -185,9 +185,8 @@ class UdpSource final : public SampleSource {
 
 class TraceSource final : public SampleSource {
  public:
-  TraceSource(const std::string& path, double rate) : path_(path), rate_(rate) {
-    samples_ = read_trace_file(path);
-  }
+  TraceSource(const std::string& path, double rate)
+      : path_(path), rate_(rate), trace_(read_trace_lines(path)) {}
   std::optional<LiveSample> next(double timeout_s) override {
     if (finished())
       return std::nullopt;
@@ -197,16 +196,17 @@ class TraceSource final : public SampleSource {
       start_ = now;
     }
     // Each sample is due at its own time from the first, divided by the rate.
-    const double offset = (samples_[index_].t - samples_.front().t) / rate_;
+    const double offset = (trace_.samples[index_].t - trace_.samples.front().t) / rate_;
     const LiveClock::time_point due = after(start_, offset);
     if (due > after(now, timeout_s)) {
       std::this_thread::sleep_until(after(now, timeout_s));
       return std::nullopt;
     }
     std::this_thread::sleep_until(due);
-    return LiveSample{samples_[index_++], LiveClock::now()};
+    const size_t i = index_++;
+    return LiveSample{trace_.samples[i], trace_.lines[i], LiveClock::now()};
   }
-  bool finished() const override { return index_ >= samples_.size(); }
+  bool finished() const override { return index_ >= trace_.samples.size(); }
   std::string describe() const override {
     std::ostringstream ss;
     ss << "trace:" << path_ << "?rate=" << rate_;
@@ -217,7 +217,7 @@ class TraceSource final : public SampleSource {
  private:
   std::string path_;
   double rate_;
-  std::vector<HandSample> samples_;
+  TraceLines trace_;
   size_t index_ = 0;
   bool started_ = false;
   LiveClock::time_point start_;
@@ -229,7 +229,8 @@ class SpaceMouseSource final : public SampleSource {
  public:
   SpaceMouseSource(const std::string& uri, const SpaceMouseParams& params,
                    const Isometry3d& X_WP_start)
-      : mapper_(X_WP_start, params) {
+      : mapper_(X_WP_start, params), writer_(line_) {
+    writer_.write_header();
     if (::spnav_open() != 0)
       uri_error(uri,
                 "cannot connect to spacenavd (is it running? its socket is "
@@ -252,7 +253,13 @@ class SpaceMouseSource final : public SampleSource {
       return std::nullopt;
     ++ticks_;
     ++used_;
-    return LiveSample{mapper_.sample(t), LiveClock::now()};
+    // The sample as its trace line says it, so that a recording is exact.
+    line_.str("");
+    writer_.write(mapper_.sample(t));
+    std::string text = line_.str();
+    text.pop_back();
+    HandSample sample = parse_trace_sample(text, {"spacemouse", 0, ""});
+    return LiveSample{std::move(sample), std::move(text), LiveClock::now()};
   }
   std::string describe() const override { return "spacemouse"; }
   SourceCounts counts() const override { return {received_, used_, {}}; }
@@ -280,6 +287,8 @@ class SpaceMouseSource final : public SampleSource {
   }
 
   SpaceMouseMapper mapper_;
+  std::ostringstream line_;  // one line of writer_'s
+  TraceWriter writer_;
   bool started_ = false;
   LiveClock::time_point start_;
   std::uint64_t ticks_ = 0, received_ = 0, used_ = 0;

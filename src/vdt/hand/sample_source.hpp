@@ -16,10 +16,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vdt/core/pose.hpp"
 #include "vdt/hand/spacemouse.hpp"
@@ -37,6 +39,9 @@ inline constexpr double kSpaceMouseSampleRate = 100.0;
 /// A sample and the wall-clock time it arrived (after parsing, before use).
 struct LiveSample {
   HandSample sample;
+  /// The trace line `sample` was parsed from (without a token): recording
+  /// it gives a trace that teaches again bit for bit.
+  std::string line;
   LiveClock::time_point arrival;
 };
 
@@ -86,6 +91,18 @@ std::string make_session_token();
 /// Throws InputError when it cannot be resolved.
 bool is_loopback_host(const std::string& host);
 
+/// A trace file as written: its header line, its sample lines (without line
+/// endings) and the samples parsed from them.
+struct TraceLines {
+  std::string header;
+  std::vector<std::string> lines;
+  std::vector<HandSample> samples;
+};
+
+/// Reads a trace file with the trace's own line parser, keeping each line's
+/// bytes. Throws InputError as read_trace_file does.
+TraceLines read_trace_lines(const std::string& path);
+
 /// Sends datagrams to one `udp://HOST:PORT`.
 class UdpSender {
  public:
@@ -116,5 +133,30 @@ struct StreamSendResult {
 /// (std::invalid_argument for a rate that is not positive).
 StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double rate,
                               bool loop = false, const std::atomic<bool>* stop = nullptr);
+
+/// Records a live session as a trace file, so that it can be taught again
+/// from the file with the same result. Lines go to `PATH.partial`, flushed
+/// one by one (a killed session leaves them there); finish() renames the file
+/// to PATH. The token is not recorded.
+class TraceRecorder {
+ public:
+  /// Creates PATH.partial and writes the header. Throws InputError when it
+  /// cannot be created.
+  TraceRecorder(const std::string& path, const TraceHeader& header);
+  /// Appends one sample: its line as received, or (when `line` is empty)
+  /// as TraceWriter writes it. Samples come in increasing time.
+  void record(const LiveSample& sample);
+  /// Closes the file and renames it into place. Throws InputError on failure.
+  void finish();
+  /// Samples recorded.
+  std::uint64_t samples() const { return samples_; }
+
+ private:
+  std::string path_, partial_;
+  std::ofstream out_;
+  TraceWriter writer_;
+  std::uint64_t samples_ = 0;
+  bool finished_ = false;
+};
 
 }  // namespace vdt::hand

@@ -1,8 +1,10 @@
 #include "vdt/hand/stream.hpp"
 
 #include <exception>
+
 #include <sstream>
 #include <utility>
+#include "vdt/core/json_reader.hpp"
 
 namespace vdt::hand {
 
@@ -73,6 +75,13 @@ StreamMessage parse_stream_message(std::string_view bytes) {
     } else {
       m.sample = parse_trace_sample(text, {kStreamName, 0, ""}, &m.token);
       m.kind = StreamMessage::Kind::Sample;
+      m.line = text;
+      // Without its token; numbers keep their exact values through a dump.
+      if (text.find("\"token\"") != std::string::npos) {
+        Json json = Json::parse(text);
+        json.erase("token");
+        m.line = json.dump();
+      }
     }
   } catch (const std::exception& e) {
     m.kind = StreamMessage::Kind::Drop;
@@ -110,6 +119,7 @@ std::optional<HandSample> StreamGate::accept(std::string_view bytes) {
   if (last_t_ && m.sample.t == *last_t_)
     return drop(DropReason::Duplicate, "t = " + show(m.sample.t) + " s used already");
   last_t_ = m.sample.t;
+  last_line_ = std::move(m.line);
   ++used_;
   return std::move(m.sample);
 }

@@ -41,6 +41,10 @@ struct StreamMessage {
   Kind kind = Kind::Drop;
   HandSample sample;
   std::string token;  ///< the sample's "token" field; empty when absent
+  /// The sample as a trace line: the message without its line ending, and
+  /// without its "token" field if it had one (so a recording reads back
+  /// bit for bit the sample that was used).
+  std::string line;
   DropReason reason = DropReason::None;
   std::string detail;  ///< the parser's message for a drop
 };
@@ -80,6 +84,8 @@ class StreamGate {
   /// Reason and message of the last drop (None before any).
   DropReason last_drop() const { return last_drop_; }
   const std::string& last_drop_detail() const { return last_drop_detail_; }
+  /// The trace line of the last used sample (StreamMessage::line).
+  const std::string& last_line() const { return last_line_; }
   /// Time of the last used sample [s]; nullopt before any.
   std::optional<double> last_t() const { return last_t_; }
 
@@ -92,6 +98,7 @@ class StreamGate {
   StreamDrops drops_;
   DropReason last_drop_ = DropReason::None;
   std::string last_drop_detail_;
+  std::string last_line_;
   std::optional<double> last_t_;
 };
 

@@ -1,7 +1,8 @@
-// stream_trace (declared in sample_source.hpp): a trace file sent as a device
-// would send it, one datagram per sample at its time.
+// stream_trace and TraceRecorder (declared in sample_source.hpp): a trace file
+// sent as a device would send it, and a live session written down as a trace.
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -18,14 +19,9 @@ namespace {
 // sample [s] (otherwise its last sample period is used).
 constexpr double kSingleSampleLoopGap = 1.0 / 60.0;
 
-struct TraceLines {
-  std::string header;
-  std::vector<std::string> lines;  // sample lines as written
-  std::vector<HandSample> samples;
-};
+}  // namespace
 
-// Reads the trace with the trace parser, keeping each line's bytes.
-TraceLines read_lines(const std::string& path) {
+TraceLines read_trace_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError({path, 0, ""}, "cannot open file");
@@ -52,13 +48,11 @@ TraceLines read_lines(const std::string& path) {
   return out;
 }
 
-}  // namespace
-
 StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double rate, bool loop,
                               const std::atomic<bool>* stop) {
   if (!(rate > 0))
     throw std::invalid_argument("stream_trace: rate must be positive, got " + std::to_string(rate));
-  const TraceLines trace = read_lines(path);
+  const TraceLines trace = read_trace_lines(path);
   StreamSendResult result;
   sender.send(trace.header);
   if (trace.samples.empty())
@@ -99,6 +93,34 @@ StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double
     }
   }
   return result;
+}
+
+TraceRecorder::TraceRecorder(const std::string& path, const TraceHeader& header)
+    : path_(path), partial_(path + ".partial"), writer_(out_, /*flush_each_line=*/true) {
+  std::remove(partial_.c_str());
+  out_.open(partial_, std::ios::binary | std::ios::trunc);
+  if (!out_)
+    throw InputError({partial_, 0, "--save-trace"}, "cannot create the trace file");
+  writer_.write_header(header);
+}
+
+void TraceRecorder::record(const LiveSample& sample) {
+  if (sample.line.empty()) {
+    writer_.write(sample.sample);
+  } else {
+    out_ << sample.line << '\n';
+    out_.flush();
+  }
+  ++samples_;
+}
+
+void TraceRecorder::finish() {
+  if (finished_)
+    return;
+  finished_ = true;
+  out_.close();
+  if (!out_ || std::rename(partial_.c_str(), path_.c_str()) != 0)
+    throw InputError({path_, 0, "--save-trace"}, "cannot write the trace file");
 }
 
 }  // namespace vdt::hand

@@ -1,5 +1,5 @@
 # vdt_teach: the direct-teaching session (binding, IK per sample, contacts,
 # gripper, auxiliary lines, recording).
-add_library(vdt_teach session.cpp aux_lines.cpp gripper.cpp)
+add_library(vdt_teach session.cpp aux_lines.cpp gripper.cpp live.cpp)
 add_library(vdt::teach ALIAS vdt_teach)
 target_link_libraries(vdt_teach PUBLIC vdt::world vdt::hand vdt::program)

@@ -1,0 +1,66 @@
+// vdt stream: sends a hand-sensor trace as a live device would, one
+// vdt-hand-stream datagram per sample at its time (the reference sender).
+
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/hand/sample_source.hpp"
+
+namespace vdt::cli {
+
+namespace {
+
+struct StreamCliOptions {
+  std::string input, to;
+  double rate = 1.0;
+  bool loop = false;
+};
+
+// Set by SIGINT / SIGTERM: stop sending, print the summary.
+std::atomic<bool> g_stop_stream{false};
+extern "C" void on_stream_signal(int) {
+  g_stop_stream.store(true);
+}
+
+int run_stream(const StreamCliOptions& o) {
+  hand::UdpSender sender(o.to);
+  struct sigaction action {};
+  action.sa_handler = on_stream_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+  const hand::StreamSendResult r =
+      hand::stream_trace(o.input, sender, o.rate, o.loop, &g_stop_stream);
+  if (r.failed > 0)
+    std::fprintf(stderr, "warning: %llu datagrams were refused (nobody listening?)\n",
+                 static_cast<unsigned long long>(r.failed));
+  print_json({{"sent", r.datagrams}, {"failed", r.failed}, {"duration", tidy(r.duration_s)}});
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_stream_commands(CLI::App& app) {
+  auto o = std::make_shared<StreamCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "stream",
+      "Send a hand-sensor trace to a live receiver (vdt teach --live, vdt gui --input) as a\n"
+      "device would: its header, then one vdt-hand-stream datagram per sample line, each\n"
+      "when its time has come (docs/hand.md). Prints {\"sent\", \"failed\", \"duration\"}.");
+  cmd->add_option("--input", o->input, "Hand-sensor trace (JSON Lines, format vdt-hand-trace)")
+      ->required();
+  cmd->add_option("--to", o->to, "Receiver, udp://HOST:PORT")->required();
+  cmd->add_option("--rate", o->rate, "Speed: 2 sends twice as fast as recorded")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--loop", o->loop,
+                "Start again at the end (times go on increasing) until SIGINT or SIGTERM");
+  set_action(cmd, [o]() { return run_stream(*o); });
+}
+
+}  // namespace vdt::cli

@@ -1,0 +1,57 @@
+#pragma once
+/// Live teaching: samples from a device (hand::SampleSource) go through the
+/// same TeachSession::step as a trace file's, one by one in device time, so a
+/// live session and the trace it recorded teach the same program. The loop
+/// ends on a stop request (SIGINT, SIGTERM, a window closed), after a wall
+/// time, when no sample came for an idle timeout, or when the source ends.
+
+#include <atomic>
+#include <functional>
+
+#include "vdt/hand/sample_source.hpp"
+#include "vdt/teach/session.hpp"
+
+namespace vdt {
+
+/// When a live session ends. Times are wall-clock seconds; 0 means no limit.
+struct LiveTeachOptions {
+  double duration = 0;  ///< end this long after the start [s]
+  double idle_timeout =
+      0;  ///< end when no sample came for this long (from the start while none has) [s]
+  double poll_period =
+      0.05;  ///< longest wait before the stop flag and the limits are looked at again [s]
+};
+
+/// Why a live session ended.
+enum class LiveEnd { Stopped, Duration, IdleTimeout, SourceFinished };
+
+/// Name of an end reason: "stopped", "duration", "idle_timeout", "source_finished".
+const char* live_end_name(LiveEnd end);
+
+/// How a live session went.
+struct LiveTeachResult {
+  LiveEnd end = LiveEnd::Stopped;
+  hand::SourceCounts counts;  ///< the source's counts at the end
+  double wall_time = 0;       ///< how long it ran [s]
+};
+
+/// Called after each step with the sample used and the wall time the step
+/// finished (for recording and latency figures).
+using LiveStepCallback =
+    std::function<void(const hand::LiveSample& sample, hand::LiveClock::time_point stepped)>;
+
+/// Steps `session` with every sample of `source` until `stop` is set or a
+/// limit of `options` is reached. On `stop`, samples that have already
+/// arrived (queued in the source) are still used, for at most 0.25 s. The session is never stepped
+/// without a sample, so when the stream stops the hand and the robot stay where they are.
+/// Exceptions of the source or the session pass through.
+LiveTeachResult run_live_teaching(TeachSession& session, hand::SampleSource& source,
+                                  const LiveTeachOptions& options, const std::atomic<bool>& stop,
+                                  const LiveStepCallback& after_step = {});
+
+/// The operator's palm resting on the robot's hand, 30 mm out from the flange
+/// along the tool axis, so that a grasp binds at once: where a device that
+/// moves the palm by rates (the SpaceMouse) starts it.
+Isometry3d palm_on_robot_hand(const TeachSession& session);
+
+}  // namespace vdt
