@@ -195,5 +195,29 @@ TEST_F(Sources, ALoopedStreamGoesOnInLaterTimeUntilStopped) {
   EXPECT_EQ(source->counts().drops.total(), 0u);
 }
 
+TEST_F(Sources, TheRecorderWritesEachLineAsReceivedAndRenamesWhenFinished) {
+  const std::string path = write_trace(6, 0.01);
+  const TraceLines trace = read_trace_lines(path);
+  const std::string out = (dir_ / "rec.jsonl").string();
+  {
+    TraceRecorder recorder(out, TraceHeader{"test", "scene.json"});
+    for (size_t i = 0; i < 3; ++i)
+      recorder.record(LiveSample{trace.samples[i], trace.lines[i], LiveClock::now()});
+    // Without a line, the sample is written by TraceWriter.
+    recorder.record(LiveSample{trace.samples[3], "", LiveClock::now()});
+    EXPECT_TRUE(fs::exists(out + ".partial"));
+    EXPECT_FALSE(fs::exists(out));
+    recorder.finish();
+    EXPECT_EQ(recorder.samples(), 4u);
+  }
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  const TraceLines back = read_trace_lines(out);
+  ASSERT_EQ(back.samples.size(), 4u);
+  for (size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(back.lines[i], trace.lines[i]);
+  EXPECT_NEAR(back.samples[3].t, trace.samples[3].t, 1e-9);
+  EXPECT_EQ(read_trace_file(out).size(), 4u);
+}
+
 }  // namespace
 }  // namespace vdt::hand

@@ -50,6 +50,20 @@ TEST(StreamMessage, OneLineEndingIsAllowedAndTheTokenIsRead) {
             StreamMessage::Kind::Drop);
 }
 
+TEST(StreamMessage, ItsLineIsTheMessageWithoutTokenAndReadsBackTheSameSample) {
+  const std::string plain = sample_line(1.0 / 3.0);
+  EXPECT_EQ(parse_stream_message(plain + "\r\n").line, plain);
+  const StreamMessage tokened = parse_stream_message(sample_line(1.0 / 3.0, "tok"));
+  EXPECT_EQ(tokened.line.find("token"), std::string::npos) << tokened.line;
+  const HandSample back = parse_trace_sample(tokened.line, {"x", 1, ""});
+  EXPECT_EQ(back.t, tokened.sample.t);
+  EXPECT_TRUE(back.X_WP.isApprox(tokened.sample.X_WP, 0));
+  EXPECT_EQ(back.flex, tokened.sample.flex);
+  StreamGate gate;
+  gate.accept(sample_line(2, "x"));
+  EXPECT_EQ(gate.last_line().find("token"), std::string::npos);
+}
+
 TEST(StreamMessage, AHeaderIsCheckedWhenSent) {
   EXPECT_EQ(parse_stream_message(kHeader).kind, StreamMessage::Kind::Header);
   const StreamMessage bad = parse_stream_message(
