@@ -23,6 +23,7 @@ add_library(vdt_gui
   orbit_camera.cpp
   script.cpp
   teach_controller.cpp
+  live_input.cpp
   program_replay.cpp
   gui_app.cpp
   panels.cpp

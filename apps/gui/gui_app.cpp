@@ -129,6 +129,8 @@ GuiApp::GuiApp(const GuiOptions& options)
   std::snprintf(ui_.scene_path, sizeof ui_.scene_path, "%s", options_.scene.c_str());
   if (!options_.trace.empty())
     controller_->start_trace(options_.trace);
+  if (!options_.input.empty())
+    open_live_input();
 
   // The window with an OpenGL 3.3 core context.
   glfwSetErrorCallback(on_glfw_error);
@@ -359,6 +361,19 @@ void GuiApp::apply_script_events() {
   }
 }
 
+void GuiApp::open_live_input() {
+  // A remote listener gets a fresh token, shown on stderr only.
+  hand::SourceOptions o;
+  o.allow_remote = options_.allow_remote;
+  if (o.allow_remote)
+    o.token = hand::make_session_token();
+  o.X_WP_start = input_.X_WP();
+  live_ = std::make_unique<LiveInput>(hand::open_sample_source(options_.input, o));
+  if (!o.token.empty())
+    std::fprintf(stderr, "gui: token %s\n", o.token.c_str());
+  std::fprintf(stderr, "gui: live from %s\n", live_->source().describe().c_str());
+}
+
 void GuiApp::make_sample() {
   // A trace being played feeds the session on its own clock; the operator's
   // palm and clock follow it, so live input continues where it ends.
@@ -369,6 +384,16 @@ void GuiApp::make_sample() {
       if (s->valid)
         input_.set_palm(s->X_WP);
     }
+    return;
+  }
+  // A live device: every sample that has arrived, none when none has (the
+  // robot never moves on stale data); the mouse's palm follows it.
+  if (live_) {
+    live_->poll([&](const hand::LiveSample& s) {
+      controller_->step(s.sample, s.line);
+      if (s.sample.valid)
+        input_.set_palm(s.sample.X_WP);
+    });
     return;
   }
   controller_->step(input_.next_sample());
@@ -587,6 +612,8 @@ int GuiApp::run() {
       }
     }
     glfwSwapBuffers(window_);
+    if (live_)
+      live_->frame_shown(hand::LiveClock::now());
     ++frame_;
 
     // Frame rate over the frames after the first (which builds the shaders).

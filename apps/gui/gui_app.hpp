@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "live_input.hpp"
 #include "operator_input.hpp"
 #include "orbit_camera.hpp"
 #include "program_replay.hpp"
@@ -31,6 +32,8 @@ struct GuiOptions {
   bool report_fps = false;     ///< print {"frames", "seconds", "mean_fps", ...} on stdout at exit
   std::string save_program;    ///< save the program here at exit when set
   std::string trace;           ///< record the live input to this trace file when set
+  std::string input;           ///< live device URI (hand::open_sample_source) when set
+  bool allow_remote = false;   ///< let --input listen on a non-loopback address (with a token)
   int width = 1280;            ///< window width [pixels]
   int height = 720;            ///< window height [pixels]
   int msaa_samples = 1;        ///< window multisampling; 1: none (llvmpipe)
@@ -97,6 +100,8 @@ class GuiApp {
   const std::optional<VerifyReport>& report() const { return report_; }
   const std::optional<RefineResult>& refine_result() const { return refine_result_; }
   ProgramReplay* replay() { return replay_ ? replay_.get() : nullptr; }
+  /// The live device driving the hand (--input), or null.
+  const LiveInput* live() const { return live_.get(); }
   UiState& ui() { return ui_; }
   double fps() const { return fps_; }
   /// Width of the panels' sidebar at the window's right edge [screen
@@ -110,6 +115,7 @@ class GuiApp {
   struct MouseState;
   void apply_script_events();
   void make_sample();
+  void open_live_input();
   /// The window's width [screen coordinates] (the option's before it opens).
   int window_width() const;
   /// The view's rectangle of the framebuffer: the window left of the sidebar.
@@ -131,6 +137,7 @@ class GuiApp {
   render::DrawList list_;
   RobotFrames replay_frames_;
   std::unique_ptr<ProgramReplay> replay_;
+  std::unique_ptr<LiveInput> live_;
   std::optional<VerifyReport> report_;
   std::optional<RefineResult> refine_result_;
   std::vector<ScriptEvent> script_;

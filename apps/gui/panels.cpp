@@ -192,6 +192,28 @@ void waypoint_list(const Program& program) {
 }
 
 // Always shown, above the tabs: the robot's state, recording, frame rate.
+// The live device's lines: source, rate, drops by reason, latency.
+void live_status(const LiveInput& live) {
+  const LiveStatus st = live.status();
+  const auto n = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(st.stale ? kRejected : ImVec4(1, 1, 1, 1), "live: %s%s", st.source.c_str(),
+                     st.stale ? " (no samples)" : "");
+  ImGui::PopTextWrapPos();
+  ImGui::Text("  %.0f Hz, %llu received, %llu used", st.rate_hz, n(st.counts.received),
+              n(st.counts.used));
+  const hand::StreamDrops& d = st.counts.drops;
+  ImGui::Text("  dropped: %llu malformed, %llu late, %llu duplicate,",
+              n(d[hand::DropReason::Malformed]), n(d[hand::DropReason::Late]),
+              n(d[hand::DropReason::Duplicate]));
+  ImGui::Text("    %llu oversize, %llu token", n(d[hand::DropReason::Oversize]),
+              n(d[hand::DropReason::Token]));
+  ImGui::Text("  latency to state %.2f ms (p99 %.2f)", 1e3 * st.to_state.median,
+              1e3 * st.to_state.p99);
+  ImGui::Text("  latency to screen %.1f ms (p99 %.1f)", 1e3 * st.to_frame.median,
+              1e3 * st.to_frame.p99);
+}
+
 void sidebar_header(GuiApp& app) {
   const TeachController& ctl = app.controller();
   const Program& program = ctl.program();
@@ -212,6 +234,8 @@ void sidebar_header(GuiApp& app) {
     app.execute({"undo"});
   ImGui::SameLine();
   ImGui::TextDisabled("%.1f fps", app.fps());
+  if (app.live() != nullptr)
+    live_status(*app.live());
 }
 
 // The "Program" tab: waypoints, refine, verify and its replay, files.

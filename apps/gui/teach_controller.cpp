@@ -6,11 +6,6 @@
 
 namespace vdt::gui {
 
-Isometry3d palm_on_robot_hand(const TeachSession& session) {
-  const Isometry3d X_WF = session.frames().X_WT * session.robot().X_FT().inverse();
-  return X_WF * make_pose(Vector3d(0.03, 0, 0));
-}
-
 TeachOptions TeachController::default_options() {
   TeachOptions options;
   options.filter = true;
@@ -45,6 +40,14 @@ void TeachController::step(const hand::HandSample& sample) {
   feed(sample);
   if (trace_writer_)
     trace_writer_->write(sample);
+}
+
+void TeachController::step(const hand::HandSample& sample, const std::string& line) {
+  if (line.empty() || !trace_writer_)
+    return step(sample);
+  feed(sample);
+  *trace_file_ << line << '\n';
+  trace_file_->flush();
 }
 
 std::optional<hand::HandSample> TeachController::undo_last_segment() {

@@ -15,15 +15,13 @@
 #include "vdt/hand/trace.hpp"
 #include "vdt/program/export.hpp"
 #include "vdt/program/refine.hpp"
+#include "vdt/teach/live.hpp"
 #include "vdt/teach/session.hpp"
 #include "vdt/verify/verify.hpp"
 
 namespace vdt::gui {
 
-/// The operator's palm resting on the robot's hand, 30 mm from the flange
-/// along the approach axis (as the scripted operator of the teach tests), so
-/// that a grasp binds at once: where the window starts the palm.
-Isometry3d palm_on_robot_hand(const TeachSession& session);
+// Where the window starts the palm: vdt::palm_on_robot_hand (teach/live.hpp).
 
 /// A teaching session and the program operations around it.
 class TeachController {
@@ -38,6 +36,9 @@ class TeachController {
   /// Feeds one sample to the session, keeps it in the history and writes it
   /// to the live trace when one is open.
   void step(const hand::HandSample& sample);
+  /// The same for a live sample: the trace gets `line` (the sample's trace
+  /// line as received) verbatim, so the recording teaches again bit for bit.
+  void step(const hand::HandSample& sample, const std::string& line);
 
   const TeachSession& session() const { return *session_; }
   const Scene& scene() const { return scene_; }

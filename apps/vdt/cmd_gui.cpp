@@ -36,8 +36,16 @@ void add_gui_commands(CLI::App& app) {
       "--report-fps", o->report_fps,
       "At exit print {\"frames\", \"mean_fps\", \"width\", \"height\", ...} as JSON on stdout");
   cmd->add_option("--save-program", o->save_program, "Save the program (vdt-program) at exit");
-  cmd->add_option("--trace", o->trace,
-                  "Record the live input to this hand-sensor trace (vdt-hand-trace)");
+  cmd->add_option("--trace,--save-trace", o->trace,
+                  "Record the live input to this hand-sensor trace (vdt-hand-trace); with --input "
+                  "each sample's line as received, so the file teaches again the same program");
+  cmd->add_option("--input", o->input,
+                  "Drive the hand live from a device instead of the mouse: udp://HOST:PORT,\n"
+                  "trace:FILE[?rate=R] or spacemouse[?translation=MM_S&rotation=DEG_S]\n"
+                  "(docs/hand.md); the sidebar shows its rate, drops and latency");
+  cmd->add_flag("--allow-remote", o->allow_remote,
+                "With --input udp://: allow a non-loopback address; only samples carrying the "
+                "token printed on stderr are then used");
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT [pixels]")->capture_default_str();
   cmd->add_option("--camera", o->camera, "Initial view: front | side | top | iso")
       ->capture_default_str();

@@ -221,6 +221,32 @@ TEST_F(GuiCli, TheSameScriptGivesTheSameProgramAtAnySizeAndATraceVdtTeachReads) 
   EXPECT_EQ(bytes[0], bytes[1]);
 }
 
+TEST_F(GuiCli, ALiveInputDrivesTheHandAndItsRecordingTeachesTheSameProgram) {
+  const std::string trace = std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.trace.jsonl";
+  const std::string program = (dir_ / "live.json").string();
+  const std::string saved = (dir_ / "saved.jsonl").string();
+  // 7.4 s of samples at rate 40 take 0.18 s; 200 frames last longer.
+  const CliRun r = run("gui --scene " + scene_ + " --input trace:" + trace +
+                       "?rate=40 --frames 200 --size 320x180 --shadow-map 0 --save-program " +
+                       program + " --save-trace " + saved);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("gui: live from trace:"), std::string::npos) << r.err;
+  // The recording holds each sample line as it came.
+  const std::string in = slurp(trace), out = slurp(saved);
+  EXPECT_EQ(out.substr(out.find('\n')), in.substr(in.find('\n')));
+  // The window taught what vdt teach --filter teaches from the file.
+  const CliRun t = run("teach --filter --scene " + scene_ + " --input " + saved + " --out " +
+                       (dir_ / "taught.json").string());
+  ASSERT_EQ(t.code, 0) << t.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir_ / "taught.json"));
+  const nlohmann::json b = nlohmann::json::parse(slurp(program));
+  EXPECT_EQ(a["waypoints"], b["waypoints"]);
+  EXPECT_EQ(a["events"], b["events"]);
+  EXPECT_GT(a["waypoints"].size(), 100u);
+  // A non-loopback listener needs --allow-remote.
+  EXPECT_EQ(run("gui --scene " + scene_ + " --input udp://0.0.0.0:0 --frames 1").code, 2);
+}
+
 TEST_F(GuiCli, PanelCommandsRunFromAScript) {
   // Play the bundled trace, then refine, verify, export, save, undo, screenshot.
   const std::string trace = std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.trace.jsonl";
