@@ -641,6 +641,19 @@ int GuiApp::run() {
                                   {"samples", controller_->session().counters().samples},
                                   {"rejected_goals", rejected_goals},
                                   {"waypoints", controller_->program().waypoints.size()}};
+    if (live_) {
+      // The live input's figures (the sidebar's), latencies in ms.
+      const LiveStatus st = live_->status();
+      const auto ms = [](double s) { return std::round(s * 1e6) / 1e3; };
+      out["live"] = {
+          {"source", st.source},
+          {"received", st.counts.received},
+          {"used", st.counts.used},
+          {"dropped", st.counts.drops.total()},
+          {"latency_state_ms", {{"median", ms(st.to_state.median)}, {"p99", ms(st.to_state.p99)}}},
+          {"latency_screen_ms",
+           {{"median", ms(st.to_frame.median)}, {"p99", ms(st.to_frame.p99)}}}};
+    }
     std::cout << out.dump() << std::endl;
   }
   return 0;
