@@ -227,6 +227,25 @@ TEST_F(LiveCli, TheIdleTimeoutCountsFromTheStartWhileNoSampleHasCome) {
   EXPECT_EQ(load_program(path("p.json")).waypoints.size(), 0u);
 }
 
+TEST_F(LiveCli, ThePythonExampleBridgeSpeaksTheProtocol) {
+  if (std::system("python3 -c 'import json, socket' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no python3";
+  VdtProcess live(
+      {"teach", "--scene", scene_, "--live", "udp://127.0.0.1:0", "--out", path("p.json")}, dir_,
+      "live");
+  const std::string uri = live.wait_for_stderr("live from (udp://[0-9.:]+)");
+  const std::string bridge = (kScenes / ".." / "tools" / "hand_bridge.py").string();
+  const std::string cmd = "python3 " + bridge + " --to " + uri +
+                          " circle --rate 200 --seconds 0.3 > " + path("bridge.out");
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(Json::parse(read_text_file(path("bridge.out")))["sent"], 60);
+  live.signal(SIGINT);
+  ASSERT_EQ(live.wait(), 0) << live.err();
+  const Json summary = Json::parse(live.out());
+  EXPECT_EQ(summary["samples"], 60);
+  EXPECT_EQ(summary["dropped"]["malformed"], 0);
+}
+
 TEST_F(LiveCli, BadLiveArgumentsExitTwo) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"teach", "--scene", scene_, "--live", "tcp://x:1", "--out",
