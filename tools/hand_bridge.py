@@ -14,7 +14,8 @@ Two sources of readings, for demos and tests:
   hand_bridge.py --to udp://127.0.0.1:5005 replay TRACE [--speed 1]
       a recorded trace, line by line at its own times.
 
-Replace read_device() with your device's reading to make a real bridge.
+To make a real bridge, write a generator like circle_readings() that
+yields your device's readings.
 Start the receiver first (`vdt teach --live udp://127.0.0.1:5005 ...` or
 `vdt gui --input udp://127.0.0.1:5005`). With --allow-remote on the receiver,
 pass the token it printed with --token.
