@@ -14,6 +14,9 @@ constexpr double kRateWindow = 1.0;
 // No sample for longer than the stream's gap rule means the input is stale [s]
 // (docs/hand.md: a gap over 0.25 s restarts the filter).
 constexpr double kStaleAfter = 0.25;
+// The longest a frame spends stepping live samples [s]: a sender faster than
+// the session cannot freeze the window (the rest waits for the next frame).
+constexpr double kPollBudget = 0.010;
 
 double seconds(hand::LiveClock::duration d) {
   return std::chrono::duration<double>(d).count();
@@ -45,7 +48,11 @@ LiveInput::LiveInput(std::unique_ptr<hand::SampleSource> source) : source_(std::
 
 size_t LiveInput::poll(const std::function<void(const hand::LiveSample&)>& step) {
   size_t n = 0;
-  while (auto s = source_->next(0)) {
+  const auto start = hand::LiveClock::now();
+  while (seconds(hand::LiveClock::now() - start) < kPollBudget) {
+    auto s = source_->next(0);
+    if (!s)
+      break;
     step(*s);
     const auto stepped = hand::LiveClock::now();
     push_ring(to_state_, next_state_, seconds(stepped - s->arrival));

@@ -39,8 +39,9 @@ class LiveInput {
   /// Takes an opened source.
   explicit LiveInput(std::unique_ptr<hand::SampleSource> source);
 
-  /// Hands every sample that has arrived to `step` (at once, never waiting),
-  /// noting when each was stepped; returns how many.
+  /// Hands every sample that has arrived to `step` (at once, never waiting;
+  /// for at most 10 ms, the rest waits for the next call), noting when each
+  /// was stepped; returns how many.
   size_t poll(const std::function<void(const hand::LiveSample&)>& step);
   /// The frame that shows the samples polled since the last call has been
   /// drawn at `shown`.

@@ -120,6 +120,9 @@ nlohmann::ordered_json teach_summary(const TeachSession& session, size_t skipped
 }
 
 int run_teach(const TeachCliOptions& o) {
+  if (o.duration_s > 0 || o.idle_timeout_s > 0 || !o.save_trace.empty() || o.allow_remote)
+    throw InputError({"", 0, "--live"},
+                     "--duration, --idle-timeout, --save-trace and --allow-remote need --live");
   if (o.scene.empty() || o.input.empty())
     throw InputError({"", 0, "--scene/--input"},
                      "vdt teach needs --scene and --input (or --live, or --recover)");

@@ -253,7 +253,9 @@ TEST_F(LiveCli, BadLiveArgumentsExitTwo) {
         {"teach", "--scene", scene_, "--live", "udp://127.0.0.1:0", "--input", trace_, "--out",
          path("p.json")},
         {"stream", "--input", trace_, "--to", "udp://127.0.0.1:1", "--rate", "0"},
-        {"stream", "--input", trace_, "--to", "127.0.0.1:1"}}) {
+        {"stream", "--input", trace_, "--to", "127.0.0.1:1"},
+        {"teach", "--scene", scene_, "--input", trace_, "--idle-timeout", "1", "--out",
+         path("p.json")}}) {
     VdtProcess p(args, dir_, "bad");
     EXPECT_EQ(p.wait(), 2) << args[3] << ": " << p.err();
   }
