@@ -241,7 +241,9 @@ void add_teach_commands(CLI::App& app) {
       "program. Prints one JSON summary on stdout (samples, waypoints, grasps, rejected\n"
       "goals, final object poses in mm and deg). While it runs, a journal OUT.journal is\n"
       "flushed per waypoint; `vdt teach --recover JOURNAL --out PROGRAM.json` turns the\n"
-      "journal of a killed session back into a program.");
+      "journal of a killed session back into a program. With --live URI the samples come\n"
+      "from a device instead (a UDP stream, a paced trace or a SpaceMouse) through the same\n"
+      "teaching step, until SIGINT / SIGTERM, --duration or --idle-timeout.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)");
   cmd->add_option("--input", o->input, "Hand-sensor trace (JSON Lines, format vdt-hand-trace)");
   cmd->add_option("--out,-o", o->out, "Program file to write (JSON, format vdt-program)")
