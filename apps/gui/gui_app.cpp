@@ -127,10 +127,10 @@ GuiApp::GuiApp(const GuiOptions& options)
   const render::CameraView view = render::parse_camera_view(options_.camera);
   input_.set_palm(palm_on_robot_hand(controller_->session()));
   std::snprintf(ui_.scene_path, sizeof ui_.scene_path, "%s", options_.scene.c_str());
-  if (!options_.trace.empty())
-    controller_->start_trace(options_.trace);
   if (!options_.input.empty())
     open_live_input();
+  if (!options_.trace.empty())
+    controller_->start_trace(options_.trace, trace_source());
 
   // The window with an OpenGL 3.3 core context.
   glfwSetErrorCallback(on_glfw_error);
@@ -374,6 +374,10 @@ void GuiApp::open_live_input() {
   std::fprintf(stderr, "gui: live from %s\n", live_->source().describe().c_str());
 }
 
+std::string GuiApp::trace_source() const {
+  return live_ ? "vdt gui --input " + live_->source().describe() : "vdt gui (mouse and keyboard)";
+}
+
 void GuiApp::make_sample() {
   // A trace being played feeds the session on its own clock; the operator's
   // palm and clock follow it, so live input continues where it ends.
@@ -474,7 +478,7 @@ void GuiApp::execute(const Command& c) {
       status = "exported " + c.path + (r.meta.empty() ? "" : " (+ .meta.json)");
     } else if (c.name == "trace_start") {
       need_path();
-      controller_->start_trace(c.path);
+      controller_->start_trace(c.path, trace_source());
       status = "recording the input to " + c.path;
     } else if (c.name == "trace_stop") {
       controller_->stop_trace();

@@ -116,6 +116,8 @@ class GuiApp {
   void apply_script_events();
   void make_sample();
   void open_live_input();
+  /// What a recorded trace's header names as its source.
+  std::string trace_source() const;
   /// The window's width [screen coordinates] (the option's before it opens).
   int window_width() const;
   /// The view's rectangle of the framebuffer: the window left of the sidebar.

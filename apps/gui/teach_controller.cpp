@@ -64,14 +64,14 @@ std::optional<hand::HandSample> TeachController::undo_last_segment() {
   return replay.back();
 }
 
-void TeachController::start_trace(const std::string& path) {
+void TeachController::start_trace(const std::string& path, const std::string& source) {
   stop_trace();
   auto file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
   if (!*file)
     throw InputError({path}, "cannot open the trace file for writing");
   trace_file_ = std::move(file);
   trace_writer_ = std::make_unique<hand::TraceWriter>(*trace_file_, true);
-  trace_writer_->write_header({"vdt gui (mouse and keyboard)", scene_path_});
+  trace_writer_->write_header({source, scene_path_});
   trace_path_ = path;
 }
 

@@ -65,7 +65,9 @@ class TeachController {
 
   /// Writes every later sample to a trace file (vdt-hand-trace, flushed per
   /// line). Throws InputError when the file cannot be opened.
-  void start_trace(const std::string& path);
+  /// `source` goes into the header (what produced the samples).
+  void start_trace(const std::string& path,
+                   const std::string& source = "vdt gui (mouse and keyboard)");
   void stop_trace();
   bool tracing() const { return trace_writer_ != nullptr; }
   const std::string& trace_path() const { return trace_path_; }
