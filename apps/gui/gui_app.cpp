@@ -128,8 +128,10 @@ GuiApp::GuiApp(const GuiOptions& options)
   const render::CameraView view = render::parse_camera_view(options_.camera);
   input_.set_palm(palm_on_robot_hand(controller_->session()));
   std::snprintf(ui_.scene_path, sizeof ui_.scene_path, "%s", options_.scene.c_str());
+  if (!options_.input.empty())
+    open_live_input();
   if (!options_.trace.empty())
-    controller_->start_trace(options_.trace);
+    controller_->start_trace(options_.trace, trace_source());
 
   // The window with an OpenGL 3.3 core context.
   glfwSetErrorCallback(on_glfw_error);
@@ -360,6 +362,23 @@ void GuiApp::apply_script_events() {
   }
 }
 
+void GuiApp::open_live_input() {
+  // A remote listener gets a fresh token, shown on stderr only.
+  hand::SourceOptions o;
+  o.allow_remote = options_.allow_remote;
+  if (o.allow_remote)
+    o.token = hand::make_session_token();
+  o.X_WP_start = input_.X_WP();
+  live_ = std::make_unique<LiveInput>(hand::open_sample_source(options_.input, o));
+  if (!o.token.empty())
+    std::fprintf(stderr, "gui: token %s\n", o.token.c_str());
+  std::fprintf(stderr, "gui: live from %s\n", live_->source().describe().c_str());
+}
+
+std::string GuiApp::trace_source() const {
+  return live_ ? "vdt gui --input " + live_->source().describe() : "vdt gui (mouse and keyboard)";
+}
+
 void GuiApp::make_sample() {
   // A trace being played feeds the session on its own clock; the operator's
   // palm and clock follow it, so live input continues where it ends.
@@ -370,6 +389,16 @@ void GuiApp::make_sample() {
       if (s->valid)
         input_.set_palm(s->X_WP);
     }
+    return;
+  }
+  // A live device: every sample that has arrived, none when none has (the
+  // robot never moves on stale data); the mouse's palm follows it.
+  if (live_) {
+    live_->poll([&](const hand::LiveSample& s) {
+      controller_->step(s.sample, s.line);
+      if (s.sample.valid)
+        input_.set_palm(s.sample.X_WP);
+    });
     return;
   }
   controller_->step(input_.next_sample());
@@ -450,7 +479,7 @@ void GuiApp::execute(const Command& c) {
       status = "exported " + c.path + (r.meta.empty() ? "" : " (+ .meta.json)");
     } else if (c.name == "trace_start") {
       need_path();
-      controller_->start_trace(c.path);
+      controller_->start_trace(c.path, trace_source());
       status = "recording the input to " + c.path;
     } else if (c.name == "trace_stop") {
       controller_->stop_trace();
@@ -588,6 +617,8 @@ int GuiApp::run() {
       }
     }
     glfwSwapBuffers(window_);
+    if (live_)
+      live_->frame_shown(hand::LiveClock::now());
     ++frame_;
 
     // Frame rate over the frames after the first (which builds the shaders).
@@ -615,6 +646,19 @@ int GuiApp::run() {
                                   {"samples", controller_->session().counters().samples},
                                   {"rejected_goals", rejected_goals},
                                   {"waypoints", controller_->program().waypoints.size()}};
+    if (live_) {
+      // The live input's figures (the sidebar's), latencies in ms.
+      const LiveStatus st = live_->status();
+      const auto ms = [](double s) { return std::round(s * 1e6) / 1e3; };
+      out["live"] = {
+          {"source", st.source},
+          {"received", st.counts.received},
+          {"used", st.counts.used},
+          {"dropped", st.counts.drops.total()},
+          {"latency_state_ms", {{"median", ms(st.to_state.median)}, {"p99", ms(st.to_state.p99)}}},
+          {"latency_screen_ms",
+           {{"median", ms(st.to_frame.median)}, {"p99", ms(st.to_frame.p99)}}}};
+    }
     std::cout << out.dump() << std::endl;
   }
   return 0;

@@ -7,11 +7,6 @@
 
 namespace vdt::gui {
 
-Isometry3d palm_on_robot_hand(const TeachSession& session) {
-  const Isometry3d X_WF = session.frames().X_WT * session.robot().X_FT().inverse();
-  return X_WF * make_pose(Vector3d(0.03, 0, 0));
-}
-
 TeachOptions TeachController::default_options() {
   TeachOptions options;
   options.filter = true;
@@ -48,6 +43,14 @@ void TeachController::step(const hand::HandSample& sample) {
     trace_writer_->write(sample);
 }
 
+void TeachController::step(const hand::HandSample& sample, const std::string& line) {
+  if (line.empty() || !trace_writer_)
+    return step(sample);
+  feed(sample);
+  *trace_file_ << line << '\n';
+  trace_file_->flush();
+}
+
 std::optional<hand::HandSample> TeachController::undo_last_segment() {
   if (binding_starts_.empty())
     return std::nullopt;
@@ -62,14 +65,14 @@ std::optional<hand::HandSample> TeachController::undo_last_segment() {
   return replay.back();
 }
 
-void TeachController::start_trace(const std::string& path) {
+void TeachController::start_trace(const std::string& path, const std::string& source) {
   stop_trace();
   auto file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
   if (!*file)
     throw InputError({path}, "cannot open the trace file for writing");
   trace_file_ = std::move(file);
   trace_writer_ = std::make_unique<hand::TraceWriter>(*trace_file_, true);
-  trace_writer_->write_header({"vdt gui (mouse and keyboard)", scene_path_});
+  trace_writer_->write_header({source, scene_path_});
   trace_path_ = path;
 }
 

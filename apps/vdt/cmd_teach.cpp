@@ -1,15 +1,20 @@
-// vdt teach: a direct-teaching session run headless from a hand-sensor trace,
-// and the recovery of a killed session's journal.
+// vdt teach: a direct-teaching session run headless from a hand-sensor trace
+// or live from a device (--live), and the recovery of a killed session's journal.
 
+#include <signal.h>
+
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/hand/sample_source.hpp"
 #include "vdt/program/journal.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/workflow/teach_run.hpp"
@@ -20,8 +25,10 @@ namespace {
 
 struct TeachCliOptions {
   std::string scene, input, out, recover, journal;
+  std::string live, save_trace;
   bool filter = false, skip_bad_lines = false, no_contacts = false, no_aux = false;
-  bool quiet = false;
+  bool quiet = false, allow_remote = false;
+  double duration_s = 0, idle_timeout_s = 0;
   double grip_speed_mm_s = 40;
   double dropout_hold_s = 0.5;
 };
@@ -41,10 +48,14 @@ int run_recover(const TeachCliOptions& o) {
   return kExitOk;
 }
 
-int run_teach(const TeachCliOptions& o) {
-  if (o.scene.empty() || o.input.empty())
-    throw InputError({"", 0, "--scene/--input"},
-                     "vdt teach needs --scene and --input (or --recover)");
+// The scene, its robot and the teaching options of the command line.
+struct SessionSetup {
+  Scene scene;
+  RobotModel robot;
+  TeachOptions options;
+};
+
+SessionSetup session_setup(const TeachCliOptions& o) {
   Scene scene = load_scene(o.scene);
   RobotModel robot = load_scene_robot(scene);
   TeachOptions options;
@@ -55,35 +66,122 @@ int run_teach(const TeachCliOptions& o) {
   options.dropout_hold = o.dropout_hold_s;
   for (const std::string& w : aux_line_warnings(scene, options.aux))
     std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return {std::move(scene), std::move(robot), options};
+}
 
+std::string journal_path(const TeachCliOptions& o) {
+  return o.journal.empty() ? o.out + ".journal" : o.journal;
+}
+
+// Writes the program atomically, removes the default journal (it has served
+// its purpose), prints the summary; exit 1 when the program has problems.
+int finish_teaching(const TeachCliOptions& o, const workflow::TeachRun& taught,
+                    const nlohmann::ordered_json& summary) {
+  save_program(o.out, taught.program);
+  if (o.journal.empty())
+    std::remove(journal_path(o).c_str());
+  print_json(summary);
+  if (const std::string failure = workflow::teach_failure(*taught.session); !failure.empty())
+    std::fprintf(stderr, "error: %s\n", failure.c_str());
+  const bool failed = summary.contains("failure") || !summary["problems"].empty();
+  return failed ? kExitFailed : kExitOk;
+}
+
+int run_teach(const TeachCliOptions& o) {
+  if (o.duration_s > 0 || o.idle_timeout_s > 0 || !o.save_trace.empty() || o.allow_remote)
+    throw InputError({"", 0, "--live"},
+                     "--duration, --idle-timeout, --save-trace and --allow-remote need --live");
+  if (o.scene.empty() || o.input.empty())
+    throw InputError({"", 0, "--scene/--input"},
+                     "vdt teach needs --scene and --input (or --live, or --recover)");
+  SessionSetup setup = session_setup(o);
   std::ifstream in(o.input, std::ios::binary);
   if (!in)
     throw InputError({o.input}, "cannot open file");
   workflow::TeachRunOptions run;
   run.trace_name = o.input;
   run.skip_bad_lines = o.skip_bad_lines;
-  run.journal_path = o.journal.empty() ? o.out + ".journal" : o.journal;
+  run.journal_path = journal_path(o);
   run.warn = [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); };
   if (!o.quiet)
     run.progress = [](const TeachSession& s) {
       std::fprintf(stderr, "teach: %d samples, t = %.1f s, %d waypoints\n", s.counters().samples,
                    s.state().t, s.counters().waypoints);
     };
-  const workflow::TeachRun taught =
-      workflow::teach_from_trace(std::move(robot), std::move(scene), in, options, run);
+  const workflow::TeachRun taught = workflow::teach_from_trace(
+      std::move(setup.robot), std::move(setup.scene), in, setup.options, run);
+  return finish_teaching(o, taught,
+                         workflow::teach_summary_json(*taught.session, taught.skipped_lines));
+}
 
-  // The program, written atomically; the journal has served its purpose.
-  save_program(o.out, taught.program);
-  if (o.journal.empty())
-    std::remove(run.journal_path.c_str());
+// Set by SIGINT / SIGTERM during a live session.
+std::atomic<bool> g_stop_live{false};
+extern "C" void on_stop_signal(int) {
+  g_stop_live.store(true);
+}
 
-  const nlohmann::ordered_json summary =
-      workflow::teach_summary_json(*taught.session, taught.skipped_lines);
-  print_json(summary);
-  if (const std::string failure = workflow::teach_failure(*taught.session); !failure.empty())
-    std::fprintf(stderr, "error: %s\n", failure.c_str());
-  const bool failed = summary.contains("failure") || !summary["problems"].empty();
-  return failed ? kExitFailed : kExitOk;
+// SIGINT and SIGTERM end the live loop instead of the process, while alive.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+int run_teach_live(const TeachCliOptions& o) {
+  if (o.scene.empty() || !o.input.empty())
+    throw InputError({"", 0, "--live"}, "vdt teach --live needs --scene and no --input");
+  SessionSetup setup = session_setup(o);
+  auto session =
+      std::make_unique<TeachSession>(std::move(setup.robot), std::move(setup.scene), setup.options);
+
+  // The source; a remote listener gets a fresh token, shown on stderr only.
+  hand::SourceOptions source_options;
+  source_options.allow_remote = o.allow_remote;
+  if (o.allow_remote)
+    source_options.token = hand::make_session_token();
+  source_options.X_WP_start = palm_on_robot_hand(*session);
+  std::unique_ptr<hand::SampleSource> source = hand::open_sample_source(o.live, source_options);
+  std::optional<hand::TraceRecorder> recorder;
+  if (!o.save_trace.empty())
+    recorder.emplace(o.save_trace, hand::TraceHeader{source->describe(), o.scene});
+  if (!source_options.token.empty())
+    std::fprintf(stderr, "teach: token %s\n", source_options.token.c_str());
+  std::fprintf(stderr, "teach: live from %s\n", source->describe().c_str());
+  std::fflush(stderr);
+
+  // The same step per sample as from a file, until a signal or a limit.
+  LiveTeachOptions live;
+  live.duration = o.duration_s;
+  live.idle_timeout = o.idle_timeout_s;
+  g_stop_live.store(false);
+  const StopSignals signals;
+  LiveTeachResult result;
+  const workflow::TeachRun taught = workflow::teach_live(
+      std::move(session), *source, "vdt teach --live " + o.live, journal_path(o), live, g_stop_live,
+      [&](const hand::LiveSample& s, hand::LiveClock::time_point) {
+        if (recorder)
+          recorder->record(s);
+      },
+      result);
+  if (recorder)
+    recorder->finish();
+  if (!o.quiet)
+    std::fprintf(stderr, "teach: ended (%s) after %.1f s\n", live_end_name(result.end),
+                 result.wall_time);
+  return finish_teaching(o, taught, workflow::live_summary_json(*taught.session, result));
 }
 
 }  // namespace
@@ -102,7 +200,9 @@ void add_teach_commands(CLI::App& app) {
       "something. Exits 1 when the program has problems or the operator's hand never\n"
       "grasped the robot's hand, 2 on bad input. While it runs, a journal OUT.journal is\n"
       "flushed per waypoint; `vdt teach --recover JOURNAL --out PROGRAM.json` turns the\n"
-      "journal of a killed session back into a program.");
+      "journal of a killed session back into a program. With --live URI the samples come\n"
+      "from a device instead (a UDP stream, a paced trace or a SpaceMouse) through the same\n"
+      "teaching step, until SIGINT / SIGTERM, --duration or --idle-timeout.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)");
   cmd->add_option("--input", o->input, "Hand-sensor trace (JSON Lines, format vdt-hand-trace)");
   cmd->add_option("--out,-o", o->out, "Program file to write (JSON, format vdt-program)")
@@ -128,7 +228,29 @@ void add_teach_commands(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
-  set_action(cmd, [o]() { return o->recover.empty() ? run_teach(*o) : run_recover(*o); });
+  cmd->add_option("--live", o->live,
+                  "Teach live from a device instead of --input: udp://HOST:PORT (listen for\n"
+                  "vdt-hand-stream datagrams), trace:FILE[?rate=R] (a trace paced in real time)\n"
+                  "or spacemouse[?translation=MM_S&rotation=DEG_S] (docs/hand.md). SIGINT or\n"
+                  "SIGTERM, --duration or --idle-timeout end it and write the program; the\n"
+                  "summary adds \"received\", \"dropped\" (by reason) and \"ended\"");
+  cmd->add_option("--duration", o->duration_s, "With --live: end after this many seconds")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--idle-timeout", o->idle_timeout_s,
+                  "With --live: end when no sample came for this many seconds (counted from the "
+                  "start while none has come)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--save-trace", o->save_trace,
+                  "With --live: record the samples used as a trace file (teach it again with "
+                  "--input for the same program)");
+  cmd->add_flag("--allow-remote", o->allow_remote,
+                "With --live udp://: allow a non-loopback address; only samples carrying the "
+                "token printed on stderr are then used");
+  set_action(cmd, [o]() {
+    if (!o->recover.empty())
+      return run_recover(*o);
+    return o->live.empty() ? run_teach(*o) : run_teach_live(*o);
+  });
 }
 
 }  // namespace vdt::cli

@@ -48,6 +48,10 @@ struct TeachOptions {
   double drop_tolerance = kDropTolerance;                ///< as verification's [m]
   double resting_tolerance = kRestingTolerance;          ///< as verification's [m]
   int max_events = 1000;                                 ///< events kept; the rest are counted
+  /// A gap between two valid samples longer than this restarts the filter, so
+  /// that a stalled live stream does not drag the palm on its return [s]
+  /// (vdt-hand-stream rule, docs/hand.md).
+  double filter_reset_gap = 0.25;
 };
 
 /// Why a sample's goal (or a gripper key) was not (fully) followed.

@@ -35,6 +35,42 @@ J events_json(const TeachSession& session) {
   return events;
 }
 
+// The journal of a run: flushed per waypoint and event while attached, so
+// a killed session can be recovered (program/journal.hpp); no journal when
+// the path is empty.
+class SessionJournal {
+ public:
+  SessionJournal(TeachSession& session, const std::string& source, const std::string& path)
+      : session_(session), enabled_(!path.empty()) {
+    if (!enabled_)
+      return;
+    Program header = session.program();
+    header.source = source;
+    journal_.open(path, header);
+    session.on_waypoint = [this](const Waypoint& w) { journal_.append_waypoint(w); };
+    session.on_event = [this](const GripperEvent& e) { journal_.append_event(e); };
+  }
+  ~SessionJournal() { detach(); }
+  SessionJournal(const SessionJournal&) = delete;
+  SessionJournal& operator=(const SessionJournal&) = delete;
+  // Detaches from the session and closes the file.
+  void close() {
+    detach();
+    if (enabled_)
+      journal_.close();
+    enabled_ = false;
+  }
+
+ private:
+  void detach() {
+    session_.on_waypoint = nullptr;
+    session_.on_event = nullptr;
+  }
+  TeachSession& session_;
+  bool enabled_;
+  JournalWriter journal_;
+};
+
 }  // namespace
 
 TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
@@ -42,15 +78,8 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
   TeachRun out;
   out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
   TeachSession& session = *out.session;
-  // The journal: flushed per waypoint, so a killed session can be recovered.
-  Program header = session.program();
-  header.source = "vdt teach --input " + run.trace_name;
-  JournalWriter journal;
-  if (!run.journal_path.empty()) {
-    journal.open(run.journal_path, header);
-    session.on_waypoint = [&](const Waypoint& w) { journal.append_waypoint(w); };
-    session.on_event = [&](const GripperEvent& e) { journal.append_event(e); };
-  }
+  const std::string source = "vdt teach --input " + run.trace_name;
+  SessionJournal journal(session, source, run.journal_path);
   // Steps, sample by sample.
   hand::TraceReader reader(in, run.trace_name, run.skip_bad_lines);
   size_t reported = 0;
@@ -66,12 +95,9 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
       run.progress(session);
   }
   report_skips();
-  session.on_waypoint = nullptr;
-  session.on_event = nullptr;
-  if (!run.journal_path.empty())
-    journal.close();
+  journal.close();
   out.program = session.program();
-  out.program.source = header.source;
+  out.program.source = source;
   out.skipped_lines = reader.skipped().size();
   return out;
 }
@@ -88,6 +114,33 @@ TeachRun teach_from_samples(RobotModel robot, Scene scene,
   }
   out.program = out.session->program();
   return out;
+}
+
+TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
+                    const std::string& source_name, const std::string& journal_path,
+                    const LiveTeachOptions& live, const std::atomic<bool>& stop,
+                    const LiveStepCallback& after_step, LiveTeachResult& live_result) {
+  TeachRun out;
+  out.session = std::move(session);
+  SessionJournal journal(*out.session, source_name, journal_path);
+  live_result = run_live_teaching(*out.session, source, live, stop, after_step);
+  journal.close();
+  out.program = out.session->program();
+  out.program.source = source_name;
+  return out;
+}
+
+J live_summary_json(const TeachSession& session, const LiveTeachResult& result) {
+  J summary = teach_summary_json(session, 0);
+  summary["received"] = result.counts.received;
+  J dropped = J::object();
+  for (hand::DropReason r :
+       {hand::DropReason::Malformed, hand::DropReason::Late, hand::DropReason::Duplicate,
+        hand::DropReason::Oversize, hand::DropReason::Token})
+    dropped[hand::drop_reason_name(r)] = result.counts.drops[r];
+  summary["dropped"] = dropped;
+  summary["ended"] = live_end_name(result.end);
+  return summary;
 }
 
 std::string teach_failure(const TeachSession& session) {

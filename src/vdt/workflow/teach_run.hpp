@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "vdt/hand/trace.hpp"
+#include "vdt/teach/live.hpp"
 #include "vdt/teach/session.hpp"
 
 namespace vdt::workflow {
@@ -48,6 +49,21 @@ using AfterStep = std::function<void(size_t, const TeachSession&)>;
 TeachRun teach_from_samples(RobotModel robot, Scene scene,
                             const std::vector<hand::HandSample>& samples,
                             const TeachOptions& options, const AfterStep& after_step = {});
+
+/// Teaches live: every sample of `source` through `session` (built by the
+/// caller from the scene and options, so that the source can start the palm on
+/// the robot's hand) until `stop` or a limit of `live` (teach/live.hpp), with
+/// the journal appended per waypoint and event when `journal_path` is not
+/// empty. The program's source is `source_name`. `live_result` receives how it ended.
+TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
+                    const std::string& source_name, const std::string& journal_path,
+                    const LiveTeachOptions& live, const std::atomic<bool>& stop,
+                    const LiveStepCallback& after_step, LiveTeachResult& live_result);
+
+/// `vdt teach --live`'s summary: teach_summary_json's fields, then "received",
+/// "dropped" (malformed, late, duplicate, oversize, token) and "ended".
+nlohmann::ordered_json live_summary_json(const TeachSession& session,
+                                         const LiveTeachResult& result);
 
 /// Why the run failed as a teaching, or empty: "the operator's hand never
 /// grasped the robot's hand (nearest approach N mm)" when it never bound.
