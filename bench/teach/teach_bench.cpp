@@ -31,7 +31,7 @@ Json twenty_objects_scene(const Joints& q0) {
   for (double q : q0)
     joints.push_back(rad_to_deg(q));
   return {{"format", "vdt-scene"},
-          {"version", 1},
+          {"version", 2},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
           {"robot", {{"model", "rv-m1"}, {"joints", joints}}},
           {"objects", objects}};

@@ -49,7 +49,7 @@ class TeachCli : public ::testing::Test {
     for (double q : q0_)
       joints.push_back(rad_to_deg(q));
     const Json scene = {{"format", "vdt-scene"},
-                        {"version", 1},
+                        {"version", 2},
                         {"units", {{"length", "mm"}, {"angle", "deg"}}},
                         {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
                         {"objects",

@@ -53,6 +53,29 @@ class Journal : public ::testing::Test {
   }
 };
 
+// A version-1 journal (J1 counter-clockwise) is recovered with J1 negated:
+// written here by mirroring a version-2 journal's J1 and header by hand.
+TEST_F(Journal, Version1IsConverted) {
+  const std::string v2 = read_text(write_journal("v2.jsonl"));
+  const Program p = pick_and_place(model);
+  std::string v1 = v2;
+  const auto replace = [&v1](const std::string& from, const std::string& to) {
+    const size_t at = v1.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    v1.replace(at, from.size(), to);
+  };
+  replace("\"version\":2", "\"version\":1");
+  for (int i = 3; i < 6; ++i)
+    replace("\"joints\":[-45,", "\"joints\":[45,");
+  replace("\"joints\":[20,", "\"joints\":[-20,");
+  const std::string path = temp_path("v1.jsonl");
+  write_text(path, v1);
+  const JournalRecovery r = recover_journal(path);
+  ASSERT_EQ(r.program.waypoints.size(), p.waypoints.size());
+  for (size_t i = 0; i < p.waypoints.size(); ++i)
+    EXPECT_NEAR(r.program.waypoints[i].q[0], p.waypoints[i].q[0], 1e-12) << i;
+}
+
 TEST_F(Journal, RecoversTheWholeProgram) {
   const std::string path = write_journal("whole.jsonl");
   const JournalRecovery r = recover_journal(path);

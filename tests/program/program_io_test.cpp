@@ -113,6 +113,28 @@ TEST_F(ProgramIo, GoldenProgramFile) {
   EXPECT_EQ(read_text(out), read_text(golden)) << "regenerate with VDT_UPDATE_GOLDEN=1";
 }
 
+// The version-1 file of the same program (J1 counter-clockwise, written
+// before J1 took the drive unit's sense) reads as today's program: J1 negated,
+// the poses unchanged.
+TEST_F(ProgramIo, Version1FileIsConverted) {
+  const Program v1 = load_program(test::data_path("program_v1.golden"));
+  const Program now = pick_and_place(model);
+  ASSERT_EQ(v1.waypoints.size(), now.waypoints.size());
+  for (size_t i = 0; i < now.waypoints.size(); ++i) {
+    for (int j = 0; j < kNumJoints; ++j)
+      EXPECT_NEAR(v1.waypoints[i].q[j], now.waypoints[i].q[j], 1e-12) << i << " J" << j + 1;
+    EXPECT_LT((v1.waypoints[i].pose.p_WT - now.waypoints[i].pose.p_WT).norm(), 1e-12);
+  }
+  EXPECT_EQ(v1.events.size(), now.events.size());
+  // Saved again it is a version-2 file with the golden bytes, apart from the
+  // robot hash (the description changed with the version).
+  Program resaved = v1;
+  resaved.robot_hash = now.robot_hash;
+  const std::string out = temp_path("from_v1.json");
+  save_program(out, resaved);
+  EXPECT_EQ(read_text(out), read_text(test::data_path("program.golden")));
+}
+
 TEST_F(ProgramIo, FromJsonOfToJson) {
   const Program p = pick_and_place(model);
   const Program q = program_from_json(Json::parse(program_to_json(p).dump()), "mem");
@@ -127,7 +149,7 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
   const Case cases[] = {
       {mutated("\"source\"", "\"extra\":1,\"source\""), "prog.json: extra: unknown field"},
       {mutated("\"vdt-program\"", "\"vdt-scene\""), "prog.json: format: expected \"vdt-program\""},
-      {mutated("\"version\":1", "\"version\":2"), "prog.json: version: unsupported version 2"},
+      {mutated("\"version\":2", "\"version\":3"), "prog.json: version: unsupported version 3"},
       {mutated("\"length\":\"mm\"", "\"length\":\"m\""),
        "prog.json: units.length: unsupported unit"},
       {mutated("\"time\":\"s\"", "\"time\":\"ms\""), "prog.json: units.time"},

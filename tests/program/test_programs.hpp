@@ -46,10 +46,10 @@ inline Program pick_and_place(const RobotModel& model) {
       make_waypoint(model, 0.0, joints_deg(0, 40, -80, -50, 0), 30, "", J),
       make_waypoint(model, 1.0, joints_deg(0, 30, -85, -35, 0), 30, "", S),
       make_waypoint(model, 2.0, joints_deg(0, 40, -80, -50, 0), 20, "cube", S),
-      make_waypoint(model, 3.0, joints_deg(45, 40, -80, -50, 30), 20, "cube", J),
-      make_waypoint(model, 4.0, joints_deg(45, 30, -85, -35, 30), 20, "cube", S),
-      make_waypoint(model, 5.0, joints_deg(45, 40, -80, -50, 30), 30, "", S),
-      make_waypoint(model, 6.25, joints_deg(-20, 50, -70, -60, -15), 30, "", J),
+      make_waypoint(model, 3.0, joints_deg(-45, 40, -80, -50, 30), 20, "cube", J),
+      make_waypoint(model, 4.0, joints_deg(-45, 30, -85, -35, 30), 20, "cube", S),
+      make_waypoint(model, 5.0, joints_deg(-45, 40, -80, -50, 30), 30, "", S),
+      make_waypoint(model, 6.25, joints_deg(20, 50, -70, -60, -15), 30, "", J),
   };
   p.events = {{1.5, 1, GripperAction::Close, "cube"}, {4.5, 4, GripperAction::Open, "cube"}};
   return p;

@@ -31,8 +31,8 @@ TEST_F(Kinematics, ForwardMatchesHandWorkedPoses) {
     Vector3d p_mm;
   };
   const Case cases[] = {
-      {deg(0, 0, 0, 0, 0), {0, 592, 300}},       {deg(90, 0, 0, 0, 0), {-592, 0, 300}},
-      {deg(-90, 0, 0, 0, 0), {592, 0, 300}},     {deg(0, 90, -90, 0, 0), {0, 342, 550}},
+      {deg(0, 0, 0, 0, 0), {0, 592, 300}},       {deg(90, 0, 0, 0, 0), {592, 0, 300}},
+      {deg(-90, 0, 0, 0, 0), {-592, 0, 300}},    {deg(0, 90, -90, 0, 0), {0, 342, 550}},
       {deg(0, 0, 0, -90, 0), {0, 410, 118}},     {deg(0, 90, 0, 0, 0), {0, 0, 892}},
       {deg(0, 90, -90, -90, 33), {0, 160, 368}},
   };
@@ -40,6 +40,45 @@ TEST_F(Kinematics, ForwardMatchesHandWorkedPoses) {
     const Vector3d p = tool_pose(model, c.q).translation() * 1000.0;
     EXPECT_LT((p - c.p_mm).norm(), 1e-9) << p.transpose();
   }
+}
+
+// GuillermoEchague/Control-Cooperativo-Tesis, "Mitsubishi RV-M1/cine_dir5.m",
+// a model used with a real unit, written out here in its own terms: with
+// dg = 72 + m (m its tool length, 150), r = a2 cos th2 + a3 cos(th2 + th3) +
+// dg cos(th2 + th3 + th4), x = sind(th1) r, y = cosd(th1) r, z = d1 + a2 sin th2
+// + a3 sin(th2 + th3) + dg sin(th2 + th3 + th4). A positive J1 turns the arm
+// from +Y towards +X (clockwise seen from above).
+TEST(KinematicsJ1Sense, AgreesWithCineDir5) {
+  const RobotModel model150 = load_robot_model("rv-m1", 0.150);
+  const double a2 = 250, a3 = 160, dg = 72 + 150, d1 = 300;
+  const double poses[][5] = {{90, 0, 0, 0, 0},
+                             {30, 20, -40, -10, 0},
+                             {-120, 60, -90, 10, 45},
+                             {150, -10, -5, -80, 0},
+                             {-45, 80, -110, 30, -170}};
+  for (const auto& th : poses) {
+    const auto d = [](double v) { return deg_to_rad(v); };
+    const double r = a2 * std::cos(d(th[1])) + a3 * std::cos(d(th[1] + th[2])) +
+                     dg * std::cos(d(th[1] + th[2] + th[3]));
+    const Vector3d expected(std::sin(d(th[0])) * r, std::cos(d(th[0])) * r,
+                            d1 + a2 * std::sin(d(th[1])) + a3 * std::sin(d(th[1] + th[2])) +
+                                dg * std::sin(d(th[1] + th[2] + th[3])));
+    const Joints q{d(th[0]), d(th[1]), d(th[2]), d(th[3]), d(th[4])};
+    EXPECT_LT((tool_pose(model150, q).translation() * 1000.0 - expected).norm(), 1e-9)
+        << "J1 " << th[0];
+    // The component hierarchy turns the same way.
+    RobotFrames frames;
+    frames.resize(model150);
+    forward_kinematics(model150, q, 0.0, frames);
+    EXPECT_LT((frames.X_WT.translation() * 1000.0 - expected).norm(), 1e-9);
+  }
+}
+
+TEST(KinematicsJ1Sense, AzimuthHelpersAreInverse) {
+  EXPECT_NEAR(arm_azimuth(0), 0.5 * kPi, 1e-15);
+  EXPECT_NEAR(arm_azimuth(deg_to_rad(90)), 0, 1e-15);
+  for (double j1 : {-2.5, -1.0, 0.0, 0.3, 2.6})
+    EXPECT_NEAR(j1_for_azimuth(arm_azimuth(j1)), j1, 1e-12);
 }
 
 TEST_F(Kinematics, ZeroPoseToolFrameAxes) {

@@ -86,11 +86,25 @@ TEST(RobotModel, BadFilesAreRefusedWithFieldAndValue) {
   EXPECT_EQ(error_after([](Json& j) {
               j["components"][1]["joint"]["axis"] = {0, 1, 0};
             }),
-            "edited.json: components: not the RV-M1 kinematic structure: J1 must turn about +Z");
+            "edited.json: components: not the RV-M1 kinematic structure: J1 must turn about -Z "
+            "(positive clockwise seen from above, as the drive unit)");
   EXPECT_EQ(error_after([](Json& j) { j["gripper"]["max_opening"] = "wide"; }),
             "edited.json: gripper.max_opening: expected a number, got \"wide\"");
   EXPECT_EQ(error_after([](Json& j) { j["format"] = "urdf"; }),
             "edited.json: format: expected \"vdt-robot\"");
+}
+
+// Version 1 turned J1 counter-clockwise about +Z; read, it is the same arm.
+TEST(RobotModel, Version1IsReadWithJ1Reversed) {
+  const RobotModel now = load_robot_model("rv-m1");
+  Json j = parse_json(read_text_file(kPath), {"rv-m1.json"});
+  j["version"] = 1;
+  j["components"][1]["joint"]["axis"] = {0, 0, 1};
+  const RobotModel v1 = parse_robot_model(j.dump(), "v1.json");
+  EXPECT_TRUE(v1.components[1].axis.isApprox(Vector3d(0, 0, -1), 1e-15));
+  EXPECT_TRUE(now.components[1].axis.isApprox(v1.components[1].axis, 1e-15));
+  j["version"] = 3;
+  EXPECT_THROW(parse_robot_model(j.dump(), "v3.json"), InputError);
 }
 
 TEST(RobotModel, MissingFileNamesThePath) {

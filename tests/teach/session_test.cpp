@@ -23,7 +23,7 @@ Json scene_json(const Json& objects, const Vector3d& start = Vector3d(0.25, 0.25
   for (double q : ik.q)
     joints.push_back(rad_to_deg(q));
   return {{"format", "vdt-scene"},
-          {"version", 1},
+          {"version", 2},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
           {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
           {"objects", objects}};

@@ -21,7 +21,7 @@ class Verify : public ::testing::Test {
     for (double q : q0)
       joints.push_back(rad_to_deg(q));
     scene_json = {{"format", "vdt-scene"},
-                  {"version", 1},
+                  {"version", 2},
                   {"units", {{"length", "mm"}, {"angle", "deg"}}},
                   {"robot", {{"model", "rv-m1"}, {"joints", joints}}},
                   {"objects",

@@ -26,6 +26,31 @@ const char* kScene = R"({"format": "vdt-scene", "version": 1,
             "tolerance": 2}]
 })";
 
+// Version 1 turned J1 the other way: its starting J1 is read negated;
+// version 2 (J1 clockwise seen from above) as written; 3 is refused.
+TEST(Scene, Version1StartingJointsAreConverted) {
+  Json j = Json::parse(kScene);
+  j["robot"]["joints"] = {30, 10, -20, 0, 5};
+  EXPECT_NEAR(rad_to_deg(parse_scene(j, "v1.json").initial_joints[0]), -30, 1e-12);
+  EXPECT_NEAR(rad_to_deg(parse_scene(j, "v1.json").initial_joints[4]), 5, 1e-12);
+  j["version"] = 2;
+  EXPECT_NEAR(rad_to_deg(parse_scene(j, "v2.json").initial_joints[0]), 30, 1e-12);
+  j["version"] = 3;
+  EXPECT_THROW(parse_scene(j, "v3.json"), InputError);
+}
+
+// The bundled scenes are version 2 and load.
+TEST(Scene, BundledScenesLoad) {
+  for (const char* name : {"experiment1", "experiment2", "experiment3", "pick_and_place"}) {
+    const std::string path = std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/" + name + ".json";
+    const Scene s = load_scene(path);
+    EXPECT_EQ(s.json["version"], kSceneFormatVersion) << name;
+  }
+  // pick_and_place starts with J1 = +45 (it was -45 in version 1): the same pose.
+  const Scene pp = load_scene(std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/pick_and_place.json");
+  EXPECT_NEAR(rad_to_deg(pp.initial_joints[0]), 45, 1e-12);
+}
+
 TEST(Scene, ParsesTheIssueExample) {
   const Scene s = parse_scene(Json::parse(kScene), "example.json");
   ASSERT_EQ(s.objects.size(), 4u);

@@ -309,7 +309,7 @@ class Planner {
 
   // Closing axis y_T of the tool facing p at this pitch and roll, in W.
   static Vector3d closing_axis(const Vector3d& p, double pitch, double roll) {
-    const double j1 = std::atan2(p.y(), p.x()) - kPi / 2;
+    const double j1 = j1_for_azimuth(std::atan2(p.y(), p.x()));
     return tool_rotation(j1, pitch, roll).col(1);
   }
 
@@ -365,7 +365,7 @@ class Planner {
                                             const Isometry3d& X_TO) const {
     Vector3d p_WT = p_WO - X_TO.translation();
     for (int k = 0; k < 8; ++k) {
-      const double j1 = std::atan2(p_WT.y(), p_WT.x()) - kPi / 2;
+      const double j1 = j1_for_azimuth(std::atan2(p_WT.y(), p_WT.x()));
       p_WT = p_WO - tool_rotation(j1, pitch, roll) * X_TO.translation();
     }
     return tool_at(p_WT, pitch, roll);

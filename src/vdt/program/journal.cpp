@@ -18,7 +18,7 @@ namespace vdt {
 namespace {
 
 constexpr const char* kFormat = "vdt-journal";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 
 }  // namespace
 
@@ -50,7 +50,7 @@ void JournalWriter::open(const std::string& path, const Program& header) {
   path_ = path;
   // Header line: the program's fields that do not change while teaching.
   line_.clear();
-  line_.append("{\"format\":\"vdt-journal\",\"version\":1,\"units\":");
+  line_.append("{\"format\":\"vdt-journal\",\"version\":2,\"units\":");
   line_.append(internal::units_json());
   line_.append(",\"robot\":{\"name\":");
   internal::append_json_string(line_, header.robot_name);
@@ -109,6 +109,7 @@ JournalRecovery recover_journal(const std::string& path) {
   JournalRecovery out;
   Program& p = out.program;
   RobotModel model;
+  int version = kVersion;
   size_t pos = 0;
   int line_no = 0;
   while (pos < text.size()) {
@@ -130,9 +131,9 @@ JournalRecovery recover_journal(const std::string& path) {
       const std::string format = r.string("format");
       if (format != kFormat)
         r.fail("format", "expected \"vdt-journal\", got \"" + format + "\"");
-      const int version = r.integer("version");
-      if (version != kVersion)
-        r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1");
+      version = r.integer("version");
+      if (version != kVersion && version != 1)
+        r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or 2");
       internal::check_program_units(r);
       internal::parse_robot_header(r, p);
       p.source = r.string("source");
@@ -147,6 +148,9 @@ JournalRecovery recover_journal(const std::string& path) {
       throw InputError({path, line_no}, "expected {\"waypoint\": {...}} or {\"event\": {...}}");
     if (j.contains("waypoint")) {
       Waypoint w = internal::parse_waypoint(j["waypoint"], r.at("waypoint"));
+      // Version 1 turned J1 the other way.
+      if (version == 1)
+        internal::convert_v1_joints(w.q);
       internal::check_waypoint_tcp(w, model, r.at("waypoint"));
       if (!p.waypoints.empty() && w.t < p.waypoints.back().t)
         throw InputError(r.at("waypoint.t"), "time " + std::to_string(w.t) +

@@ -5,8 +5,9 @@
 /// `{"waypoint": {...}}` or one gripper event `{"event": {...}}`, in the
 /// program file's own form (mm, deg, s). Each line goes out with a single
 /// write(2), so a killed process leaves whole lines and at most one torn last
-/// line. There is no fsync per line: a power loss may lose what the kernel
-/// had not yet written back.
+/// line. Format "vdt-journal" version 2 (J1 in the drive unit's sense); a
+/// version-1 journal is recovered by negating each waypoint's J1. There is no fsync per line: a
+/// power loss may lose what the kernel had not yet written back.
 
 #include <string>
 

@@ -85,8 +85,8 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
   if (format != kFormat)
     r.fail("format", "expected \"vdt-program\", got \"" + format + "\"");
   const int version = r.integer("version");
-  if (version != kProgramFormatVersion)
-    r.fail("version", "unsupported version " + std::to_string(version) + ", expected " +
+  if (version != kProgramFormatVersion && version != 1)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
                           std::to_string(kProgramFormatVersion));
   internal::check_program_units(r);
   Program p;
@@ -103,6 +103,8 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const InputLocation at = element_location({file_name}, "waypoints", i);
     p.waypoints.push_back(internal::parse_waypoint(waypoints[i], at));
+    if (version == 1)
+      internal::convert_v1_joints(p.waypoints.back().q);
     internal::check_waypoint_tcp(p.waypoints.back(), model, at);
   }
   const Json& events = r.raw("events");

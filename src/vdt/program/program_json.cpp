@@ -42,6 +42,10 @@ std::string optional_name(const JsonReader& r, const std::string& key) {
 
 }  // namespace
 
+void convert_v1_joints(Joints& q) {
+  q[0] = q[0] == 0 ? 0.0 : -q[0];
+}
+
 double round_decimals(double value, int decimals) {
   const double scale = std::pow(10.0, decimals);
   return std::round(value * scale) / scale + 0.0;  // + 0.0 turns -0 into 0

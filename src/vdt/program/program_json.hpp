@@ -23,6 +23,11 @@ inline constexpr double kTcpTolerance = 1e-5;
 /// Largest allowed difference of its pitch / roll from J2+J3+J4 / J5 [rad].
 inline constexpr double kTcpAngleTolerance = 1e-6;
 
+/// Converts joints read from a version-1 program or journal, whose J1 turned
+/// counter-clockwise seen from above, to today's sense (J1 negated; the
+/// tool pose is unchanged).
+void convert_v1_joints(Joints& q);
+
 /// `value` rounded to `decimals` decimal places, with -0 turned into 0.
 double round_decimals(double value, int decimals);
 

@@ -29,8 +29,8 @@ PoseTable make_pose_table(const std::vector<Waypoint>& waypoints) {
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const Waypoint& w = waypoints[i];
     t.p_WT[i] = w.pose.p_WT;
-    // R_WT = Rz(90 deg + J1) * Ry(-pitch) * Rx(roll), as in tool_rotation().
-    t.q_WT[i] = Quaterniond(Eigen::AngleAxisd(0.5 * kPi + w.q[0], Vector3d::UnitZ())) *
+    // R_WT = Rz(90 deg - J1) * Ry(-pitch) * Rx(roll), as in tool_rotation().
+    t.q_WT[i] = Quaterniond(Eigen::AngleAxisd(arm_azimuth(w.q[0]), Vector3d::UnitZ())) *
                 Quaterniond(Eigen::AngleAxisd(-w.pose.pitch, Vector3d::UnitY())) *
                 Quaterniond(Eigen::AngleAxisd(w.pose.roll, Vector3d::UnitX()));
   }

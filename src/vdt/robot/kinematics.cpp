@@ -105,6 +105,14 @@ IkResult pick(const IkResult& a, const IkResult& b, const Joints& current) {
 
 }  // namespace
 
+double arm_azimuth(double j1) {
+  return kHalfPi - j1;
+}
+
+double j1_for_azimuth(double azimuth) {
+  return wrap_angle(kHalfPi - azimuth);
+}
+
 double IkResult::excess() const {
   switch (failure) {
     case IkFailure::OutOfReach:
@@ -148,8 +156,8 @@ std::string IkResult::message(const RobotModel& model) const {
 }
 
 Matrix3d tool_rotation(double j1, double pitch, double roll) {
-  // Rz(90 deg + J1) * Ry(-pitch) * Rx(roll), multiplied out.
-  const double ca = -std::sin(j1), sa = std::cos(j1);  // cos, sin of 90 deg + J1
+  // Rz(90 deg - J1) * Ry(-pitch) * Rx(roll), multiplied out.
+  const double ca = std::sin(j1), sa = std::cos(j1);  // cos, sin of 90 deg - J1
   const double cp = std::cos(pitch), sp = std::sin(pitch);
   const double cr = std::cos(roll), sr = std::sin(roll);
   Matrix3d R;
@@ -167,7 +175,7 @@ Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
       d.upper_arm * std::cos(a2) + d.forearm * std::cos(a3) + d.wrist_to_tcp() * std::cos(pitch);
   const double z = d.shoulder_height + d.upper_arm * std::sin(a2) + d.forearm * std::sin(a3) +
                    d.wrist_to_tcp() * std::sin(pitch);
-  const Vector3d p = r * azimuth_dir(kHalfPi + q[0]) + Vector3d(0, 0, z);
+  const Vector3d p = r * azimuth_dir(arm_azimuth(q[0])) + Vector3d(0, 0, z);
   return make_pose(p, tool_rotation(q[0], pitch, q[4]));
 }
 
@@ -209,7 +217,7 @@ IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& cu
   const double rho = std::hypot(p.x(), p.y());
   // Facing the target's azimuth (r_T = rho), or reaching over the base (r_T = -rho);
   // on the J1 axis the azimuth is undefined and the current J1 is kept.
-  const double j1 = rho > kOnAxis ? std::atan2(p.y(), p.x()) - kHalfPi : current[0];
+  const double j1 = rho > kOnAxis ? j1_for_azimuth(std::atan2(p.y(), p.x())) : current[0];
   const double cp = std::cos(target.pitch), sp = std::sin(target.pitch);
   const IkResult facing = solve_arm(model.dims, model.lower, model.upper, j1, rho, p.z(),
                                     target.pitch, cp, sp, target.roll);
@@ -219,7 +227,7 @@ IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& cu
   const double reach = model.dims.upper_arm + model.dims.forearm;
   if (std::abs(r_w_over) > reach * (1 + 1e-9))
     return facing;
-  const IkResult over = solve_arm(model.dims, model.lower, model.upper, j1 + kPi, -rho, p.z(),
+  const IkResult over = solve_arm(model.dims, model.lower, model.upper, j1 - kPi, -rho, p.z(),
                                   target.pitch, cp, sp, target.roll);
   return pick(facing, over, current);
 }
@@ -236,7 +244,7 @@ IkResult solve_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints&
   else if (p.head<2>().norm() > kOnAxis)
     azimuth = std::atan2(p.y(), p.x());
   else
-    azimuth = kHalfPi + current[0];
+    azimuth = arm_azimuth(current[0]);
 
   // Two descriptions of the same pose: azimuth az with pitch p, and az + pi
   // with pitch pi - p and roll + pi (the arm reaching over its base).
@@ -254,8 +262,8 @@ IkResult solve_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints&
     }
     const double pitch = std::atan2(M(2, 0), M(0, 0));
     const double roll = std::atan2(-M(1, 2), M(1, 1));
-    res = solve_arm(model.dims, model.lower, model.upper, az - kHalfPi, u.dot(p), p.z(), pitch,
-                    M(0, 0), M(2, 0), roll);
+    res = solve_arm(model.dims, model.lower, model.upper, j1_for_azimuth(az), u.dot(p), p.z(),
+                    pitch, M(0, 0), M(2, 0), roll);
   }
   return pick(candidates[0], candidates[1], current);
 }
@@ -271,7 +279,7 @@ Isometry3d project_to_5dof(const Isometry3d& X_WT_goal, double current_j1) {
   else if (a.head<2>().norm() > kOnAxis)
     u = Vector3d(a.x(), a.y(), 0).normalized();
   else
-    u = azimuth_dir(kHalfPi + current_j1);
+    u = azimuth_dir(arm_azimuth(current_j1));
   // Approach axis projected into the plane; a horizontal approach across the
   // plane has no projection, and then the arm points along u.
   Vector3d x = a.dot(u) * u + a.z() * Vector3d::UnitZ();

@@ -40,8 +40,18 @@ void forward_kinematics(const RobotModel& model, const Joints& q,
 /// Pose of the tool centre point T in W, closed form.
 Isometry3d tool_pose(const RobotModel& model, const Joints& q);
 
-/// Rotation R_WT for arm azimuth offset J1, pitch and roll [rad]:
-/// Rz(90 deg + J1) * Ry(-pitch) * Rx(roll).
+/// The arm's azimuth [rad] (direction of its vertical plane, from +X
+/// counter-clockwise) for waist angle J1 [rad]: 90 deg - J1, because a
+/// positive J1 turns the arm clockwise seen from above, from +Y towards +X,
+/// as on the drive unit (docs/notation.md).
+double arm_azimuth(double j1);
+
+/// The waist angle J1 [rad] that points the arm along `azimuth` [rad]:
+/// 90 deg - azimuth, wrapped to (-pi, pi].
+double j1_for_azimuth(double azimuth);
+
+/// Rotation R_WT for waist angle J1, pitch and roll [rad]:
+/// Rz(90 deg - J1) * Ry(-pitch) * Rx(roll).
 Matrix3d tool_rotation(double j1, double pitch, double roll);
 
 /// The drive unit's pose of the tool: TCP position, pitch = J2+J3+J4 and roll = J5,

@@ -129,8 +129,8 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
     return X_WL[comp[j]].linear() * model.components[comp[j]].axis;
   };
   constexpr double kTol = 1e-9;
-  if ((axis_W(0) - Vector3d::UnitZ()).norm() > kTol)
-    fail("J1 must turn about +Z");
+  if ((axis_W(0) + Vector3d::UnitZ()).norm() > kTol)
+    fail("J1 must turn about -Z (positive clockwise seen from above, as the drive unit)");
   if (origin(0).head<2>().norm() > kTol)
     fail("J1 must lie on the Z axis");
   for (int j = 1; j <= 3; ++j)
@@ -173,8 +173,10 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
   // Header.
   if (r.string("format") != "vdt-robot")
     r.fail("format", "expected \"vdt-robot\"");
-  if (r.integer("version") != 1)
-    r.fail("version", "unsupported version, expected 1");
+  const int version = r.integer("version");
+  if (version != kRobotFormatVersion && version != 1)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
+                          std::to_string(kRobotFormatVersion));
   check_units(r, "mm", "deg");
   model.name = r.string("name");
   if (model.name.empty())
@@ -238,6 +240,10 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
         comp.joint = JointType::Revolute;
         comp.joint_index = ji;
         comp.axis = read_unit_axis(j, "axis");
+        // Version 1 turned J1 the other way (counter-clockwise seen from
+        // above); its axis, reversed, describes the same arm in today's sense.
+        if (version == 1 && ji == 0)
+          comp.axis = -comp.axis;
         const auto range = j.numbers("range", 2);
         if (!(range[0] < range[1]))
           j.fail("range", "lower limit " + std::to_string(range[0]) + " must be below upper " +

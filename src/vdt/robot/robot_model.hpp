@@ -3,7 +3,8 @@
 /// nine components (paper section 2.1, Fig. 3), each with its transform to its
 /// parent, its joint and its geometry, plus the arm dimensions that the
 /// closed-form kinematics use. Loaded from a robot description file
-/// (data/robots/rv-m1.json, format "vdt-robot" version 1).
+/// (data/robots/rv-m1.json, format "vdt-robot" version 2; version 1, whose J1
+/// turned the other way, is read by reversing J1's axis).
 
 #include <array>
 #include <string>
@@ -12,6 +13,10 @@
 #include "vdt/core/pose.hpp"
 
 namespace vdt {
+
+/// Version of the "vdt-robot" format: 2 since J1 turns as on the drive unit
+/// (positive clockwise seen from above).
+inline constexpr int kRobotFormatVersion = 2;
 
 /// Number of arm joints (J1..J5).
 inline constexpr int kNumJoints = 5;

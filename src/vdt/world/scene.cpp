@@ -146,8 +146,10 @@ Scene parse_scene(const Json& json, const std::string& source) {
   scene.json = json;
   if (r.string("format") != "vdt-scene")
     r.fail("format", "expected \"vdt-scene\"");
-  if (r.integer("version") != 1)
-    r.fail("version", "unsupported version, expected 1");
+  const int version = r.integer("version");
+  if (version != kSceneFormatVersion && version != 1)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
+                          std::to_string(kSceneFormatVersion));
   check_units(r, "mm", "deg");
   r.string_or("description", "");
 
@@ -161,6 +163,9 @@ Scene parse_scene(const Json& json, const std::string& source) {
       const auto j = rr.numbers("joints", kNumJoints);
       for (int k = 0; k < kNumJoints; ++k)
         scene.initial_joints[k] = deg_to_rad(j[k]);
+      // Version 1 turned J1 the other way (counter-clockwise seen from above).
+      if (version == 1 && scene.initial_joints[0] != 0)
+        scene.initial_joints[0] = -scene.initial_joints[0];
     }
     rr.finish();
   }

@@ -1,6 +1,7 @@
 #pragma once
-/// The scene file (format "vdt-scene" version 1, fixed by issue 3): the robot's
-/// set-up, the objects on the table (plane z = 0) and the task's goals.
+/// The scene file (format "vdt-scene" version 2; version 1 of issue 3 is read
+/// with its starting J1 negated, since J1 now turns as on the drive unit):
+/// the robot's set-up, the objects on the table (plane z = 0) and the task's goals.
 
 #include <optional>
 #include <string>
@@ -10,6 +11,10 @@
 #include "vdt/robot/robot_model.hpp"
 
 namespace vdt {
+
+/// Version of the "vdt-scene" format: 2 since J1 is positive clockwise seen
+/// from above (the starting `joints`).
+inline constexpr int kSceneFormatVersion = 2;
 
 /// Shapes a scene object can have.
 enum class ObjectShape {
