@@ -37,7 +37,7 @@ set(VDT_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(src/vdt/core)
 add_subdirectory(src/vdt/robot)
-foreach(module IN ITEMS hand world render program teach viz verify experiment)
+foreach(module IN ITEMS hand world render program teach viz verify experiment driveunit)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/vdt/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(src/vdt/${module})
   endif()

@@ -15,7 +15,7 @@ function(vdt_add_test module)
   gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module IN ITEMS core robot hand world render program teach viz verify experiment cli gui)
+foreach(module IN ITEMS core robot hand world render program teach viz verify experiment driveunit cli gui)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

@@ -21,4 +21,7 @@ target_link_libraries(vdt PRIVATE vdt::viz)
 # The teaching window: vdt gui.
 target_sources(vdt PRIVATE cmd_gui.cpp)
 target_link_libraries(vdt PRIVATE vdt::gui)
+# The drive unit: vdt drive-unit, vdt send.
+target_sources(vdt PRIVATE cmd_driveunit.cpp)
+target_link_libraries(vdt PRIVATE vdt::driveunit)
 target_compile_definitions(vdt PRIVATE VDT_VERSION="${PROJECT_VERSION}")

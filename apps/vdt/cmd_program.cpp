@@ -23,12 +23,15 @@ namespace {
 struct ExportArgs {
   std::string program, output, format = "movemaster";
   int speed = 5;
-  bool crlf = false;
+  bool crlf = false, stored = false;
+  double grip_dwell_s = 0.5;
 };
 
 struct ImportArgs {
   std::string input, output, scene, robot = "rv-m1";
   double tool_length_mm = -1;
+  long max_steps = 100000;
+  std::vector<int> inputs;
 };
 
 struct RefineArgs {
@@ -69,10 +72,13 @@ void add_program_commands(CLI::App& app) {
   CLI::App* exp = app.add_subcommand(
       "export",
       "Export a program for the drive unit or other tools.\n"
-      "movemaster: NT, TL [mm], SP, one PD n, x, y, z [mm], pitch, roll [deg] (0.1 resolution)\n"
-      "per waypoint, then MO n / MS n, k (straight moves; k = one point per 10 mm, 1..99) with\n"
-      ",O / ,C for the hand, and GC / GO at the gripper events; metadata in OUT.meta.json.\n"
-      "At most 629 positions. Lines end in LF unless --crlf (a serial sender sends CR).\n"
+      "movemaster: NT, TL [mm], one PD n, x, y, z [mm], pitch, roll [deg] (0.1 resolution)\n"
+      "per distinct pose, SP, OG (the origin, all joints 0), then MO n / MS n, k (straight\n"
+      "moves; k = one point per 10 mm, 1..99) with ,O / ,C for the hand, GC / GO at the\n"
+      "gripper events each followed by TI (--grip-dwell); no motion to the pose the arm is\n"
+      "at. --stored numbers the lines from SP on (10, 20, ...) ending in ED, then RN.\n"
+      "Metadata in OUT.meta.json. At most 629 positions. docs/movemaster.md.\n"
+      "Lines end in LF unless --crlf (vdt send ends them as the unit wants).\n"
       "csv: one row per waypoint (mm, deg, s). json: waypoints and events (mm, deg, s).\n"
       "Exits 2 on bad input, 3 when a rounded pose is out of reach.");
   exp->add_option("program", ex->program, "Program file (vdt-program JSON)")->required();
@@ -84,6 +90,13 @@ void add_program_commands(CLI::App& app) {
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
   exp->add_flag("--crlf", ex->crlf, "movemaster: end lines with CR LF instead of LF");
+  exp->add_option("--grip-dwell", ex->grip_dwell_s,
+                  "movemaster: TI after each GC / GO [s], 0.1 s steps (0: none)")
+      ->check(CLI::Range(0.0, 3276.7))
+      ->capture_default_str();
+  exp->add_flag("--stored", ex->stored,
+                "movemaster: a line-numbered program for the unit's memory (PD in direct mode "
+                "first, ED, then RN)");
   set_action(exp, [ex]() {
     const Program program = load_program(ex->program);
     const RobotModel model = in_file(ex->program, [&] { return load_program_robot(program); });
@@ -91,6 +104,8 @@ void add_program_commands(CLI::App& app) {
     options.format = parse_export_format(ex->format);
     options.speed = ex->speed;
     options.crlf = ex->crlf;
+    options.grip_dwell = ex->grip_dwell_s;
+    options.stored = ex->stored;
     const ExportResult res =
         in_file(ex->program, [&] { return export_program(program, model, options); });
     if (!res.ok()) {
@@ -114,11 +129,12 @@ void add_program_commands(CLI::App& app) {
   auto im = std::make_shared<ImportArgs>();
   CLI::App* imp = app.add_subcommand(
       "import",
-      "Import a drive-unit program (NT, OG, TL, SP, PD, MO, MS, MP, MJ, DW, HE, GO, GC, GP;\n"
-      "one command per line, upper case, mm and deg with at most one decimal) by simulating\n"
-      "the unit; each motion becomes a waypoint, GC / GO gripper events. Writes a vdt-program.\n"
-      "Exits 2 naming the line on an unknown command, a malformed line, an undefined position\n"
-      "or a pose out of reach.");
+      "Import a drive-unit program (the RV-M1's command language, docs/movemaster.md: one\n"
+      "command per line, upper case, numbers rounded to 0.1; stored programs with line numbers\n"
+      "and ' comments run as the unit runs them) by simulating the unit; each motion becomes\n"
+      "a waypoint, GC / GO gripper events. Writes a vdt-program; output-port changes go to\n"
+      "stderr. Exits 2 naming the line on an unknown command, a malformed line, an undefined\n"
+      "position, a pose out of reach, or a loop that runs past --max-steps.");
   imp->add_option("input", im->input, "Drive-unit program text")->required();
   imp->add_option("-o,--output", im->output, "Program file to write (vdt-program JSON)")
       ->required();
@@ -128,6 +144,14 @@ void add_program_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   imp->add_option("--robot", im->robot, "Robot description: a name or a path")
       ->capture_default_str();
+  imp->add_option("--max-steps", im->max_steps,
+                  "Stored-program lines one RN may run before the import stops (exit 2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  imp->add_option("--inputs", im->inputs,
+                  "Values of the input port read by ID / IN in turn (the last repeats), e.g. "
+                  "--inputs 0,1,3")
+      ->delimiter(',');
   set_action(imp, [im]() {
     ImportOptions options;
     options.robot = im->robot;
@@ -135,7 +159,13 @@ void add_program_commands(CLI::App& app) {
     if (!im->scene.empty())
       options.scene = load_scene(im->scene);
     options.source = "vdt import " + im->input;
+    options.max_steps = im->max_steps;
+    options.inputs = im->inputs;
+    std::vector<std::string> log;
+    options.log = &log;
     const Program program = import_movemaster_file(im->input, options);
+    for (const std::string& line : log)
+      std::cerr << im->input << ": " << line << "\n";
     save_program(im->output, program);
     print_json({{"output", im->output},
                 {"points", program.waypoints.size()},

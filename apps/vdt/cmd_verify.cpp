@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/verify/verify.hpp"
 
@@ -19,6 +20,7 @@ namespace {
 struct VerifyCliOptions {
   std::string program, scene, report;
   double max_step_mm = 1.0, max_joint_step_deg = 0.5, tolerance_mm = 0.01;
+  int speed = 5;
 };
 
 int run_verify(const VerifyCliOptions& o) {
@@ -36,7 +38,10 @@ int run_verify(const VerifyCliOptions& o) {
   options.max_joint_step = deg_to_rad(o.max_joint_step_deg);
   options.penetration_tolerance = mm_to_m(o.tolerance_mm);
   const VerifyReport report = verify_program(program, scene, robot, options);
-  const nlohmann::ordered_json json = report_to_json(report, scene);
+  nlohmann::ordered_json json = report_to_json(report, scene);
+  // How long the drive unit takes for it at SP --speed (docs/movemaster.md).
+  json["unit_speed"] = o.speed;
+  json["unit_duration_s"] = tidy(unit_program_duration(program, o.speed));
   print_json(json);
   if (!o.report.empty())
     write_file_atomically(o.report, json.dump(2) + "\n");
@@ -53,7 +58,8 @@ void add_verify_commands(CLI::App& app) {
       "robot does (joint interpolation, straight lines for MS segments) in steps of at most\n"
       "1 mm of TCP travel and 0.5 deg of any joint; gripper events grasp and release by the\n"
       "teaching rules. Checks joint ranges, collisions of links, fingers and held parts,\n"
-      "parts dropped or left floating, and the scene's goals. Prints a JSON report (mm, deg);\n"
+      "parts dropped or left floating, and the scene's goals. Prints a JSON report (mm, deg)\n"
+      "with unit_duration_s, the time the drive unit takes at SP --speed;\n"
       "exits 0 when everything passes, 1 when anything fails, 2 on bad input.");
   cmd->add_option("program", o->program, "Program file (vdt-program)")->required();
   cmd->add_option("--scene", o->scene,
@@ -70,6 +76,9 @@ void add_verify_commands(CLI::App& app) {
                   "Overlaps deeper than this are collisions; shallower ones are contact [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--speed", o->speed, "SP level 0..9 for unit_duration_s (as vdt export --speed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 9));
   set_action(cmd, [o]() { return run_verify(*o); });
 }
 

@@ -62,39 +62,84 @@ TEST_F(Export, GoldenJson) {
 TEST_F(Export, MovemasterStructure) {
   const ExportResult r = run(ExportFormat::Movemaster, pick_and_place(model));
   const std::string& t = r.text;
-  EXPECT_EQ(t.rfind("NT\nTL 110\nSP 5\nPD 1, ", 0), 0u) << t;
+  EXPECT_EQ(t.rfind("NT\nTL 110\nPD 1, ", 0), 0u) << t;
+  EXPECT_NE(t.find("\nSP 5\nOG\nMO 1, O\n"), std::string::npos) << t;
   EXPECT_EQ(t.find('\r'), std::string::npos);
-  EXPECT_EQ(t.find(';'), std::string::npos);  // no comments
-  // Hand closed between the GC and the GO.
+  EXPECT_EQ(t.find('\''), std::string::npos);  // no comments
+  // Hand closed between the GC and the GO, each followed by TI 5; the pose of
+  // waypoint 2 is waypoint 0's, so it reuses position 1.
   EXPECT_NE(t.find("MS 2, "), std::string::npos);
-  EXPECT_NE(t.find(", O\nGC\nMS 3, "), std::string::npos) << t;
-  EXPECT_NE(t.find("MO 4, C\n"), std::string::npos) << t;
-  EXPECT_NE(t.find(", C\nGO\nMS 6, "), std::string::npos) << t;
-  EXPECT_NE(t.find("MO 7, O\n"), std::string::npos) << t;
+  EXPECT_NE(t.find(", O\nGC\nTI 5\nMS 1, 7, C\n"), std::string::npos) << t;
+  EXPECT_NE(t.find("MO 3, C\n"), std::string::npos) << t;
+  EXPECT_NE(t.find(", C\nGO\nTI 5\nMS 3, "), std::string::npos) << t;
+  EXPECT_NE(t.find("MO 5, O\n"), std::string::npos) << t;
+  EXPECT_EQ(t.find("PD 6"), std::string::npos) << t;
 
   ExportOptions o;
   o.speed = 9;
   o.crlf = true;
+  o.grip_dwell = 1.25;
   const ExportResult crlf = export_program(pick_and_place(model), model, o);
-  EXPECT_EQ(crlf.text.rfind("NT\r\nTL 110\r\nSP 9\r\n", 0), 0u);
+  EXPECT_EQ(crlf.text.rfind("NT\r\nTL 110\r\n", 0), 0u);
+  EXPECT_NE(crlf.text.find("\r\nSP 9\r\nOG\r\n"), std::string::npos);
+  EXPECT_NE(crlf.text.find("\r\nTI 13\r\n"), std::string::npos);  // 1.25 s rounded to 0.1 s
+  o.grip_dwell = 0;
+  EXPECT_EQ(export_program(pick_and_place(model), model, o).text.find("TI"), std::string::npos);
+}
+
+// --stored: PD in direct mode, the rest numbered, ED, then RN.
+TEST_F(Export, StoredProgram) {
+  ExportOptions o;
+  o.stored = true;
+  const std::string t = export_program(pick_and_place(model), model, o).text;
+  EXPECT_EQ(t.rfind("NT\nTL 110\nPD 1, ", 0), 0u) << t;
+  EXPECT_NE(t.find("\n10 SP 5\n20 OG\n30 MO 1, O\n"), std::string::npos) << t;
+  EXPECT_EQ(t.substr(t.size() - 7), " ED\nRN\n") << t;
+  EXPECT_EQ(t.find("\n10 PD"), std::string::npos);
+}
+
+// A program that starts at the origin gets no motion to it (OG goes there).
+TEST_F(Export, NoMotionToThePoseTheArmIsAt) {
+  Program p = pick_and_place(model);
+  p.waypoints.insert(p.waypoints.begin(), test::make_waypoint(model, 0, Joints{}, 30, "",
+                                                              Motion::Joint));
+  for (auto& e : p.events)
+    ++e.waypoint;
+  const std::string with_origin = export_program(p, model, {}).text;
+  EXPECT_NE(with_origin.find("OG\nMO 1, O\n"), std::string::npos) << with_origin;
+  EXPECT_EQ(with_origin, export_program(pick_and_place(model), model, {}).text);
 }
 
 TEST_F(Export, PositionLimit) {
   Program p = pick_and_place(model);
   p.events.clear();
+  // 629 distinct poses fit; one more is refused.
   const Waypoint w = p.waypoints[0];
-  p.waypoints.assign(kMaxDrivePositions, w);
+  p.waypoints.clear();
+  for (int i = 0; i < kMaxDrivePositions + 1; ++i) {
+    Joints q = w.q;
+    q[0] = deg_to_rad(-100 + 0.3 * i);
+    p.waypoints.push_back(test::make_waypoint(model, i, q, 30, "", Motion::Joint));
+  }
+  p.waypoints.pop_back();
   EXPECT_TRUE(run(ExportFormat::Movemaster, p).ok());
-  p.waypoints.push_back(w);
+  Joints q = w.q;
+  q[0] = deg_to_rad(100);
+  p.waypoints.push_back(test::make_waypoint(model, 700, q, 30, "", Motion::Joint));
   try {
     run(ExportFormat::Movemaster, p);
     FAIL() << "630 positions accepted";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("630 waypoints"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("needs 630 positions"), std::string::npos) << msg;
     EXPECT_NE(msg.find("at most 629"), std::string::npos) << msg;
     EXPECT_NE(msg.find("vdt refine"), std::string::npos) << msg;
   }
+  // Equal poses share a position: 700 copies of one waypoint need one.
+  Program same = pick_and_place(model);
+  same.events.clear();
+  same.waypoints.assign(700, w);
+  EXPECT_TRUE(run(ExportFormat::Movemaster, same).ok());
   // CSV and JSON have no limit.
   EXPECT_TRUE(run(ExportFormat::Csv, p).ok());
 }
@@ -179,13 +224,21 @@ TEST_F(ExportCli, BadInputExitsTwoWithTheLocation) {
   write_text(prog, "{\"format\": \"vdt-program\", \"version\": 1, \"units\": 3}");
   EXPECT_EQ(vdt("export " + prog + " -o " + temp_path("x.txt"), &log), 2);
   EXPECT_NE(log.find("bad_prog.json: units: expected an object"), std::string::npos) << log;
-  // Too many positions.
+  // Too many positions: 700 distinct poses.
   Program p = pick_and_place(model);
   p.events.clear();
-  p.waypoints.assign(700, p.waypoints[0]);
+  const Waypoint w = p.waypoints[0];
+  p.waypoints.clear();
+  for (int i = 0; i < 700; ++i) {
+    Joints q = w.q;
+    q[0] = deg_to_rad(-140 + 0.4 * i);
+    p.waypoints.push_back(test::make_waypoint(model, i, q, 30, "", Motion::Joint));
+  }
   save_program(prog, p);
   EXPECT_EQ(vdt("export " + prog + " -o " + temp_path("x.txt"), &log), 2);
-  EXPECT_NE(log.find("bad_prog.json: waypoints: the program has 700"), std::string::npos) << log;
+  EXPECT_NE(log.find("bad_prog.json: waypoints: the program needs 700 positions"),
+            std::string::npos)
+      << log;
   // Bad option values.
   EXPECT_EQ(vdt("export " + prog + " -o x --speed 12", &log), 2);
   EXPECT_EQ(vdt("refine " + prog + " -o x --tolerance-mm -1", &log), 2);
@@ -210,7 +263,7 @@ TEST_F(ExportCli, UnreachableExitsThree) {
   save_program(prog, p);
   std::string log;
   EXPECT_EQ(vdt("export " + prog + " -o " + temp_path("edge.txt"), &log), 3) << log;
-  EXPECT_NE(log.find("waypoint 0 (position 1)"), std::string::npos) << log;
+  EXPECT_NE(log.find("waypoint 0 rounded to 0.1 mm"), std::string::npos) << log;
 }
 
 }  // namespace

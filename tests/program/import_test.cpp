@@ -27,31 +27,41 @@ class Import : public ::testing::Test {
   }
 };
 
+// Export, import and export again give the same bytes, directly and as a
+// stored program. The import starts at the origin (OG), one waypoint ahead.
 TEST_F(Import, ExportImportExportGivesTheSameText) {
   const Program p = pick_and_place(model);
-  const ExportResult first = export_program(p, model, {});
-  ASSERT_TRUE(first.ok()) << first.failure;
-  const Program imported = import_movemaster(first.text, "first.txt");
-  ASSERT_EQ(imported.waypoints.size(), p.waypoints.size());
-  ASSERT_EQ(imported.events.size(), p.events.size());
-  for (size_t k = 0; k < p.events.size(); ++k) {
-    EXPECT_EQ(imported.events[k].waypoint, p.events[k].waypoint);
-    EXPECT_EQ(imported.events[k].action, p.events[k].action);
-    EXPECT_TRUE(imported.events[k].object.empty());
-  }
-  for (size_t i = 0; i < p.waypoints.size(); ++i) {
-    EXPECT_LT((imported.waypoints[i].pose.p_WT - p.waypoints[i].pose.p_WT).norm(), 0.0001);
-    if (i > 0) {
-      EXPECT_EQ(imported.waypoints[i].motion, p.waypoints[i].motion);
+  for (bool stored : {false, true}) {
+    ExportOptions o;
+    o.stored = stored;
+    const ExportResult first = export_program(p, model, o);
+    ASSERT_TRUE(first.ok()) << first.failure;
+    const Program imported = import_movemaster(first.text, "first.txt");
+    ASSERT_EQ(imported.waypoints.size(), p.waypoints.size() + 1);
+    for (double q : imported.waypoints[0].q)
+      EXPECT_EQ(q, 0);
+    ASSERT_EQ(imported.events.size(), p.events.size());
+    for (size_t k = 0; k < p.events.size(); ++k) {
+      EXPECT_EQ(imported.events[k].waypoint, p.events[k].waypoint + 1);
+      EXPECT_EQ(imported.events[k].action, p.events[k].action);
+      EXPECT_TRUE(imported.events[k].object.empty());
     }
+    for (size_t i = 0; i < p.waypoints.size(); ++i) {
+      const Waypoint& w = imported.waypoints[i + 1];
+      EXPECT_LT((w.pose.p_WT - p.waypoints[i].pose.p_WT).norm(), 0.0001);
+      EXPECT_NEAR(w.q[0], p.waypoints[i].q[0], 1e-3) << "J1 of waypoint " << i;
+      if (i > 0) {
+        EXPECT_EQ(w.motion, p.waypoints[i].motion);
+      }
+    }
+    const ExportResult second = export_program(imported, load_program_robot(imported), o);
+    ASSERT_TRUE(second.ok()) << second.failure;
+    EXPECT_EQ(second.text, first.text);
+    // And the imported program is a valid program file.
+    const std::string path = temp_path("imported.json");
+    save_program(path, imported);
+    EXPECT_NO_THROW(load_program(path));
   }
-  const ExportResult second = export_program(imported, load_program_robot(imported), {});
-  ASSERT_TRUE(second.ok()) << second.failure;
-  EXPECT_EQ(second.text, first.text);
-  // And the imported program is a valid program file.
-  const std::string path = temp_path("imported.json");
-  save_program(path, imported);
-  EXPECT_NO_THROW(load_program(path));
 }
 
 TEST_F(Import, SimulatesTheDriveUnit) {
@@ -83,8 +93,8 @@ TEST_F(Import, SimulatesTheDriveUnit) {
   // DW rose 50.5 mm.
   EXPECT_NEAR(p.waypoints[3].pose.p_WT.z() - p.waypoints[2].pose.p_WT.z(), 0.0505, 1e-9);
   EXPECT_NEAR(p.waypoints[4].pose.roll, deg_to_rad(15.5), 1e-12);
-  // MO 3 returns to the pose stored by HE 3.
-  EXPECT_LT((p.waypoints[5].pose.p_WT - p.waypoints[2].pose.p_WT).norm(), 1e-9);
+  // MO 3 returns to the pose stored by HE 3 (at the unit's 0.1 mm).
+  EXPECT_LT((p.waypoints[5].pose.p_WT - p.waypoints[2].pose.p_WT).norm(), 1e-4);
   // OG: the origin, joints all zero.
   for (double q : p.waypoints[6].q)
     EXPECT_EQ(q, 0);
@@ -129,29 +139,31 @@ TEST_F(Import, MalformedLinesNameTheLine) {
   };
   const std::string pd = "PD 1, 0, 320, 180, -90, 0\n";
   const Case cases[] = {
-      {"NT\nXY 1\n", "prog.txt:2: unknown or unsupported command \"XY\""},
-      {"NT\nMC 1, 2\n", "prog.txt:2: unknown or unsupported command \"MC\""},
+      {"NT\nXY 1\n", "prog.txt:2: unknown command \"XY\""},
+      {"NT\nMC 1, 2\n", "prog.txt:2: MC: position 1 is not defined"},
       {pd + "mo 1\n", "prog.txt:2: command \"mo\" must be upper case (MO)"},
-      {"NT\nMO 5\n", "prog.txt:2: position 5 is not defined"},
+      {"NT\nMO 5\n", "prog.txt:2: MO: position 5 is not defined"},
       {"PD 1, 0, 900, 200, -90, 0\nMO 1\n",
-       "prog.txt:2: position 1 (0.0, 900.0, 200.0, -90.0, 0.0) is out of reach"},
-      {"PD 1, 0, 400.25, 200, -90, 0\n",
-       "prog.txt:1: y: \"400.25\" is not a number with at most one decimal"},
-      {"PD 1, 0, 4e2, 200, -90, 0\n", "prog.txt:1: y: \"4e2\""},
+       "prog.txt:2: MO to (0, 900, 200, -90, 0) is out of reach"},
+      {"PD 1, 0, 4.0.0, 200, -90, 0\n", "prog.txt:1: PD argument 3: \"4.0.0\" is not a number"},
+      {"PD 1, 0, 4e2, 200, -90, 0\n", "prog.txt:1: PD argument 3: \"4e2\" is not a number"},
       {"PD 1, 0, 400, 200, -90\n", "prog.txt:1: PD takes 6 arguments, got 5"},
       {"PD 630, 0, 400, 200, -90, 0\n", "prog.txt:1: position number 630 outside 1..629"},
       {"PD 1, 0, , 200, -90, 0\n", "prog.txt:1: empty argument 3 of PD"},
       {"MO1\n", "prog.txt:1: expected a space after the command \"MO\""},
       {pd + "MO 1, X\n", "prog.txt:2: hand flag \"X\" must be O or C"},
       {pd + "MS 1, 0\n", "prog.txt:2: number of intermediate points 0 outside 1..99"},
-      {pd + "MO 1\nTL 120\n", "prog.txt:3: TL 120.0 changes the tool length"},
-      {"TL -5\n", "prog.txt:1: tool length -5.0 mm must be positive"},
+      {"TL 300.1\n", "prog.txt:1: TL 300.1 mm outside 0..300"},
+      {"TL -5\n", "prog.txt:1: TL -5 mm outside 0..300"},
       {"SP 10\n", "prog.txt:1: speed 10 outside 0..9"},
       {"SP 5, M\n", "prog.txt:1: acceleration \"M\" must be H or L"},
-      {"GP 16, 5, 3\n", "prog.txt:1: starting grip force 16 outside 0..15"},
+      {"GP 16, 5, 3\n", "prog.txt:1: grip force 16 outside 0..15"},
       {"NT 1\n", "prog.txt:1: NT takes 0 arguments, got 1"},
-      {"NT\nMJ 0, 0, 20, 0, 0\n", "prog.txt:2: MJ takes J3 to 20.0 deg, outside [-110.0, 0.0]"},
-      {"12, 3\n", "prog.txt:1: expected a command"},
+      {"NT\nMJ 0, 0, 20, 0, 0\n", "prog.txt:2: MJ takes J3 to 20 deg, outside [-110, 0]"},
+      {"12, 3\n", "prog.txt:1: expected a space after the line number"},
+      {"\n' only a comment\n\n", "prog.txt: no command in the file"},
+      {"10 MP 0, 300, 200, -90, 0\n", "prog.txt:1: MP runs only in direct mode"},
+      {"10 GT 30\n20 ED\n", "prog.txt:1: GT 30: line 30 does not exist"},
   };
   for (const Case& c : cases) {
     const std::string msg = import_error(c.text);

@@ -7,6 +7,8 @@ set(vdt_program_sources
   journal.cpp
   refine.cpp
   export.cpp
+  movemaster.cpp
+  drive_unit.cpp
   import.cpp
 )
 add_library(vdt_program ${vdt_program_sources})

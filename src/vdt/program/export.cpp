@@ -8,6 +8,7 @@
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/program/movemaster.hpp"
 #include "vdt/program/program_json.hpp"
 
 namespace vdt {
@@ -23,23 +24,8 @@ constexpr int kTableDecimals = 6;
 /// Opening [m] at or below which the fingers count as closed.
 constexpr double kClosedOpening = 1e-6;
 
-/// A value in the drive unit's form: rounded to 0.1, at most one decimal, no "-0".
-std::string unit_number(double value) {
-  const long tenths = std::lround(value * 10.0);
-  if (tenths == 0)
-    return "0";
-  const long magnitude = std::labs(tenths);
-  std::string s = tenths < 0 ? "-" : "";
-  s += std::to_string(magnitude / 10);
-  if (magnitude % 10 != 0) {
-    s += '.';
-    s += std::to_string(magnitude % 10);
-  }
-  return s;
-}
-
 double round_tenth(double value) {
-  return std::lround(value * 10.0) / 10.0;
+  return round_to_tenth(value);
 }
 
 /// A number with fixed decimals, no "-0".
@@ -89,30 +75,54 @@ UnitPose unit_pose(const Waypoint& w) {
            round_tenth(rad_to_deg(w.pose.roll))}};
 }
 
-ExportResult export_movemaster(const Program& p, const RobotModel& model, const ExportOptions& o) {
-  ExportResult r;
+/// Largest TI count (0.1 s units).
+constexpr int kMaxTimer = 32767;
+/// Step between stored-program line numbers.
+constexpr int kLineStep = 10;
+
+/// Writes the lines of a MOVEMASTER export: direct lines, and in `stored`
+/// mode the program lines numbered 10, 20, ...
+class UnitWriter {
+ public:
+  UnitWriter(std::string& text, bool stored, std::string eol)
+      : text_(text), stored_(stored), eol_(std::move(eol)) {}
+  void direct(const std::string& line) { text_ += line + eol_; }
+  void program(const std::string& line) {
+    if (stored_) {
+      line_ += kLineStep;
+      text_ += std::to_string(line_) + " " + line + eol_;
+    } else {
+      text_ += line + eol_;
+    }
+  }
+  int lines() const { return line_; }
+
+ private:
+  std::string& text_;
+  bool stored_;
+  std::string eol_;
+  int line_ = 0;
+};
+
+std::string pd_line(int n, const UnitPose& u) {
+  std::string s = "PD " + std::to_string(n);
+  for (double v : u.v)
+    s += ", " + unit_number(v);
+  return s;
+}
+
+bool same_pose(const UnitPose& a, const UnitPose& b) {
+  for (int k = 0; k < 5; ++k)
+    if (a.v[k] != b.v[k])
+      return false;
+  return true;
+}
+
+// The rounded pose of every waypoint, each checked reachable; an empty
+// vector and `fail` set for the first that is not.
+std::vector<UnitPose> reachable_poses(const Program& p, const RobotModel& model,
+                                      ExportResult& fail) {
   const int n = static_cast<int>(p.waypoints.size());
-  if (n > kMaxDrivePositions)
-    throw InputError({"", 0, "waypoints"},
-                     "the program has " + std::to_string(n) +
-                         " waypoints but the drive unit holds at most " +
-                         std::to_string(kMaxDrivePositions) +
-                         " positions; refine it with a coarser tolerance first, e.g. "
-                         "vdt refine PROGRAM -o OUT --tolerance-mm 2 --tolerance-deg 2");
-  const double tool_mm = m_to_mm(p.tool_length);
-  if (std::abs(tool_mm - round_tenth(tool_mm)) > 1e-6)
-    throw InputError({"", 0, "robot.tool_length"},
-                     "tool length " + fixed(tool_mm) +
-                         " mm is not a multiple of 0.1 mm, which TL cannot express");
-  const std::string eol = o.crlf ? "\r\n" : "\n";
-
-  // Header: nest, tool length, speed.
-  std::string& t = r.text;
-  t += "NT" + eol;
-  t += "TL " + unit_number(tool_mm) + eol;
-  t += "SP " + std::to_string(o.speed) + eol;
-
-  // One PD per waypoint, each checked reachable after rounding.
   std::vector<UnitPose> poses(n);
   for (int i = 0; i < n; ++i) {
     poses[i] = unit_pose(p.waypoints[i]);
@@ -123,52 +133,145 @@ ExportResult export_movemaster(const Program& p, const RobotModel& model, const 
     target.roll = deg_to_rad(u.v[4]);
     const IkResult ik = solve_ik(model, target, p.waypoints[i].q);
     if (!ik.ok()) {
-      ExportResult fail;
       fail.failed_waypoint = i;
-      fail.failure = "waypoint " + std::to_string(i) + " (position " + std::to_string(i + 1) +
-                     ") rounded to 0.1 mm / 0.1 deg is out of reach: " + ik.message(model);
-      return fail;
+      fail.failure = "waypoint " + std::to_string(i) +
+                     " rounded to 0.1 mm / 0.1 deg is out of reach: " + ik.message(model);
+      return {};
     }
-    t += "PD " + std::to_string(i + 1);
-    for (double v : u.v)
-      t += ", " + unit_number(v);
-    t += eol;
   }
+  return poses;
+}
 
-  // Motions in order, with the gripper events after the waypoint they belong to.
+// The unit's pose at the origin OG goes to (all joints 0).
+UnitPose origin_pose(const RobotModel& model) {
+  Waypoint origin;
+  origin.pose = tool_pose5(model, Joints{});
+  return unit_pose(origin);
+}
+
+// Whether each waypoint needs a motion: not when the arm is already at its
+// rounded pose (the origin after OG, or the previous waypoint's).
+std::vector<char> waypoints_that_move(const RobotModel& model,
+                                      const std::vector<UnitPose>& poses) {
+  std::vector<char> moves(poses.size(), 0);
+  UnitPose at = origin_pose(model);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    moves[i] = !same_pose(poses[i], at);
+    at = poses[i];
+  }
+  return moves;
+}
+
+// Position numbers: one per distinct rounded pose of a waypoint that moves,
+// in order of first use (0 for one that does not move and has no position);
+// `table` receives the distinct poses.
+std::vector<int> number_positions(const std::vector<UnitPose>& poses,
+                                  const std::vector<char>& moves, std::vector<UnitPose>& table) {
+  std::vector<int> number(poses.size(), 0);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    for (size_t k = 0; k < table.size() && number[i] == 0; ++k)
+      if (same_pose(table[k], poses[i]))
+        number[i] = static_cast<int>(k) + 1;
+    if (number[i] == 0 && moves[i]) {
+      table.push_back(poses[i]);
+      number[i] = static_cast<int>(table.size());
+    }
+  }
+  return number;
+}
+
+// OUT.meta.json: where each position came from.
+std::string movemaster_meta(const Program& p, const ExportOptions& o,
+                            const std::vector<int>& number, size_t positions_used, int dwell) {
+  nlohmann::ordered_json meta;
+  meta["format"] = "vdt-movemaster-meta";
+  meta["version"] = 2;
+  meta["source"] = p.source;
+  meta["robot"] = {{"name", p.robot_name},
+                   {"hash", p.robot_hash},
+                   {"tool_length_mm", round_tenth(m_to_mm(p.tool_length))}};
+  meta["points"] = p.waypoints.size();
+  meta["positions_used"] = positions_used;
+  meta["speed"] = o.speed;
+  meta["grip_dwell_s"] = dwell / 10.0;
+  meta["stored"] = o.stored;
+  meta["line_ending"] = o.crlf ? "CRLF" : "LF";
+  nlohmann::ordered_json positions = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < number.size(); ++i)
+    positions.push_back({{"position", number[i]}, {"waypoint", i}});
+  meta["positions"] = std::move(positions);
+  return internal::layout_document(meta);
+}
+
+ExportResult export_movemaster(const Program& p, const RobotModel& model, const ExportOptions& o) {
+  ExportResult r;
+  const int n = static_cast<int>(p.waypoints.size());
+  const double tool_mm = m_to_mm(p.tool_length);
+  if (std::abs(tool_mm - round_tenth(tool_mm)) > 1e-6)
+    throw InputError({"", 0, "robot.tool_length"},
+                     "tool length " + fixed(tool_mm) +
+                         " mm is not a multiple of 0.1 mm, which TL cannot express");
+  const std::vector<UnitPose> poses = reachable_poses(p, model, r);
+  if (!r.ok())
+    return r;
+  const std::vector<char> moves = waypoints_that_move(model, poses);
+  std::vector<UnitPose> table;
+  const std::vector<int> number = number_positions(poses, moves, table);
+  if (static_cast<int>(table.size()) > kMaxDrivePositions)
+    throw InputError({"", 0, "waypoints"},
+                     "the program needs " + std::to_string(table.size()) +
+                         " positions but the drive unit holds at most " +
+                         std::to_string(kMaxDrivePositions) +
+                         "; refine it with a coarser tolerance first, e.g. "
+                         "vdt refine PROGRAM -o OUT --tolerance-mm 2 --tolerance-deg 2");
+  const int dwell = static_cast<int>(std::lround(o.grip_dwell * 10));
+  if (!(o.grip_dwell >= 0) || dwell > kMaxTimer)
+    throw InputError({"", 0, "grip_dwell"},
+                     "grip dwell " + fixed(o.grip_dwell, 1) + " s outside 0..3276.7");
+
+  // Direct mode: nest, tool, positions; the motions directly or as a stored program.
+  UnitWriter w(r.text, o.stored, o.crlf ? "\r\n" : "\n");
+  w.direct("NT");
+  w.direct("TL " + unit_number(tool_mm));
+  for (size_t k = 0; k < table.size(); ++k)
+    w.direct(pd_line(static_cast<int>(k) + 1, table[k]));
+  w.program("SP " + std::to_string(o.speed));
+  w.program("OG");
+
+  // Motions in order, with the gripper events after the waypoint they belong
+  // to. OG brings the arm to the origin; a waypoint at the pose the arm is
+  // already at gets no motion.
+  UnitPose at = origin_pose(model);
   const std::vector<char> closed = hand_closed_on_arrival(p);
   size_t k = 0;
   for (int i = 0; i < n; ++i) {
-    const std::string flag = closed[i] ? ", C" : ", O";
-    if (i > 0 && p.waypoints[i].motion == Motion::Straight) {
-      const Vector3d a(poses[i - 1].v[0], poses[i - 1].v[1], poses[i - 1].v[2]);
-      const Vector3d b(poses[i].v[0], poses[i].v[1], poses[i].v[2]);
-      const double travel = mm_to_m((b - a).norm());
-      const int points = std::clamp(static_cast<int>(std::ceil(travel / kStraightStep - 1e-9)), 1,
-                                    kMaxStraightPoints);
-      t += "MS " + std::to_string(i + 1) + ", " + std::to_string(points) + flag + eol;
-    } else {
-      t += "MO " + std::to_string(i + 1) + flag + eol;
+    if (moves[i]) {
+      const std::string flag = closed[i] ? ", C" : ", O";
+      const std::string num = std::to_string(number[i]);
+      if (i > 0 && p.waypoints[i].motion == Motion::Straight) {
+        const Vector3d a(at.v[0], at.v[1], at.v[2]);
+        const Vector3d b(poses[i].v[0], poses[i].v[1], poses[i].v[2]);
+        const double travel = mm_to_m((b - a).norm());
+        const int points = std::clamp(static_cast<int>(std::ceil(travel / kStraightStep - 1e-9)), 1,
+                                      kMaxStraightPoints);
+        w.program("MS " + num + ", " + std::to_string(points) + flag);
+      } else {
+        w.program("MO " + num + flag);
+      }
+      at = poses[i];
     }
-    for (; k < p.events.size() && p.events[k].waypoint == i; ++k)
-      t += (p.events[k].action == GripperAction::Close ? "GC" : "GO") + eol;
+    for (; k < p.events.size() && p.events[k].waypoint == i; ++k) {
+      w.program(p.events[k].action == GripperAction::Close ? "GC" : "GO");
+      if (dwell > 0)
+        w.program("TI " + std::to_string(dwell));
+    }
+  }
+  if (o.stored) {
+    w.program("ED");
+    w.direct("RN");
   }
 
-  // Metadata beside it: where each position came from.
-  nlohmann::ordered_json meta;
-  meta["format"] = "vdt-movemaster-meta";
-  meta["version"] = 1;
-  meta["source"] = p.source;
-  meta["robot"] = {
-      {"name", p.robot_name}, {"hash", p.robot_hash}, {"tool_length_mm", round_tenth(tool_mm)}};
-  meta["points"] = n;
-  meta["speed"] = o.speed;
-  meta["line_ending"] = o.crlf ? "CRLF" : "LF";
-  nlohmann::ordered_json positions = nlohmann::ordered_json::array();
-  for (int i = 0; i < n; ++i)
-    positions.push_back({{"position", i + 1}, {"waypoint", i}});
-  meta["positions"] = std::move(positions);
-  r.meta = internal::layout_document(meta);
+  r.meta = movemaster_meta(p, o, number, table.size(), dwell);
   return r;
 }
 

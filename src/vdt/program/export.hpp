@@ -14,7 +14,7 @@ inline constexpr int kMaxDrivePositions = 629;
 
 /// What to write.
 enum class ExportFormat {
-  Movemaster,  ///< drive-unit commands: NT, TL, SP, PD ..., MO / MS ..., GC / GO
+  Movemaster,  ///< drive-unit commands: NT, TL, SP, OG, PD ..., MO / MS ..., GC / GO + TI
   Csv,         ///< one row per waypoint
   Json,        ///< "vdt-export": waypoints and events in mm / deg
 };
@@ -22,8 +22,10 @@ enum class ExportFormat {
 /// Options of export_program.
 struct ExportOptions {
   ExportFormat format = ExportFormat::Movemaster;
-  int speed = 5;      ///< MOVEMASTER: SP value, 0..9 (9 fastest)
-  bool crlf = false;  ///< MOVEMASTER: end lines with CR LF instead of LF
+  int speed = 5;            ///< MOVEMASTER: SP value, 0..9 (9 fastest)
+  bool crlf = false;        ///< MOVEMASTER: end lines with CR LF instead of LF
+  double grip_dwell = 0.5;  ///< MOVEMASTER: TI after each GC / GO [s], 0..3276.7 (0: no TI)
+  bool stored = false;      ///< MOVEMASTER: a numbered program ending in ED, run by RN
 };
 
 /// The exported text, or the waypoint the drive unit could not reach.
@@ -39,7 +41,9 @@ struct ExportResult {
 /// Exports `program`; `model` must be the program's robot with its tool
 /// length (load_program_robot). For MOVEMASTER every pose is rounded to
 /// 0.1 mm / 0.1 deg and solved with solve_ik: the first one out of reach is
-/// returned as a failure. Throws InputError (field "waypoints") when the
+/// returned as a failure. A waypoint whose rounded pose is the one the arm is
+/// already at (after OG: the origin) gets no motion, and equal poses share
+/// one position number. Throws InputError (field "waypoints") when the
 /// program needs more than kMaxDrivePositions positions, when the tool length
 /// is not a multiple of 0.1 mm, or when `options.speed` is outside 0..9.
 ExportResult export_program(const Program& program, const RobotModel& model,

@@ -1,0 +1,263 @@
+// vdt drive-unit: an emulator of the RV-M1's drive unit on a pseudo-terminal.
+// vdt send: a program sent to a drive unit (real or emulated) over a serial
+// port, one command at a time, each checked with ER.
+
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "vdt/core/error.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/driveunit/emulator.hpp"
+#include "vdt/driveunit/serial.hpp"
+#include "vdt/program/import.hpp"
+#include "vdt/program/program_io.hpp"
+#include "vdt/verify/verify.hpp"
+
+namespace vdt::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) {
+  g_stop = true;
+}
+
+// SIGINT / SIGTERM set g_stop; system calls are interrupted (no SA_RESTART).
+void install_stop_handler() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct DriveUnitArgs {
+  std::string scene, log;
+  double time_scale = 1.0;
+  long max_steps = 100000;
+  std::vector<int> inputs;
+};
+
+// An empty scene: the arm alone on its table.
+Scene empty_scene() {
+  return parse_scene(nlohmann::json{{"format", "vdt-scene"},
+                                    {"version", kSceneFormatVersion},
+                                    {"units", {{"length", "mm"}, {"angle", "deg"}}},
+                                    {"objects", nlohmann::json::array()}},
+                     "(empty scene)");
+}
+
+int run_drive_unit(const DriveUnitArgs& a) {
+  const Scene scene = a.scene.empty() ? empty_scene() : load_scene(a.scene);
+  const RobotModel robot = load_scene_robot(scene);
+  std::ofstream log;
+  if (!a.log.empty()) {
+    log.open(a.log, std::ios::trunc);
+    if (!log)
+      throw InputError({a.log}, "cannot write the log");
+  }
+  // Pacing: the simulated time runs time_scale times slower than the wall clock.
+  double paced = 0;
+  EmulatorOptions options;
+  options.max_steps = a.max_steps;
+  options.inputs = a.inputs;
+  options.on_step = [&](const Joints&, double t) {
+    if (a.time_scale > 0 && t > paced && !g_stop)
+      std::this_thread::sleep_for(std::chrono::duration<double>((t - paced) * a.time_scale));
+    paced = std::max(paced, t);
+  };
+  Emulator emulator(robot, scene, options);
+  PseudoTerminal pty = open_pseudo_terminal();
+  install_stop_handler();
+  print_json({{"port", pty.path}});
+  std::cout.flush();
+  LineReader reader(pty.master);
+  while (!g_stop) {
+    const std::optional<std::string> line = reader.read_line(0.2);
+    if (!line)
+      continue;
+    nlohmann::ordered_json entry;
+    const std::optional<std::string> answer = emulator.handle_line(*line, &entry);
+    if (answer)
+      write_all(pty.master, *answer, pty.path);
+    if (log.is_open())
+      log << entry.dump() << "\n" << std::flush;
+  }
+  close_pseudo_terminal(pty);
+  return kExitOk;
+}
+
+struct SendArgs {
+  std::string program, port, scene, parity = "even", flow = "rtscts", eol = "cr";
+  int baud = 9600, data_bits = 7, stop_bits = 2, from = 0;
+  double timeout_s = 60;
+  bool dry_run = false, no_verify = false;
+};
+
+// The lines to send: each line with a command, trimmed, with its file line.
+std::vector<std::pair<int, std::string>> lines_to_send(const std::string& path) {
+  const std::string text = read_text_file(path);
+  std::vector<std::pair<int, std::string>> out;
+  for (const UnitCommand& c : parse_movemaster(text, path)) {
+    std::string line = c.label ? std::to_string(c.label) + " " + c.text : c.text;
+    if (c.label && c.name.empty())
+      line = std::to_string(c.label) + " '";
+    out.push_back({c.file_line, line});
+  }
+  return out;
+}
+
+// Verifies the program as `vdt verify` would; false (with the reason on
+// stderr) when it fails.
+bool verify_before_sending(const SendArgs& a) {
+  ImportOptions io;
+  io.source = "vdt send " + a.program;
+  const Program program = import_movemaster_file(a.program, io);
+  const Scene scene = a.scene.empty() ? empty_scene() : load_scene(a.scene);
+  const RobotModel robot = load_program_robot(program);
+  const VerifyReport report = verify_program(program, scene, robot, VerifyOptions{});
+  if (report.ok())
+    return true;
+  std::cerr << "error: " << a.program << " fails verification (vdt verify for the report); "
+            << "--no-verify sends it anyway\n";
+  return false;
+}
+
+bool reads_answer(const std::string& line) {
+  for (const char* r : {"WH", "PR", "LR", "CR", "DR", "ER"})
+    if (line.rfind(r, 0) == 0)
+      return true;
+  return false;
+}
+
+int run_send(const SendArgs& a) {
+  const auto lines = lines_to_send(a.program);
+  const std::string eol = a.eol == "lf" ? "\n" : a.eol == "crlf" ? "\r\n" : "\r";
+  if (!a.no_verify && !verify_before_sending(a))
+    return kExitFailed;
+  if (a.dry_run) {
+    for (const auto& [file_line, line] : lines)
+      if (file_line >= a.from)
+        std::cout << line << "\n";
+    return kExitOk;
+  }
+  SerialSettings s;
+  s.baud = a.baud;
+  s.data_bits = a.data_bits;
+  s.parity = a.parity == "odd" ? 'O' : a.parity == "none" ? 'N' : 'E';
+  s.stop_bits = a.stop_bits;
+  s.flow = a.flow;
+  const int fd = open_serial(a.port, s);
+  install_stop_handler();
+  LineReader reader(fd);
+  size_t sent = 0, total = 0;
+  for (const auto& l : lines)
+    total += l.first >= a.from ? 1 : 0;
+  for (const auto& [file_line, line] : lines) {
+    if (file_line < a.from)
+      continue;
+    if (g_stop) {
+      std::cerr << "stopped by a signal before line " << file_line << "\n";
+      ::close(fd);
+      return 130;
+    }
+    // The command, its answer when it reads one, then ER: the unit answers
+    // only once it has finished the command.
+    write_all(fd, line + eol, a.port);
+    if (reads_answer(line)) {
+      const auto answer = reader.read_line(a.timeout_s);
+      std::cout << (answer ? *answer : std::string()) << "\n";
+    }
+    write_all(fd, "ER" + eol, a.port);
+    const auto er = reader.read_line(a.timeout_s);
+    ++sent;
+    if (!er || *er != "0") {
+      std::cerr << a.program << ":" << file_line << ": " << line << ": "
+                << (er ? "the unit answers error " + *er : "no answer within the timeout") << "\n";
+      ::close(fd);
+      return kExitFailed;
+    }
+    std::cerr << "sent " << sent << "/" << total << " (line " << file_line << "): " << line << "\n";
+  }
+  ::close(fd);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_driveunit_commands(CLI::App& app) {
+  auto d = std::make_shared<DriveUnitArgs>();
+  CLI::App* du = app.add_subcommand(
+      "drive-unit",
+      "Emulate the RV-M1's drive unit on a pseudo-terminal. Prints {\"port\": \"/dev/pts/N\"}\n"
+      "as its first line, then runs each received line (CR, LF or CR LF ends it) on the\n"
+      "simulated arm in the scene at the SP speeds, keeps the 629 positions and the stored\n"
+      "program, and answers WH, PR, LR, CR, DR and ER in the unit's form ending in CR LF.\n"
+      "An illegal command, an unreachable position or a collision is error mode (ER answers\n"
+      "2, motion is ignored until RS). Serves until SIGINT / SIGTERM. docs/movemaster.md.");
+  du->add_option("--scene", d->scene, "Scene file (default: an empty scene)");
+  du->add_option("--log", d->log, "Write one JSON line per received command to this file");
+  du->add_option("--time-scale", d->time_scale, "Wall seconds per simulated second (0: instant)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  du->add_option("--max-steps", d->max_steps, "Stored-program lines one RN may run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  du->add_option("--inputs", d->inputs, "Values of the input port read by ID / IN in turn")
+      ->delimiter(',');
+  set_action(du, [d]() { return run_drive_unit(*d); });
+
+  auto s = std::make_shared<SendArgs>();
+  CLI::App* se = app.add_subcommand(
+      "send",
+      "Send a drive-unit program over a serial port, one command a line, each followed by ER;\n"
+      "waits for the answer (the unit answers once it has finished the command) and stops at\n"
+      "the first non-zero answer, reporting the line on stderr (exit 1). Verifies the program\n"
+      "first (--scene; exit 1 when it fails, unless --no-verify). Progress on stderr; Ctrl-C\n"
+      "stops after the current command (exit 130).");
+  se->add_option("program", s->program, "Drive-unit program text")->required();
+  se->add_option("--port", s->port, "Serial device, e.g. /dev/ttyUSB0");
+  se->add_option("--scene", s->scene, "Scene to verify in (default: empty)");
+  se->add_option("--baud", s->baud, "Baud rate")->capture_default_str();
+  se->add_option("--data-bits", s->data_bits, "Data bits")
+      ->check(CLI::Range(5, 8))
+      ->capture_default_str();
+  se->add_option("--parity", s->parity, "even, odd or none")
+      ->check(CLI::IsMember({"even", "odd", "none"}))
+      ->capture_default_str();
+  se->add_option("--stop-bits", s->stop_bits, "1 or 2")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
+  se->add_option("--flow", s->flow, "rtscts, xonxoff or none")
+      ->check(CLI::IsMember({"rtscts", "xonxoff", "none"}))
+      ->capture_default_str();
+  se->add_option("--eol", s->eol, "Line ending sent: cr, lf or crlf")
+      ->check(CLI::IsMember({"cr", "lf", "crlf"}))
+      ->capture_default_str();
+  se->add_option("--timeout", s->timeout_s, "Seconds to wait for each answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  se->add_option("--from", s->from, "Start at this line of the file (resume)")
+      ->check(CLI::PositiveNumber);
+  se->add_flag("--dry-run", s->dry_run, "Print the lines it would send and stop");
+  se->add_flag("--no-verify", s->no_verify, "Send without verifying first");
+  set_action(se, [s]() {
+    if (!s->dry_run && s->port.empty())
+      throw InputError({"", 0, "--port"}, "a serial port is required (or --dry-run)");
+    return run_send(*s);
+  });
+}
+
+}  // namespace vdt::cli

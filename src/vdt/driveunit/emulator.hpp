@@ -1,0 +1,50 @@
+#pragma once
+/// The drive-unit emulator: lines received over the serial line run on the
+/// drive unit's state machine (vdt::program's DriveUnit) with the simulated
+/// arm in a scene (SceneArm); reading commands are answered in the unit's
+/// form, each answer ending in CR LF (docs/movemaster.md). Transport-free:
+/// `vdt drive-unit` feeds it from a pseudo-terminal.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "vdt/driveunit/scene_arm.hpp"
+
+namespace vdt {
+
+/// Options of the emulator.
+struct EmulatorOptions {
+  long max_steps = 100000;  ///< stored-program lines one RN may run
+  std::vector<int> inputs;  ///< the input port's values (DriveUnitOptions::inputs)
+  /// Called after each step of a motion with the joints and the simulated
+  /// time [s] (pacing, display); may be empty.
+  std::function<void(const Joints&, double)> on_step;
+};
+
+/// One emulated drive unit.
+class Emulator {
+ public:
+  Emulator(const RobotModel& robot, const Scene& scene, const EmulatorOptions& options = {});
+
+  /// Runs one received line (without its ending). Returns the answer to send
+  /// (ending in CR LF), or nothing. A line the unit cannot parse puts it into
+  /// error mode. `log` receives the command's record: line, command, answer,
+  /// error, moves and the simulated time.
+  std::optional<std::string> handle_line(const std::string& line, nlohmann::ordered_json* log);
+
+  /// Joints of the arm now [rad].
+  const Joints& joints() const { return arm_->joints(); }
+  /// 0 or 2, as ER answers.
+  int error_state() const { return unit_->error_state(); }
+
+ private:
+  std::unique_ptr<SceneArm> arm_;
+  std::unique_ptr<DriveUnit> unit_;
+  int lines_ = 0;
+};
+
+}  // namespace vdt
