@@ -4,6 +4,7 @@
 
 #include "test_programs.hpp"
 #include "vdt/core/error.hpp"
+#include "vdt/core/units.hpp"
 #include "vdt/program/export.hpp"
 #include "vdt/program/program_io.hpp"
 
@@ -170,6 +171,46 @@ TEST_F(Import, MalformedLinesNameTheLine) {
     EXPECT_NE(msg.find(c.expected), std::string::npos)
         << "got: " << msg << "\nexpected: " << c.expected;
   }
+}
+
+// The kinds of program public RV-M1 projects send (written here in their
+// forms, not copied): answers pasted back with signs, status commands between
+// motions, TL 0 and TL changes, leading-dot numbers, more decimals, a stored
+// program with comments, a counted loop, and I/O.
+TEST_F(Import, ProgramsOfTheKindsPublicProjectsSend) {
+  const std::string direct =
+      "NT\nOG\nWH\nER\nSP 4\nMP +0.0,+420.0,+290.0,-30.0,+0.0\nER\nRS\nTL 0\n"
+      "MJ 12.3457, .5, -.5, 0, 0\nTL 107\nPR 1\nLR 10\nGP 10, 6, 5\nGC\nTI 5\nGO\nOB +1\n";
+  std::vector<std::string> log;
+  ImportOptions o;
+  o.log = &log;
+  const Program p = import_movemaster(direct, "direct.txt", o);
+  ASSERT_EQ(p.waypoints.size(), 3u);                          // OG, MP, MJ
+  EXPECT_NEAR(p.tool_length, model.dims.tool_length, 1e-12);  // TL after OG: the unit's only
+  EXPECT_NEAR(rad_to_deg(p.waypoints[2].q[0] - p.waypoints[1].q[0]), 12.3, 1e-9);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0], "line 18: OB +1: output port 2");
+
+  const std::string stored =
+      "NT\nPD 1, 0, 320, 180, -90, 0\nPD 2, 0, 320, 120, -90, 0\n"
+      "10 ' pick and place, three times\n20 SC 1, 0\n30 MO 1, O\n40 MS 2, 5, O\n"
+      "50 GC\n60 MS 1, 5, C\n70 GO\n80 IC 1\n90 CP 1\n100 SM 3, 30\n110 ED\n";
+  const Program q = import_movemaster(stored, "stored.txt");  // no RN: runs once at the end
+  EXPECT_EQ(q.waypoints.size(), 9u);
+  EXPECT_EQ(q.events.size(), 6u);
+
+  // An endless loop stops at --max-steps, naming it (exit 2 at the CLI).
+  o.max_steps = 1000;
+  try {
+    import_movemaster("10 ' forever\n20 GT 10\n", "loop.txt", o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("loop.txt:2: the stored program ran 1000 lines"),
+              std::string::npos)
+        << e.what();
+  }
+  // Only output, no motion: a valid program without waypoints.
+  EXPECT_TRUE(import_movemaster("OB +3\n", "out.txt").waypoints.empty());
 }
 
 TEST_F(Import, MissingFile) {

@@ -32,8 +32,16 @@ std::string fmt1(double v) {
 }
 
 std::string pose_text(const DriveUnit::UnitPose& v) {
-  return "(" + fmt1(v[0]) + ", " + fmt1(v[1]) + ", " + fmt1(v[2]) + ", " + fmt1(v[3]) + ", " +
-         fmt1(v[4]) + ")";
+  // Appended piece by piece: GCC 12 warns falsely on "literal" + a temporary
+  // string at -O3 (-Wrestrict, bug 105329).
+  std::string s = "(";
+  for (int k = 0; k < 5; ++k) {
+    if (k > 0)
+      s += ", ";
+    s += fmt1(v[k]);
+  }
+  s += ')';
+  return s;
 }
 
 Pose5 to_pose5(const DriveUnit::UnitPose& v) {
@@ -430,8 +438,11 @@ UnitReply DriveUnit::run_read(const UnitCommand& c) {
   UnitReply r;
   const auto pose_answer = [](const UnitPose& v) {
     std::string s;
-    for (int k = 0; k < 5; ++k)
-      s += (k ? "," : "") + unit_answer_number(v[k]);
+    for (int k = 0; k < 5; ++k) {
+      if (k > 0)
+        s += ',';
+      s += unit_answer_number(v[k]);
+    }
     return s;
   };
   if (c.name == "WH") {

@@ -102,11 +102,9 @@ Program import_movemaster(const std::string& text, const std::string& file_name,
     run(c);
   // Stored lines without an RN run once, as when START is pressed.
   if (unit.has_stored_program() && !unit.has_run()) {
-    UnitCommand rn;
-    rn.name = "RN";
-    rn.text = "RN";
-    rn.file_line = commands.back().file_line;
-    run(rn);
+    const std::optional<UnitCommand> rn =
+        parse_unit_line("RN", file_name, commands.back().file_line);
+    run(*rn);
   }
   return recorder.finish();
 }
