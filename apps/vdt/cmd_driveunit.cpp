@@ -181,7 +181,10 @@ int run_send(const SendArgs& a) {
       std::cout << (answer ? *answer : std::string()) << "\n";
     }
     write_all(fd, "ER" + eol, a.port);
-    const auto er = reader.read_line(a.timeout_s);
+    auto er = reader.read_line(a.timeout_s);
+    // Ctrl-C while waiting: finish the current command first.
+    if (!er && g_stop)
+      er = reader.read_line(a.timeout_s);
     ++sent;
     if (!er || *er != "0") {
       std::cerr << a.program << ":" << file_line << ": " << line << ": "
