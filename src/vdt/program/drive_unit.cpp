@@ -598,6 +598,8 @@ UnitReply DriveUnit::run_program(int from, int to) {
       return reply;
     }
     it = stored_.find(label);
+    if (it == stored_.end())
+      break;
     const int next = step(it, reply);
     if (reply.error) {
       error_ = true;
