@@ -23,4 +23,7 @@ target_sources(vdt PRIVATE cmd_gui.cpp)
 target_link_libraries(vdt PRIVATE vdt::gui)
 # Live input: vdt stream.
 target_sources(vdt PRIVATE cmd_stream.cpp)
+# The drive unit: vdt drive-unit, vdt send.
+target_sources(vdt PRIVATE cmd_driveunit.cpp)
+target_link_libraries(vdt PRIVATE vdt::driveunit)
 target_compile_definitions(vdt PRIVATE VDT_VERSION="${PROJECT_VERSION}")

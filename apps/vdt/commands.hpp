@@ -15,5 +15,6 @@ void add_gui_commands(CLI::App& app);         // gui
 void add_verify_commands(CLI::App& app);      // verify
 void add_experiment_commands(CLI::App& app);  // experiment
 void add_stream_commands(CLI::App& app);      // stream
+void add_driveunit_commands(CLI::App& app);   // drive-unit, send
 
 }  // namespace vdt::cli

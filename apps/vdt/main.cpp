@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add_experiment_commands(app);
   add_program_commands(app);
   add_stream_commands(app);
+  add_driveunit_commands(app);
 
   try {
     app.parse(argc, argv);

@@ -54,7 +54,7 @@ Json scene_json(const Joints& q0, const Json& objects, const Json& goals) {
   for (double q : q0)
     joints.push_back(q * 180.0 / 3.14159265358979323846);
   return {{"format", "vdt-scene"},
-          {"version", 1},
+          {"version", kSceneFormatVersion},
           {"units", {{"length", "mm"}, {"angle", "deg"}}},
           {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
           {"objects", objects},

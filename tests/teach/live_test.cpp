@@ -46,7 +46,7 @@ class Live : public ::testing::Test {
     for (double q : ik.q)
       joints.push_back(rad_to_deg(q));
     scene_ = parse_scene({{"format", "vdt-scene"},
-                          {"version", 1},
+                          {"version", kSceneFormatVersion},
                           {"units", {{"length", "mm"}, {"angle", "deg"}}},
                           {"robot", {{"model", "rv-m1"}, {"tool_length", 110}, {"joints", joints}}},
                           {"objects", Json::array()}},
