@@ -15,6 +15,7 @@ option(VDT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VDT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(VDT_SKIP_MODULES "" CACHE STRING "Modules to leave out (a development aid while a module is being written)")
 option(VDT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VDT_FUZZ "Build only the parsers' libraries and their libFuzzer targets (fuzz/; clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(VDT_SANITIZE)
@@ -22,6 +23,14 @@ if(VDT_SANITIZE)
   # AddressSanitizer recommends, and line tables for its stack traces without
   # full debug info; half the compile time of -O2 -g.
   add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(VDT_FUZZ)
+  # Every library instrumented for libFuzzer, ASan and UBSan; fuzz/ links the
+  # fuzzer's main. Only the libraries the parsers need are configured.
+  add_compile_options(-O1 -g1 -fsanitize=fuzzer-no-link,address,undefined
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -37,6 +46,13 @@ set(VDT_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_subdirectory(src/vdt/core)
 add_subdirectory(src/vdt/robot)
+if(VDT_FUZZ)
+  foreach(module IN ITEMS hand world program)
+    add_subdirectory(src/vdt/${module})
+  endforeach()
+  add_subdirectory(fuzz)
+  return()
+endif()
 foreach(module IN ITEMS hand world render program teach viz verify experiment)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/vdt/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(src/vdt/${module})

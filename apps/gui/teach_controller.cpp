@@ -131,9 +131,10 @@ ExportResult TeachController::export_to(const std::string& path, ExportFormat fo
   ExportResult result = export_program(program(), program_robot(), options);
   if (!result.ok())
     return result;
-  write_file_atomically(path, result.text);
-  if (!result.meta.empty())
-    write_file_atomically(path + ".meta.json", result.meta);
+  if (result.meta.empty())
+    write_file_atomically(path, result.text);
+  else
+    write_files_atomically({{path, result.text}, {path + ".meta.json", result.meta}});
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <regex>
 
 #include "vdt/core/error.hpp"
 
@@ -31,12 +32,63 @@ Action chosen_action(const CLI::App& app) {
   return nullptr;
 }
 
-double parse_number(const std::string& text, const std::string& what) {
+bool is_decimal_number(const std::string& text) {
+  static const std::regex kDecimal(R"([+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?)");
+  if (!std::regex_match(text, kDecimal))
+    return false;
   errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
-    throw InputError({"", 0, what}, "not a number: \"" + text + "\"");
+  const double v = std::strtod(text.c_str(), nullptr);
+  return errno != ERANGE && std::isfinite(v);
+}
+
+void make_options_strict(CLI::App& app) {
+  static const CLI::Validator kNumber(
+      [](std::string& s) {
+        return is_decimal_number(s) ? std::string()
+                                    : "expected a finite decimal number, got \"" + s + "\"";
+      },
+      "");
+  static const CLI::Validator kInteger(
+      [](std::string& s) {
+        static const std::regex kDigits("-?[0-9]{1,18}");
+        return std::regex_match(s, kDigits) ? std::string()
+                                            : "expected a whole number, got \"" + s + "\"";
+      },
+      "");
+  static const CLI::Validator kUnsigned(
+      [](std::string& s) {
+        static const std::regex kDigits("[0-9]{1,19}");
+        return std::regex_match(s, kDigits)
+                   ? std::string()
+                   : "expected a whole number of at least 0, got \"" + s + "\"";
+      },
+      "");
+  static const CLI::Validator kNonEmpty(
+      [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); },
+      "");
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_expected_min() == 0)
+      continue;  // a flag
+    // "FLOAT", or "FLOAT:POSITIVE" once a validator has described itself.
+    std::string type = option->get_type_name();
+    type = type.substr(0, type.find_first_of(": "));
+    if (type == "FLOAT")
+      option->check(kNumber);
+    else if (type == "INT")
+      option->check(kInteger);
+    else if (type == "UINT")
+      option->check(kUnsigned);
+    else
+      option->check(kNonEmpty);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    make_options_strict(*sub);
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  if (!is_decimal_number(text))
+    throw InputError({"", 0, what}, "not a finite decimal number: \"" + text + "\"");
+  const double v = std::strtod(text.c_str(), nullptr);
   if (!std::isfinite(v))
     throw InputError({"", 0, what}, "not a finite number: \"" + text + "\"");
   return v;

@@ -25,7 +25,18 @@ void set_action(CLI::App* command, Action action);
 /// The action of the chosen subcommand, or null.
 Action chosen_action(const CLI::App& app);
 
-/// Parses `text` as a finite number; throws vdt::InputError naming `what`.
+/// Makes every option of `app` and its subcommands strict, by the type it
+/// fills: a number option (FLOAT) takes only a finite decimal number (no hex,
+/// no "nan", no ""), an integer one (INT, UINT) only decimal digits (with a
+/// '-' for INT only, so "-1" never wraps), a text option (TEXT: paths, names)
+/// no empty string. Call once, after every option has been added.
+void make_options_strict(CLI::App& app);
+
+/// Whether `text` is a finite decimal number: [+-]digits[.digits][e[+-]digits].
+bool is_decimal_number(const std::string& text);
+
+/// Parses `text` as a finite decimal number (is_decimal_number); throws
+/// vdt::InputError naming `what`.
 double parse_number(const std::string& text, const std::string& what);
 
 /// Rounds to 1e-6 so printed values do not show float noise (592.0, not 591.9999999999999).

@@ -97,15 +97,17 @@ void add_program_commands(CLI::App& app) {
       std::cerr << "error: " << ex->program << ": " << res.failure << "\n";
       return kExitUnreachable;
     }
-    write_file_atomically(ex->output, res.text);
     nlohmann::ordered_json report = {{"output", ex->output},
                                      {"format", ex->format},
                                      {"points", program.waypoints.size()},
                                      {"events", program.events.size()}};
+    // The program and its metadata change together or not at all.
+    std::vector<std::pair<std::string, std::string>> files = {{ex->output, res.text}};
     if (!res.meta.empty()) {
-      write_file_atomically(ex->output + ".meta.json", res.meta);
+      files.emplace_back(ex->output + ".meta.json", res.meta);
       report["meta"] = ex->output + ".meta.json";
     }
+    write_files_atomically(files);
     print_json(report);
     return kExitOk;
   });

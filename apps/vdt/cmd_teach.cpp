@@ -68,6 +68,7 @@ int run_teach(const TeachCliOptions& o) {
   const std::string journal_path = o.journal.empty() ? o.out + ".journal" : o.journal;
   JournalWriter journal;
   journal.open(journal_path, header);
+  journal.remove_when_done(o.journal.empty());
   session.on_waypoint = [&](const Waypoint& w) { journal.append_waypoint(w); };
   session.on_event = [&](const GripperEvent& e) { journal.append_event(e); };
 
@@ -93,8 +94,6 @@ int run_teach(const TeachCliOptions& o) {
   program.source = header.source;
   save_program(o.out, program);
   journal.close();
-  if (o.journal.empty())
-    std::remove(journal_path.c_str());
 
   const TeachCounters& c = session.counters();
   nlohmann::ordered_json objects = nlohmann::ordered_json::object();
@@ -125,9 +124,9 @@ void add_teach_commands(CLI::App& app) {
       "Run a direct-teaching session headless: feed a hand-sensor trace (JSON Lines,\n"
       "format vdt-hand-trace) through the teaching loop in a scene and write the taught\n"
       "program. Prints one JSON summary on stdout (samples, waypoints, grasps, rejected\n"
-      "goals, final object poses in mm and deg). While it runs, a journal OUT.journal is\n"
-      "flushed per waypoint; `vdt teach --recover JOURNAL --out PROGRAM.json` turns the\n"
-      "journal of a killed session back into a program.");
+      "goals, final object poses in mm and deg). While it runs, a journal OUT.journal (a new\n"
+      "file: an existing one is an error) is flushed per waypoint; `vdt teach --recover\n"
+      "JOURNAL --out PROGRAM.json` turns the journal of a killed session back into a program.");
   cmd->add_option("--scene", o->scene, "Scene file (JSON, format vdt-scene)");
   cmd->add_option("--input", o->input, "Hand-sensor trace (JSON Lines, format vdt-hand-trace)");
   cmd->add_option("--out,-o", o->out, "Program file to write (JSON, format vdt-program)")
@@ -135,7 +134,8 @@ void add_teach_commands(CLI::App& app) {
   cmd->add_option("--recover", o->recover,
                   "Recover the program from this journal instead of teaching");
   cmd->add_option("--journal", o->journal,
-                  "Journal path (default: OUT.journal, removed after a successful run)");
+                  "Journal path (default: OUT.journal, removed when the run ends, kept only "
+                  "when the process is killed); the file must not exist yet");
   cmd->add_flag("--filter", o->filter,
                 "Apply the One Euro filter to the palm pose (off by default so recorded traces "
                 "replay exactly)");

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add_verify_commands(app);
   add_experiment_commands(app);
   add_program_commands(app);
+  make_options_strict(app);
 
   try {
     app.parse(argc, argv);

@@ -35,5 +35,76 @@ TEST(AtomicFile, UnwritableDirectoryThrowsWithThePath) {
   }
 }
 
+class AtomicFileDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vdt_atomic_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  int count_files() const {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir_))
+      ++n;
+    return n;
+  }
+  std::filesystem::path dir_;
+};
+
+// Issue 18, defect 3: a symlink at the output is replaced, its target untouched.
+TEST_F(AtomicFileDir, ASymlinkAtTheTargetIsReplacedNotFollowed) {
+  write_file_atomically(p("victim"), "precious");
+  std::filesystem::create_symlink(p("victim"), p("out.png"));
+  write_file_atomically(p("out.png"), "new");
+  EXPECT_EQ(read_text_file(p("victim")), "precious");
+  EXPECT_FALSE(std::filesystem::is_symlink(p("out.png")));
+  EXPECT_EQ(read_text_file(p("out.png")), "new");
+  // A symlink at the old predictable temporary name is no trap either.
+  std::filesystem::create_symlink(p("victim"), p("x.tmp." + std::to_string(::getpid())));
+  write_file_atomically(p("x"), "y");
+  EXPECT_EQ(read_text_file(p("victim")), "precious");
+}
+
+// Defect 7: a pair changes together or not at all.
+TEST_F(AtomicFileDir, APairIsWrittenWholeOrNotAtAll) {
+  write_files_atomically({{p("prog.txt"), "old program"}, {p("prog.txt.meta.json"), "old meta"}});
+  EXPECT_EQ(read_text_file(p("prog.txt")), "old program");
+  EXPECT_EQ(count_files(), 2);
+
+  // The second target cannot be replaced (a non-empty directory is in the way).
+  std::filesystem::create_directories(p("blocked.meta.json/inside"));
+  write_file_atomically(p("blocked"), "old");
+  EXPECT_THROW(write_files_atomically({{p("blocked"), "new"}, {p("blocked.meta.json"), "m"}}),
+               InputError);
+  EXPECT_EQ(read_text_file(p("blocked")), "old");
+  // A first file that did not exist before is removed again.
+  EXPECT_THROW(write_files_atomically({{p("fresh"), "new"}, {p("blocked.meta.json"), "m"}}),
+               InputError);
+  EXPECT_FALSE(std::filesystem::exists(p("fresh")));
+  // And no temporary is left behind.
+  EXPECT_EQ(count_files(), 4);  // prog.txt, its meta, blocked, blocked.meta.json/
+}
+
+TEST_F(AtomicFileDir, AStreamedFileAppearsOnlyOnCommit) {
+  write_file_atomically(p("big.json"), "old");
+  {
+    AtomicFileWriter w(p("big.json"));
+    w.write(std::string(300000, 'x'));
+    EXPECT_EQ(read_text_file(p("big.json")), "old");
+  }  // destroyed without commit: nothing changes, nothing is left
+  EXPECT_EQ(read_text_file(p("big.json")), "old");
+  EXPECT_EQ(count_files(), 1);
+  AtomicFileWriter w(p("big.json"));
+  w.write("new ");
+  w.write(std::string(300000, 'y'));
+  w.commit();
+  EXPECT_EQ(read_text_file(p("big.json")).substr(0, 5), "new y");
+  EXPECT_EQ(count_files(), 1);
+}
+
 }  // namespace
 }  // namespace vdt

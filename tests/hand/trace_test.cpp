@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -463,8 +464,30 @@ TEST(TraceReader, FuzzedInputNeverCrashes) {
 }
 
 TEST(TraceReader, HugeAndDeepLinesAreErrors) {
-  EXPECT_NE(error_of(std::string(100000, '[')).reason().find("too long"), std::string::npos);
-  EXPECT_NE(error_of(std::string(30000, '[')).reason().find("invalid JSON"), std::string::npos);
+  EXPECT_EQ(error_of(std::string(100000, '[')).reason(), "line longer than 65536 bytes");
+  EXPECT_EQ(error_of(std::string(30000, '[')).reason(), "nesting deeper than 64 levels");
+}
+
+// Issue 18, defect 4: the line bound was checked only after the whole line was
+// read (a 200 MB line took 247 MB). The reader now drops a long line as it
+// reads it and goes on at the next line; an endless header fails at the bound.
+TEST(TraceReader, ALongLineIsSkippedWhileReading) {
+  std::istringstream in(kHeader + "\n" + std::string(20u << 20, '7') + "\n" +
+                        R"({"t": 1, "valid": false})" + "\n");
+  TraceReader reader(in, "long.jsonl", /*skip_bad_lines=*/true);
+  const auto s = reader.next();
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->t, 1.0);
+  ASSERT_EQ(reader.skipped().size(), 1u);
+  EXPECT_STREQ(reader.skipped()[0].what(), "long.jsonl:2: line longer than 65536 bytes");
+
+  std::ifstream zero("/dev/zero", std::ios::binary);
+  try {
+    TraceReader endless(zero, "/dev/zero");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/dev/zero:1: header line longer than 65536 bytes");
+  }
 }
 
 }  // namespace

@@ -152,6 +152,13 @@ TEST_F(Import, MalformedLinesNameTheLine) {
       {"NT 1\n", "prog.txt:1: NT takes 0 arguments, got 1"},
       {"NT\nMJ 0, 0, 20, 0, 0\n", "prog.txt:2: MJ takes J3 to 20.0 deg, outside [-110.0, 0.0]"},
       {"12, 3\n", "prog.txt:1: expected a command"},
+      // Issue 18, defects 8 and 9: an empty file, a program that never moves,
+      // a 309-digit number ("error: stod" before).
+      {"", "prog.txt: empty program: no command at all"},
+      {"\n  \n", "prog.txt: empty program: no command at all"},
+      {"NT\nSP 5\nPD 1, 0, 320, 180, -90, 0\n", "prog.txt: no motion: no command moves the arm"},
+      {"PD 1, 0, " + std::string(309, '9') + ", 200, -90, 0\n",
+       "prog.txt:1: y: \"99999999999999999999...\" has more than 5 digits before the point"},
   };
   for (const Case& c : cases) {
     const std::string msg = import_error(c.text);

@@ -165,6 +165,34 @@ TEST_F(Journal, SurvivesKillNine) {
   EXPECT_EQ(again.events.size(), r.program.events.size());
 }
 
+// Issue 18, defects 2 and 3: opening a journal over an existing file (the
+// recording, another session's journal) or through a symlink truncated it.
+TEST_F(Journal, NeverOpensOverAnExistingFileOrThroughASymlink) {
+  const std::string input = temp_path("recording.jsonl");
+  write_text(input, "the recording");
+  JournalWriter w;
+  EXPECT_THROW(w.open(input, pick_and_place(model)), InputError);
+  EXPECT_EQ(read_text(input), "the recording");
+  const std::string link = temp_path("link.journal");
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(input, link);
+  EXPECT_THROW(w.open(link, pick_and_place(model)), InputError);
+  EXPECT_EQ(read_text(input), "the recording");
+  EXPECT_FALSE(w.is_open());
+}
+
+TEST_F(Journal, RemoveWhenDoneDeletesOnlyItsOwnFile) {
+  const std::string path = temp_path("done.journal");
+  std::filesystem::remove(path);
+  {
+    JournalWriter w;
+    w.open(path, pick_and_place(model));
+    w.remove_when_done(true);
+    EXPECT_TRUE(std::filesystem::exists(path));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
 TEST_F(Journal, WriterIsMovable) {
   const std::string path = temp_path("moved.jsonl");
   JournalWriter a;

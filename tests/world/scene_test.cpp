@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "vdt/core/units.hpp"
 
 namespace vdt {
@@ -86,6 +88,54 @@ TEST(Scene, MalformedScenesNameFileFieldAndValue) {
   EXPECT_EQ(
       error_after([](Json& j) { j["objects"][0]["aux_lines"] = "some"; }),
       "s.json: objects[0].aux_lines: unknown value \"some\", expected one of \"auto\", \"none\"");
+}
+
+// Issue 18, defects 8 to 10: the scene's robot fields are checked in the scene,
+// and its robot.model is only ever a bundled description's name.
+TEST(Scene, RobotFieldsAreCheckedAndTheModelIsNeverAPath) {
+  for (const std::string name : {"../data/robots/rv-m1", "/etc/passwd", "rv-m1.json", "nosuch", ""})
+    EXPECT_EQ(
+        error_after([&](Json& j) {
+          j["robot"]["model"] = name;
+        }).rfind("s.json: robot.model: unknown robot \"" + name + "\" (bundled: \"rv-m1\"", 0),
+        0u)
+        << name;
+  EXPECT_EQ(error_after([](Json& j) { j["robot"]["tool_length"] = 5000; }),
+            "s.json: robot.tool_length: tool length 5000 mm out of range (0, 1000]");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["size"][0] = 1e308; }),
+            "s.json: objects[0].size[0]: number 1e+308 out of range [-1e+09, 1e+09]");
+
+  Json j = Json::parse(kScene);
+  j["robot"]["joints"][2] = 500;
+  const Scene scene = parse_scene(j, "s.json");
+  try {
+    load_scene_robot(scene);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "s.json: robot.joints[2]: J3 = 500 deg outside the robot's range [-110, 0] deg");
+  }
+}
+
+// Defect 1: a scene of 60 000 nested objects crashed every command reading it.
+TEST(Scene, DeeplyNestedSceneIsRefused) {
+  std::string text = R"({"format": "vdt-scene", "description": )";
+  for (int i = 0; i < 60000; ++i)
+    text += "{\"a\": ";
+  text += "0";
+  text += std::string(60000, '}') + "}";
+  const std::string path = ::testing::TempDir() + "deep_scene.json";
+  FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  try {
+    load_scene(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nesting deeper than 64 levels"), std::string::npos);
+  }
+  std::remove(path.c_str());
 }
 
 TEST(Scene, NonFiniteNumbersAreRefused) {

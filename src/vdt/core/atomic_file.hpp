@@ -1,14 +1,71 @@
 #pragma once
-/// Crash-safe file output.
+/// Crash-safe file output (docs/conventions habit 14): every file is written
+/// to a temporary file created exclusively beside its target (never through a
+/// symlink, never over an existing file), flushed to disk and renamed over the
+/// target. The rename replaces a symlink at the target instead of writing
+/// through it.
 
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 namespace vdt {
 
-/// Writes `contents` to `path` atomically: a temporary file beside it is
-/// written, flushed to disk and renamed over `path`, so a reader (or a crash)
-/// sees either the old file or the whole new one. Throws InputError when the
-/// directory is not writable.
+/// Writes `contents` to `path` atomically: a reader (or a crash) sees either
+/// the old file or the whole new one. Where the file system allows it the
+/// temporary file has no name until it is complete (O_TMPFILE), so a process
+/// killed mid-write leaves nothing behind. Throws InputError when the
+/// directory is not writable or the write fails.
 void write_file_atomically(const std::string& path, const std::string& contents);
+
+/// Writes a set of files that belong together (a program and its
+/// .meta.json) so that all of them change or none does: every file is written
+/// to its temporary first, then they are renamed in turn, and when a rename
+/// fails the files already replaced are restored from their old contents.
+/// (A crash between two renames can still leave a mix; a failure cannot.)
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+namespace internal {
+/// A temporary file being written: its descriptor and its name (empty while
+/// it is an unnamed O_TMPFILE).
+struct TemporaryFile {
+  int fd = -1;
+  std::string name;
+};
+TemporaryFile create_temporary(const std::string& path);
+/// Flushes to disk, names the file beside `path` when unnamed, closes it;
+/// returns its name.
+std::string finish_temporary(TemporaryFile& file, const std::string& path);
+/// Closes and removes it.
+void discard_temporary(TemporaryFile& file);
+}  // namespace internal
+
+/// A file written piece by piece and made visible at once, as
+/// write_file_atomically does for a whole string: for outputs too large to
+/// hold in memory (a program of a million waypoints). Nothing appears at
+/// `path` until commit(); destroying the writer before that leaves the old
+/// file as it was and no temporary behind.
+class AtomicFileWriter {
+ public:
+  /// Creates the temporary beside `path`; throws InputError when it cannot.
+  explicit AtomicFileWriter(std::string path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  /// Appends `data` (buffered).
+  void write(std::string_view data);
+  /// Writes the rest, flushes to disk and renames over `path`.
+  void commit();
+
+ private:
+  /// Bytes gathered before one write(2).
+  static constexpr size_t kBufferBytes = 256 * 1024;
+  void flush();
+  std::string path_;
+  internal::TemporaryFile file_;
+  std::string buffer_;
+};
 
 }  // namespace vdt

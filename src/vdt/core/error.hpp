@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace vdt {
 
@@ -23,8 +24,14 @@ struct InputLocation {
   std::string to_string() const;
 };
 
+/// `text` made safe for a terminal: control characters (and DEL) become C
+/// escapes (\n, \t, \x01) and bytes that are not valid UTF-8 become \xNN;
+/// printable text, including valid UTF-8, is kept.
+std::string escape_for_message(std::string_view text);
+
 /// Thrown for bad input: a malformed file, an out-of-range argument. The
-/// message names the location and the offending value.
+/// message names the location and the offending value; control characters and
+/// invalid UTF-8 in it are escaped (escape_for_message).
 class InputError : public std::runtime_error {
  public:
   InputError(InputLocation where, const std::string& what);

@@ -1,9 +1,17 @@
 #include "vdt/core/json_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstring>
+#include <iterator>
+#include <limits>
 #include <sstream>
+#include <string_view>
 
 namespace vdt {
 
@@ -39,41 +47,235 @@ std::string describe_json(const Json& value) {
   return type_name(value);
 }
 
-Json parse_json(const std::string& text, const InputLocation& where) {
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    InputLocation at = where;
-    if (at.line == 0 && e.byte > 0) {
-      // Turn the byte offset of the error into a line number.
-      const size_t end = std::min<size_t>(e.byte, text.size());
-      at.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
+namespace {
+
+// Bytes read from a file at a time.
+constexpr size_t kReadChunkBytes = 64 * 1024;
+
+// The bytes a JSON document is parsed from -- a string or a file read in
+// chunks -- with the line of the byte last handed out, and a size bound.
+class JsonSource {
+ public:
+  // A source over `text` (not copied).
+  JsonSource(std::string_view text, int first_line) : data_(text), line_(first_line) {}
+  // A source over the file open at `fd` (owned), of at most `max_bytes` bytes.
+  JsonSource(int fd, std::string path, size_t max_bytes)
+      : fd_(fd), path_(std::move(path)), max_bytes_(max_bytes), buffer_(kReadChunkBytes, '\0') {}
+  ~JsonSource() {
+    if (fd_ >= 0)
+      ::close(fd_);
+  }
+  JsonSource(const JsonSource&) = delete;
+  JsonSource& operator=(const JsonSource&) = delete;
+
+  bool at_end() {
+    if (pos_ < data_.size())
+      return false;
+    return fd_ < 0 || !refill();
+  }
+  char current() const { return data_[pos_]; }
+  void advance() {
+    if (data_[pos_] == '\n')
+      ++line_;
+    ++pos_;
+  }
+  int line() const { return line_; }
+
+ private:
+  // Reads the next chunk of the file; false at its end.
+  bool refill() {
+    ssize_t n = 0;
+    do {
+      n = ::read(fd_, buffer_.data(), buffer_.size());
+    } while (n < 0 && errno == EINTR);
+    if (n < 0)
+      throw InputError({path_, line_}, std::string("read error: ") + std::strerror(errno));
+    total_ += static_cast<size_t>(n);
+    if (total_ > max_bytes_)
+      throw InputError({path_}, "file longer than " + std::to_string(max_bytes_) + " bytes");
+    data_ = std::string_view(buffer_.data(), static_cast<size_t>(n));
+    pos_ = 0;
+    return n > 0;
+  }
+
+  std::string_view data_;
+  size_t pos_ = 0;
+  int line_ = 1;
+  int fd_ = -1;
+  std::string path_;
+  size_t max_bytes_ = 0;
+  size_t total_ = 0;
+  std::string buffer_;
+};
+
+// The input iterator nlohmann's parser reads a JsonSource through; the end
+// iterator has no source.
+struct SourceIterator {
+  using iterator_category = std::input_iterator_tag;
+  using value_type = char;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const char*;
+  using reference = char;
+
+  JsonSource* source = nullptr;
+
+  char operator*() const { return source->current(); }
+  SourceIterator& operator++() {
+    source->advance();
+    return *this;
+  }
+  SourceIterator operator++(int) {
+    SourceIterator old = *this;
+    source->advance();
+    return old;
+  }
+  // Only `it != end` is ever asked.
+  bool operator==(const SourceIterator& other) const {
+    const bool end = source == nullptr || source->at_end();
+    const bool other_end = other.source == nullptr || other.source->at_end();
+    return end && other_end;
+  }
+};
+
+// One open array or object while parsing, for depth, duplicate keys and the
+// field path of a message.
+struct OpenContainer {
+  bool is_object = false;
+  std::set<std::string> keys;  // object: keys so far
+  std::string key;             // object: the key of the value being read
+  size_t count = 0;            // array: elements completed
+};
+
+std::string field_path(const std::vector<OpenContainer>& stack) {
+  std::string out;
+  for (size_t i = 0; i + 1 < stack.size(); ++i)
+    out = stack[i].is_object ? join_field(out, stack[i].key)
+                             : out + "[" + std::to_string(stack[i].count) + "]";
+  return out;
+}
+
+// Parses `source` strictly; errors are InputErrors at `where`'s file.
+Json parse_source(JsonSource& source, const InputLocation& where) {
+  std::vector<OpenContainer> stack;
+  const auto complete_element = [&] {
+    if (!stack.empty() && !stack.back().is_object)
+      ++stack.back().count;
+  };
+  const Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    const auto fail = [&](const std::string& field, const std::string& what) -> bool {
+      throw InputError({where.file, source.line(), field}, what);
+    };
+    if ((event == E::object_start || event == E::array_start) && depth >= kMaxJsonDepth)
+      fail(field_path(stack), "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    if (event == E::object_start || event == E::array_start) {
+      stack.emplace_back();
+      stack.back().is_object = event == E::object_start;
+    } else if (event == E::key) {
+      stack.back().key = parsed.get<std::string>();
+      if (!stack.back().keys.insert(stack.back().key).second) {
+        stack.emplace_back();  // so that field_path names the key itself
+        fail(field_path(stack), "duplicate key \"" + stack[stack.size() - 2].key + "\"");
+      }
+    } else if (event == E::object_end || event == E::array_end) {
+      stack.pop_back();
+      complete_element();
+    } else if (event == E::value) {
+      complete_element();
     }
+    return true;
+  };
+  try {
+    return Json::parse(SourceIterator{&source}, SourceIterator{}, check);
+  } catch (const Json::parse_error& e) {
     std::string msg = e.what();
     // nlohmann prefixes "[json.exception.parse_error.101] parse error at line ..: "
     if (auto pos = msg.find("parse error"); pos != std::string::npos)
       msg = msg.substr(pos);
-    throw InputError(at, "invalid JSON: " + msg);
+    throw InputError({where.file, source.line(), where.field}, "invalid JSON: " + msg);
   } catch (const Json::exception& e) {
     // e.g. a number too large for a double (1e999)
     std::string msg = e.what();
     if (auto pos = msg.find("] "); pos != std::string::npos)
       msg = msg.substr(pos + 2);
-    throw InputError(where, "invalid JSON: " + msg);
+    throw InputError({where.file, source.line(), where.field}, "invalid JSON: " + msg);
   }
 }
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError({path, 0, ""}, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// Opens `path` for reading; a directory or a missing file is an InputError.
+int open_for_reading(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw InputError({path}, std::string("cannot open file: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    throw InputError({path}, "cannot open file: is a directory");
+  }
+  return fd;
 }
 
-Json load_json_file(const std::string& path) {
-  return parse_json(read_text_file(path), {path, 0, ""});
+}  // namespace
+
+Json parse_json(const std::string& text, const InputLocation& where) {
+  JsonSource source(text, where.line > 0 ? where.line : 1);
+  return parse_source(source, where);
+}
+
+Json load_json_file(const std::string& path, size_t max_bytes) {
+  JsonSource source(open_for_reading(path), path, max_bytes);
+  return parse_source(source, {path});
+}
+
+std::string read_text_file(const std::string& path, size_t max_bytes) {
+  const int fd = open_for_reading(path);
+  std::string out;
+  char buf[kReadChunkBytes];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw InputError({path}, std::string("read error: ") + std::strerror(err));
+    }
+    if (n == 0)
+      break;
+    if (out.size() + static_cast<size_t>(n) > max_bytes) {
+      ::close(fd);
+      throw InputError({path}, "file longer than " + std::to_string(max_bytes) + " bytes");
+    }
+    out.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return out;
+}
+
+LineRead read_bounded_line(std::istream& in, std::string& line, size_t max_bytes) {
+  line.clear();
+  std::streambuf* buf = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = buf->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return any ? LineRead::Last : LineRead::End;
+    }
+    any = true;
+    if (c == '\n')
+      break;
+    if (line.size() >= max_bytes) {
+      // Too long: stop here, holding no more than the bound; the rest of the
+      // line is left for the caller to skip (or to give up on).
+      line.clear();
+      return LineRead::TooLong;
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  if (!line.empty() && line.back() == '\r')
+    line.pop_back();
+  return LineRead::Line;
 }
 
 JsonReader::JsonReader(const Json& value, InputLocation where)
@@ -90,6 +292,15 @@ InputLocation JsonReader::at(const std::string& key) const {
 
 void JsonReader::fail(const std::string& key, const std::string& what) const {
   throw InputError(at(key), what);
+}
+
+void JsonReader::check_magnitude(double d, const std::string& key) const {
+  if (!std::isfinite(d) || std::abs(d) > kMaxNumberMagnitude) {
+    std::ostringstream ss;
+    ss << "number " << d << " out of range [-" << kMaxNumberMagnitude << ", " << kMaxNumberMagnitude
+       << "]";
+    fail(key, ss.str());
+  }
 }
 
 bool JsonReader::has(const std::string& key) const {
@@ -121,8 +332,7 @@ double JsonReader::number(const std::string& key) const {
   if (!v.is_number())
     fail(key, std::string("expected a number, got ") + describe_json(v));
   const double d = v.get<double>();
-  if (!std::isfinite(d))
-    fail(key, "expected a finite number, got " + describe_json(v));
+  check_magnitude(d, key);
   return d;
 }
 
@@ -130,6 +340,11 @@ int JsonReader::integer(const std::string& key) const {
   const Json& v = require(key);
   if (!v.is_number_integer())
     fail(key, std::string("expected an integer, got ") + describe_json(v));
+  // Compare as doubles so that neither a huge unsigned nor a huge signed
+  // value wraps on the way.
+  const double d = v.get<double>();
+  if (!(d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max()))
+    fail(key, "integer " + describe_json(v) + " out of range");
   return v.get<int>();
 }
 
@@ -181,8 +396,7 @@ std::vector<double> JsonReader::numbers(const std::string& key, size_t n) const 
     if (!e.is_number())
       fail(field, std::string("expected a number, got ") + describe_json(e));
     const double d = e.get<double>();
-    if (!std::isfinite(d))
-      fail(field, "expected a finite number, got " + describe_json(e));
+    check_magnitude(d, field);
     out.push_back(d);
   }
   return out;

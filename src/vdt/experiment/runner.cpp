@@ -255,8 +255,8 @@ nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
     ExportOptions eo;
     const ExportResult ex = export_program(refined.program, robot, eo);
     if (ex.ok()) {
-      write_file_atomically((dir / "program.txt").string(), ex.text);
-      write_file_atomically((dir / "program.txt.meta.json").string(), ex.meta);
+      write_files_atomically({{(dir / "program.txt").string(), ex.text},
+                              {(dir / "program.txt.meta.json").string(), ex.meta}});
     }
 
     J result = {

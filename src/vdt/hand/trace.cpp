@@ -159,15 +159,22 @@ TraceReader::TraceReader(std::istream& in, std::string name, bool skip_bad_lines
 }
 
 bool TraceReader::read_line() {
-  if (!std::getline(in_, text_)) {
-    if (in_.bad())
-      throw InputError({name_, line_ + 1, ""}, "read error");
+  // At most kMaxLineBytes of a line are ever held, however long it is.
+  const LineRead got = read_bounded_line(in_, text_, kMaxLineBytes);
+  if (in_.bad())
+    throw InputError({name_, line_ + 1, ""}, "read error");
+  if (got == LineRead::End)
     return false;
-  }
   ++line_;
-  // Accept CRLF line endings.
-  if (!text_.empty() && text_.back() == '\r')
-    text_.pop_back();
+  too_long_ = got == LineRead::TooLong;
+  // Skipping bad lines (after the header), the rest of a long line is read
+  // and dropped; otherwise it is refused at once (an endless line never ends).
+  if (too_long_ && skip_bad_lines_ && line_ > 1) {
+    LineRead rest = got;
+    while (rest == LineRead::TooLong)
+      rest = read_bounded_line(in_, text_, kMaxLineBytes);
+    text_.clear();
+  }
   return true;
 }
 
@@ -175,8 +182,8 @@ void TraceReader::read_header() {
   if (!read_line())
     throw InputError({name_, 1, ""}, "empty trace: missing the header line");
   const InputLocation where{name_, line_, ""};
-  if (text_.size() > kMaxLineBytes)
-    throw InputError(where, "header line too long");
+  if (too_long_)
+    throw InputError(where, "header line longer than " + std::to_string(kMaxLineBytes) + " bytes");
   const Json json = parse_line(text_, where);
   const JsonReader header(json, where);
 
@@ -196,10 +203,10 @@ void TraceReader::read_header() {
 
 HandSample TraceReader::parse_sample() const {
   const InputLocation where{name_, line_, ""};
+  if (too_long_)
+    throw InputError(where, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
   if (is_blank(text_))
     throw InputError(where, "blank line");
-  if (text_.size() > kMaxLineBytes)
-    throw InputError(where, "line too long (" + std::to_string(text_.size()) + " bytes)");
   const Json json = parse_line(text_, where);
   const JsonReader sample(json, where);
 

@@ -74,7 +74,8 @@ class TraceReader {
   bool skip_bad_lines_;
   TraceHeader header_;
   std::vector<InputError> skipped_;
-  std::string text_;  // the last line read, without its line ending
+  std::string text_;       // the last line read, without its line ending
+  bool too_long_ = false;  // the last line was longer than the bound (text_ is empty)
   int line_ = 0;
   bool has_previous_ = false;
   double previous_t_ = 0.0;  // time of the last accepted sample [s]

@@ -25,6 +25,9 @@ constexpr double kJointSpeedPerStep = deg_to_rad(12.0);  // [rad/s]
 constexpr int kDefaultSpeed = 5;
 /// Time a GC or GO takes [s].
 constexpr double kGripTime = 0.5;
+// Most digits before the point of a number in a drive-unit program (the
+// unit's values are at most 4 digits: +-9999.9 mm or deg).
+constexpr size_t kMaxIntegerDigits = 5;
 
 /// One command line split into its name and arguments.
 struct CommandLine {
@@ -65,6 +68,7 @@ class DriveUnit {
     if (text.empty())
       return;
     const CommandLine c = split(text);
+    any_command_ = true;
     // Dispatch on the command.
     if (c.name == "NT") {
       expect_args(c, 0);
@@ -148,7 +152,16 @@ class DriveUnit {
     }
   }
 
-  Program finish() { return std::move(program_); }
+  Program finish() {
+    // A program must move the arm: an empty file, or one of settings only, is
+    // not a program.
+    if (program_.waypoints.empty())
+      throw InputError({file_}, line_ == 0 || !any_command_
+                                    ? "empty program: no command at all"
+                                    : "no motion: no command moves the arm (MO, MS, MP, MJ, DW, "
+                                      "OG, HE ...)");
+    return std::move(program_);
+  }
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw InputError({file_, line_}, what); }
@@ -222,7 +235,12 @@ class DriveUnit {
     }
     if (!ok || i != s.size())
       fail(what + ": \"" + s + "\" is not a number with at most one decimal (e.g. -30 or 12.5)");
-    return std::stod(s);
+    // No drive-unit value has more integer digits (lengths in mm, degrees).
+    if (s.find('.') == std::string::npos ? s.size() - digits_start > kMaxIntegerDigits
+                                         : s.find('.') - digits_start > kMaxIntegerDigits)
+      fail(what + ": \"" + s.substr(0, 20) + (s.size() > 20 ? "..." : "") + "\" has more than " +
+           std::to_string(kMaxIntegerDigits) + " digits before the point");
+    return std::strtod(s.c_str(), nullptr);
   }
 
   int integer(const std::string& s, const std::string& what, int lo, int hi) const {
@@ -339,6 +357,7 @@ class DriveUnit {
   RobotModel model_;
   Program program_;
   int line_ = 0;
+  bool any_command_ = false;         ///< a non-blank line was run
   Joints q_{};                       ///< current joints [rad]
   Pose5 pose_;                       ///< current pose (as commanded)
   int speed_ = kDefaultSpeed;        ///< SP

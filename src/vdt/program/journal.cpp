@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <utility>
 
 #include "vdt/core/json_reader.hpp"
@@ -19,31 +20,50 @@ namespace {
 
 constexpr const char* kFormat = "vdt-journal";
 constexpr int kVersion = 1;
+// Permissions of a new journal (before the umask).
+constexpr mode_t kFileMode = 0644;
+// Longest journal line read back [bytes]: the header embeds the scene, which
+// is at most this long (kMaxTextFileBytes); waypoint lines are about 250 bytes.
+constexpr size_t kMaxLineBytes = kMaxTextFileBytes;
 
 }  // namespace
 
 JournalWriter::~JournalWriter() {
   close();
+  if (remove_when_done_ && !path_.empty())
+    ::unlink(path_.c_str());
 }
 
 JournalWriter::JournalWriter(JournalWriter&& other) noexcept
     : fd_(std::exchange(other.fd_, -1)),
-      path_(std::move(other.path_)),
-      line_(std::move(other.line_)) {}
+      path_(std::exchange(other.path_, std::string())),
+      line_(std::move(other.line_)),
+      remove_when_done_(std::exchange(other.remove_when_done_, false)) {}
 
 JournalWriter& JournalWriter::operator=(JournalWriter&& other) noexcept {
   if (this != &other) {
     close();
+    if (remove_when_done_ && !path_.empty())
+      ::unlink(path_.c_str());
     fd_ = std::exchange(other.fd_, -1);
-    path_ = std::move(other.path_);
+    path_ = std::exchange(other.path_, std::string());
     line_ = std::move(other.line_);
+    remove_when_done_ = std::exchange(other.remove_when_done_, false);
   }
   return *this;
 }
 
 void JournalWriter::open(const std::string& path, const Program& header) {
   close();
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+  path_.clear();
+  // A new file only: never over an existing one (an input, an old journal),
+  // never through a symlink at the name.
+  const int fd = ::open(path.c_str(),
+                        O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_APPEND | O_CLOEXEC, kFileMode);
+  if (fd < 0 && errno == EEXIST)
+    throw InputError({path},
+                     "cannot create journal: the file exists (recover it with --recover, "
+                     "or remove it, or choose another --journal)");
   if (fd < 0)
     throw InputError({path}, std::string("cannot create journal: ") + std::strerror(errno));
   fd_ = fd;
@@ -104,68 +124,88 @@ void JournalWriter::close() {
   fd_ = -1;
 }
 
-JournalRecovery recover_journal(const std::string& path) {
-  const std::string text = read_text_file(path);
-  JournalRecovery out;
+namespace {
+
+// Reads the header line into `p`; returns the robot it names.
+RobotModel read_header_line(const Json& j, const InputLocation& where, Program& p) {
+  const JsonReader r(j, where);
+  const std::string format = r.string("format");
+  if (format != kFormat)
+    r.fail("format", "expected \"vdt-journal\", got \"" + format + "\"");
+  const int version = r.integer("version");
+  if (version != kVersion)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1");
+  internal::check_program_units(r);
+  internal::parse_robot_header(r, p);
+  p.source = r.string("source");
+  internal::parse_scene(r, p);
+  r.finish();
+  return internal::load_program_robot(p, where);
+}
+
+// Adds one waypoint or event line to the recovery.
+void read_body_line(const Json& j, const InputLocation& where, const RobotModel& model,
+                    JournalRecovery& out) {
   Program& p = out.program;
+  const JsonReader r(j, where);
+  if (j.size() != 1 || !(j.contains("waypoint") || j.contains("event")))
+    throw InputError(where, "expected {\"waypoint\": {...}} or {\"event\": {...}}");
+  if (j.contains("waypoint")) {
+    Waypoint w = internal::parse_waypoint(j["waypoint"], r.at("waypoint"));
+    internal::check_waypoint_tcp(w, model, r.at("waypoint"));
+    if (!p.waypoints.empty() && w.t < p.waypoints.back().t)
+      throw InputError(r.at("waypoint.t"), "time " + std::to_string(w.t) +
+                                               " s is before the previous waypoint's " +
+                                               std::to_string(p.waypoints.back().t) + " s");
+    out.last_time = w.t;
+    p.waypoints.push_back(std::move(w));
+    return;
+  }
+  GripperEvent e = internal::parse_event(j["event"], r.at("event"));
+  if (e.waypoint < 0 || e.waypoint >= static_cast<int>(p.waypoints.size()))
+    throw InputError(r.at("event.waypoint"),
+                     "waypoint index " + std::to_string(e.waypoint) + " not yet written (" +
+                         std::to_string(p.waypoints.size()) + " waypoints so far)");
+  if (!p.events.empty() && (e.t < p.events.back().t || e.waypoint < p.events.back().waypoint))
+    throw InputError(r.at("event"), "event out of order (earlier than the previous event)");
+  out.last_time = std::max(out.last_time, e.t);
+  p.events.push_back(std::move(e));
+}
+
+}  // namespace
+
+JournalRecovery recover_journal(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError({path}, "cannot open file");
+  JournalRecovery out;
   RobotModel model;
-  size_t pos = 0;
+  std::string line;
   int line_no = 0;
-  while (pos < text.size()) {
-    // Split off one line; a last line without '\n' is a torn write.
-    const size_t end = text.find('\n', pos);
-    if (end == std::string::npos) {
+  // Line by line, each at most kMaxLineBytes: memory stays bounded whatever the file.
+  for (;;) {
+    const LineRead got = read_bounded_line(in, line, kMaxLineBytes);
+    if (got == LineRead::End)
+      break;
+    if (got == LineRead::Last) {
+      // A last line without '\n' is a torn write.
       if (line_no == 0)
         throw InputError({path, 1}, "torn header line: the journal has no complete header");
       out.truncated_last_line = true;
       break;
     }
     ++line_no;
-    const std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    const Json j = parse_json(line, {path, line_no});
-    if (line_no == 1) {
-      // Header.
-      const JsonReader r(j, {path, line_no});
-      const std::string format = r.string("format");
-      if (format != kFormat)
-        r.fail("format", "expected \"vdt-journal\", got \"" + format + "\"");
-      const int version = r.integer("version");
-      if (version != kVersion)
-        r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1");
-      internal::check_program_units(r);
-      internal::parse_robot_header(r, p);
-      p.source = r.string("source");
-      internal::parse_scene(r, p);
-      r.finish();
-      model = internal::load_program_robot(p, {path, line_no});
-      continue;
-    }
-    // A waypoint or an event line.
-    const JsonReader r(j, {path, line_no});
-    if (j.size() != 1 || !(j.contains("waypoint") || j.contains("event")))
-      throw InputError({path, line_no}, "expected {\"waypoint\": {...}} or {\"event\": {...}}");
-    if (j.contains("waypoint")) {
-      Waypoint w = internal::parse_waypoint(j["waypoint"], r.at("waypoint"));
-      internal::check_waypoint_tcp(w, model, r.at("waypoint"));
-      if (!p.waypoints.empty() && w.t < p.waypoints.back().t)
-        throw InputError(r.at("waypoint.t"), "time " + std::to_string(w.t) +
-                                                 " s is before the previous waypoint's " +
-                                                 std::to_string(p.waypoints.back().t) + " s");
-      out.last_time = w.t;
-      p.waypoints.push_back(std::move(w));
-    } else {
-      GripperEvent e = internal::parse_event(j["event"], r.at("event"));
-      if (e.waypoint < 0 || e.waypoint >= static_cast<int>(p.waypoints.size()))
-        throw InputError(r.at("event.waypoint"),
-                         "waypoint index " + std::to_string(e.waypoint) + " not yet written (" +
-                             std::to_string(p.waypoints.size()) + " waypoints so far)");
-      if (!p.events.empty() && (e.t < p.events.back().t || e.waypoint < p.events.back().waypoint))
-        throw InputError(r.at("event"), "event out of order (earlier than the previous event)");
-      out.last_time = std::max(out.last_time, e.t);
-      p.events.push_back(std::move(e));
-    }
+    const InputLocation where{path, line_no};
+    if (got == LineRead::TooLong)
+      throw InputError(where, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    const Json j = parse_json(line, where);
+    if (line_no == 1)
+      model = read_header_line(j, where, out.program);
+    else
+      read_body_line(j, where, model, out);
   }
+  if (in.bad())
+    throw InputError({path, line_no + 1}, "read error");
   if (line_no == 0)
     throw InputError({path}, "empty journal: no header line");
   out.lines_read = line_no;

@@ -24,9 +24,11 @@ class JournalWriter {
   JournalWriter(JournalWriter&& other) noexcept;
   JournalWriter& operator=(JournalWriter&& other) noexcept;
 
-  /// Creates (or truncates) the journal at `path` and writes the header line
-  /// from `header`'s robot name, hash, tool length, scene and source; its
-  /// waypoints and events are not written. Throws InputError when the file
+  /// Creates the journal at `path` and writes the header line from
+  /// `header`'s robot name, hash, tool length, scene and source; its
+  /// waypoints and events are not written. The file must not exist yet
+  /// (O_EXCL, no symlink followed), so a journal never replaces an input or
+  /// another session's journal. Throws InputError when the file exists or
   /// cannot be created.
   void open(const std::string& path, const Program& header);
   /// Appends one waypoint line. Reuses an internal buffer: no allocation once
@@ -37,6 +39,11 @@ class JournalWriter {
   void append_event(const GripperEvent& event);
   /// Closes the file; appending afterwards is a programming error.
   void close();
+  /// With `remove` true, the journal file is deleted when the writer is
+  /// destroyed: the run ended, with success or with an error, and the
+  /// journal is no longer needed. A killed process runs no destructor, so its
+  /// journal stays for recover_journal.
+  void remove_when_done(bool remove) { remove_when_done_ = remove; }
   /// Whether a journal is open.
   bool is_open() const { return fd_ >= 0; }
 
@@ -45,6 +52,7 @@ class JournalWriter {
   int fd_ = -1;
   std::string path_;
   std::string line_;  ///< the line being assembled, reused
+  bool remove_when_done_ = false;
 };
 
 /// What recover_journal found.
@@ -55,7 +63,8 @@ struct JournalRecovery {
   bool truncated_last_line = false;  ///< a torn last line (no final newline) was dropped
 };
 
-/// Rebuilds the program from a journal. A last line without its newline is a
+/// Rebuilds the program from a journal, read line by line (each at most the
+/// bound on a scene file, kMaxTextFileBytes). A last line without its newline is a
 /// torn write: it is dropped and reported. Anything else that is wrong -- a bad
 /// header, a malformed or invalid line anywhere, times going backwards, an
 /// event for a waypoint not yet written, a tcp that disagrees with its joints

@@ -117,8 +117,44 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
 }
 
 void save_program(const std::string& path, const Program& program) {
-  const nlohmann::ordered_json j = program_to_json(program);
-  write_file_atomically(path, internal::layout_document(j));
+  // Streamed: the header as a small document, then one waypoint or event a
+  // line, so no document of the whole program is ever held. The bytes are
+  // layout_document(program_to_json(program))'s (the golden tests hold them).
+  Program header_only;
+  header_only.robot_name = program.robot_name;
+  header_only.robot_hash = program.robot_hash;
+  header_only.tool_length = program.tool_length;
+  header_only.scene = program.scene;
+  header_only.source = program.source;
+  nlohmann::ordered_json header = program_to_json(header_only);
+  header.erase("waypoints");
+  header.erase("events");
+  std::string text = internal::layout_document(header);
+  text.resize(text.size() - 3);  // without its closing "\n}\n"
+  AtomicFileWriter out(path);
+  out.write(text);
+  std::string line, element;
+  const auto array = [&](const char* key, size_t n, const auto& append) {
+    out.write(",\n  \"");
+    out.write(key);
+    out.write(n == 0 ? "\": []" : "\": [\n");
+    for (size_t i = 0; i < n; ++i) {
+      element.clear();
+      append(element, i);
+      // Through nlohmann, as program_to_json does, for the same number forms.
+      line = "    " + nlohmann::ordered_json::parse(element).dump();
+      line += i + 1 < n ? ",\n" : "\n";
+      out.write(line);
+    }
+    if (n > 0)
+      out.write("  ]");
+  };
+  array("waypoints", program.waypoints.size(),
+        [&](std::string& o, size_t i) { internal::append_waypoint_json(o, program.waypoints[i]); });
+  array("events", program.events.size(),
+        [&](std::string& o, size_t i) { internal::append_event_json(o, program.events[i]); });
+  out.write("\n}\n");
+  out.commit();
 }
 
 Program load_program(const std::string& path) {

@@ -259,10 +259,12 @@ void parse_scene(const JsonReader& header, Program& program) {
 
 RobotModel load_program_robot(const Program& program, const InputLocation& where) {
   try {
-    return load_robot_model(program.robot_name, program.tool_length);
+    return load_bundled_robot_model(program.robot_name, program.tool_length);
   } catch (const InputError& e) {
     InputLocation at = where;
     at.field = "robot.name";
+    if (e.where().file.empty())
+      throw InputError(at, e.reason());
     throw InputError(at,
                      "cannot load robot description \"" + program.robot_name + "\": " + e.what());
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "vdt/core/atomic_file.hpp"
 #include "vdt/render/renderer.hpp"
 
 #pragma GCC diagnostic push
@@ -32,11 +33,18 @@ void write_png(const std::string& path, const Image& image) {
                              std::to_string(image.width) + " x " + std::to_string(image.height) +
                              " with " + std::to_string(image.rgba.size()) + " bytes");
   }
-  // stb writes the file in one go and reports only success or failure.
-  if (stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(),
-                     image.width * 4) == 0) {
-    throw std::runtime_error("write_png: cannot write " + path);
+  // stb encodes into memory; the file is then written atomically (never
+  // through a symlink at `path`, never half-written).
+  std::string encoded;
+  const auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<std::size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
+                             image.width * 4) == 0) {
+    throw std::runtime_error("write_png: cannot encode " + path);
   }
+  write_file_atomically(path, encoded);
 }
 
 }  // namespace vdt::render

@@ -304,7 +304,12 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
 
 RobotModel load_robot_model(const std::string& name_or_path, double tool_length) {
   const std::string path = resolve_robot_path(name_or_path);
-  return parse_robot_model(read_text_file(path), path, tool_length);
+  return parse_robot_model(read_text_file(path, kMaxRobotFileBytes), path, tool_length);
+}
+
+RobotModel load_bundled_robot_model(const std::string& name, double tool_length) {
+  const std::string path = bundled_robot_path(name);
+  return parse_robot_model(read_text_file(path, kMaxRobotFileBytes), path, tool_length);
 }
 
 }  // namespace vdt

@@ -86,11 +86,20 @@ struct RobotModel {
   bool within_limits(const Joints& q, double slack = 0) const;
 };
 
-/// Loads a robot description by name ("rv-m1", looked up in the data
-/// directory) or by path. `tool_length` [m] overrides the file's tool length
+/// Loads a robot description given on the command line, by name ("rv-m1",
+/// looked up in the data directory) or by path; read with a bound of
+/// kMaxRobotFileBytes. `tool_length` [m] overrides the file's tool length
 /// when positive (components listed in "moves_with_tool" move with it).
 /// Throws InputError naming the file, field and value at fault.
 RobotModel load_robot_model(const std::string& name_or_path, double tool_length = -1);
+
+/// Largest robot description file read [bytes] (rv-m1.json is about 10 KB).
+inline constexpr size_t kMaxRobotFileBytes = size_t{1} << 20;
+
+/// Loads the bundled description `name` (bundled_robot_path): for names read
+/// from files, which must never be paths. Throws InputError when the name is
+/// not a bundled description.
+RobotModel load_bundled_robot_model(const std::string& name, double tool_length = -1);
 
 /// Parses a description from text; `where` names it in messages.
 RobotModel parse_robot_model(const std::string& text, const std::string& where,

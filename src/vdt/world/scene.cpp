@@ -2,7 +2,9 @@
 
 #include <set>
 
+#include "vdt/core/data_path.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/world/collision.hpp"
 
 namespace vdt {
 
@@ -18,6 +20,9 @@ int Scene::find(const std::string& object_name) const {
 }
 
 namespace {
+
+// Longest tool accepted [m]: the robot description's own bound (robot_model.cpp).
+constexpr double kMaxToolLength = 1.0;
 
 Vector3d positive_size(const JsonReader& r, const std::string& key) {
   const Vector3d s = r.vec3(key);
@@ -155,8 +160,18 @@ Scene parse_scene(const Json& json, const std::string& source) {
   if (r.has("robot")) {
     const JsonReader rr = r.object("robot");
     scene.robot_model = rr.string_or("model", "rv-m1");
-    if (rr.has("tool_length"))
+    // A name among the bundled descriptions, never a path.
+    try {
+      bundled_robot_path(scene.robot_model);
+    } catch (const InputError& e) {
+      rr.fail("model", e.reason());
+    }
+    if (rr.has("tool_length")) {
       scene.tool_length = rr.positive("tool_length") / kMmPerM;
+      if (scene.tool_length > kMaxToolLength)
+        rr.fail("tool_length", "tool length " + describe_json(rr.raw("tool_length")) +
+                                   " mm out of range (0, 1000]");
+    }
     if (rr.has("joints")) {
       const auto j = rr.numbers("joints", kNumJoints);
       for (int k = 0; k < kNumJoints; ++k)
@@ -195,11 +210,31 @@ Scene parse_scene(const Json& json, const std::string& source) {
 }
 
 Scene load_scene(const std::string& path) {
-  return parse_scene(load_json_file(path), path);
+  return parse_scene(load_json_file(path, kMaxTextFileBytes), path);
 }
 
 RobotModel load_scene_robot(const Scene& scene) {
-  return load_robot_model(scene.robot_model, scene.tool_length);
+  RobotModel model;
+  try {
+    model = load_bundled_robot_model(scene.robot_model, scene.tool_length);
+  } catch (const InputError& e) {
+    if (!e.where().file.empty())
+      throw;  // a fault of the description itself
+    throw InputError({scene.source, 0, "robot.model"}, e.reason());
+  }
+  // The starting joints must lie in the robot's ranges.
+  for (int k = 0; k < kNumJoints; ++k) {
+    const double q = scene.initial_joints[k];
+    if (q < model.lower[k] || q > model.upper[k]) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "J%d = %g deg outside the robot's range [%g, %g] deg", k + 1,
+                    rad_to_deg(q), rad_to_deg(model.lower[k]), rad_to_deg(model.upper[k]));
+      throw InputError({scene.source, 0, "robot.joints[" + std::to_string(k) + "]"}, buf);
+    }
+  }
+  // Objects inside each other, under the table or inside the arm at the start.
+  check_scene_start(model, scene);
+  return model;
 }
 
 }  // namespace vdt

@@ -83,14 +83,18 @@ struct Scene {
 
 /// Parses a scene from its JSON; `source` names it in messages. Refuses
 /// unknown fields, wrong types, non-finite numbers, negative sizes, duplicate
-/// names and goals naming unknown objects with file, field and value. (Overlaps
+/// names, goals naming unknown objects and a robot.model that is not a bundled
+/// description with file, field and value. (Overlaps
 /// at the start are checked by check_scene_overlaps, which needs the robot.)
 Scene parse_scene(const Json& json, const std::string& source);
 
-/// Reads and parses a scene file.
+/// Reads and parses a scene file (at most kMaxTextFileBytes).
 Scene load_scene(const std::string& path);
 
-/// Loads the robot the scene names, with the scene's tool length.
+/// Loads the bundled robot the scene names, with the scene's tool length;
+/// throws InputError naming the scene's robot.joints[k] when a starting joint
+/// lies outside the robot's range, and refuses a start where objects overlap
+/// (check_scene_start), so every command that loads a scene refuses it.
 RobotModel load_scene_robot(const Scene& scene);
 
 }  // namespace vdt
