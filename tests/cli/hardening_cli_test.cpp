@@ -144,7 +144,8 @@ TEST_F(HardeningCli, SceneRobotFieldsAreCheckedInTheScene) {
   // A copy of the robot description in the working directory must not be opened.
   fs::create_directories(dir_ / "robots");
   fs::copy_file(std::string(VDT_SOURCE_DATA_DIR) + "/robots/rv-m1.json", dir_ / "robots/x.json");
-  for (const char* name : {"robots/x", "../robots/rv-m1", "nosuch"}) {
+  for (const char* raw : {"robots/x", "../robots/rv-m1", "nosuch"}) {
+    const std::string name = raw;
     const std::string path = scene_with([&](Json& s) { s["robot"]["model"] = name; });
     r = run("verify " + std::string(VDT_SOURCE_DATA_DIR) +
             "/../tests/data/program/program.golden --scene " + path);

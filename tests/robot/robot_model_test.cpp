@@ -95,11 +95,26 @@ TEST(RobotModel, BadFilesAreRefusedWithFieldAndValue) {
 
 TEST(RobotModel, MissingFileNamesThePath) {
   try {
+    load_robot_model("/no-such-dir/robot.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/no-such-dir/robot.json"), std::string::npos);
+  }
+  try {
     load_robot_model("no-such-robot");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("robots/no-such-robot.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown robot \"no-such-robot\" (bundled: \"rv-m1\""),
+              std::string::npos)
+        << e.what();
   }
+}
+
+// Issue 18, defect 10: a name read from a file is never opened as a path.
+TEST(RobotModel, BundledNamesAreNeverPaths) {
+  EXPECT_EQ(load_bundled_robot_model("rv-m1").name, "rv-m1");
+  for (const char* name : {"../robots/rv-m1", "robots/rv-m1", "/etc/passwd", "rv-m1.json", ""})
+    EXPECT_THROW(load_bundled_robot_model(name), InputError) << name;
 }
 
 }  // namespace
