@@ -11,6 +11,7 @@ packages=(
   libgbm-dev libstb-dev
   libspnav-dev python3
   xvfb xauth
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

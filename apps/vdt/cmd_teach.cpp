@@ -73,8 +73,8 @@ std::string journal_path(const TeachCliOptions& o) {
   return o.journal.empty() ? o.out + ".journal" : o.journal;
 }
 
-// Writes the program atomically, removes the default journal (it has served
-// its purpose), prints the summary; exit 1 when the program has problems.
+// Writes the program atomically, then removes the default journal (it has
+// served its purpose), prints the summary; exit 1 when the program has problems.
 int finish_teaching(const TeachCliOptions& o, const workflow::TeachRun& taught,
                     const nlohmann::ordered_json& summary) {
   save_program(o.out, taught.program);
@@ -102,6 +102,7 @@ int run_teach(const TeachCliOptions& o) {
   run.trace_name = o.input;
   run.skip_bad_lines = o.skip_bad_lines;
   run.journal_path = journal_path(o);
+  run.remove_journal = o.journal.empty();
   run.warn = [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); };
   if (!o.quiet)
     run.progress = [](const TeachSession& s) {
@@ -170,7 +171,8 @@ int run_teach_live(const TeachCliOptions& o) {
   const StopSignals signals;
   LiveTeachResult result;
   const workflow::TeachRun taught = workflow::teach_live(
-      std::move(session), *source, "vdt teach --live " + o.live, journal_path(o), live, g_stop_live,
+      std::move(session), *source, "vdt teach --live " + o.live,
+      {journal_path(o), o.journal.empty()}, live, g_stop_live,
       [&](const hand::LiveSample& s, hand::LiveClock::time_point) {
         if (recorder)
           recorder->record(s);
@@ -198,8 +200,9 @@ void add_teach_commands(CLI::App& app) {
       "unmet goals included). Teaching refuses what verification refuses: a motion that\n"
       "would collide as replayed, and opening the gripper where a finger would strike\n"
       "something. Exits 1 when the program has problems or the operator's hand never\n"
-      "grasped the robot's hand, 2 on bad input. While it runs, a journal OUT.journal is\n"
-      "flushed per waypoint; `vdt teach --recover JOURNAL --out PROGRAM.json` turns the\n"
+      "grasped the robot's hand, 2 on bad input. While it runs, a journal OUT.journal (a\n"
+      "new file: an existing one is an error) is flushed per waypoint; `vdt teach --recover "
+      "JOURNAL --out PROGRAM.json` turns the\n"
       "journal of a killed session back into a program. With --live URI the samples come\n"
       "from a device instead (a UDP stream, a paced trace or a SpaceMouse) through the same\n"
       "teaching step, until SIGINT / SIGTERM, --duration or --idle-timeout.");

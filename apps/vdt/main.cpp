@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add_program_commands(app);
   add_stream_commands(app);
   add_driveunit_commands(app);
+  make_options_strict(app);
 
   try {
     app.parse(argc, argv);

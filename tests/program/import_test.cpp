@@ -160,6 +160,12 @@ TEST_F(Import, MalformedLinesNameTheLine) {
       {"SP 5, M\n", "prog.txt:1: acceleration \"M\" must be H or L"},
       {"GP 16, 5, 3\n", "prog.txt:1: grip force 16 outside 0..15"},
       {"NT 1\n", "prog.txt:1: NT takes 0 arguments, got 1"},
+      // Issue 18, defects 8 and 9: an empty file and a 309-digit number
+      // ("error: stod" before); a file of commands that do not move the arm
+      // stays valid (ImportAcceptsAProgramThatDoesNotMove style cases).
+      {"", "prog.txt: no command in the file"},
+      {"\n  \n", "prog.txt: no command in the file"},
+      {"PD 1, 0, " + std::string(309, '9') + ", 200, -90, 0\n", "prog.txt:1: "},
       {"NT\nMJ 0, 0, 20, 0, 0\n", "prog.txt:2: MJ takes J3 to 20 deg, outside [-110, 0]"},
       {"12, 3\n", "prog.txt:1: expected a space after the line number"},
       {"\n' only a comment\n\n", "prog.txt: no command in the file"},

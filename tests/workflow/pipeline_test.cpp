@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "support/temp_dir.hpp"
+#include "vdt/core/atomic_file.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 
@@ -20,14 +21,14 @@ namespace fs = std::filesystem;
 TEST(Pipeline, WritesFilesTogetherOrNotAtAll) {
   const test::TempDir dir;
   const std::string a = dir.file("prog.txt"), b = dir.file("prog.txt.meta.json");
-  workflow::write_files_together({{a, "one\n"}, {b, "{}\n"}});
+  write_files_atomically({{a, "one\n"}, {b, "{}\n"}});
   EXPECT_EQ(read_text_file(a), "one\n");
   EXPECT_EQ(read_text_file(b), "{}\n");
   // The second target is a directory: its rename fails, and the first file
   // keeps its old contents; no temporary file is left behind.
   const std::string c = dir.file("blocked");
   fs::create_directories(fs::path(c) / "inside");
-  EXPECT_THROW(workflow::write_files_together({{a, "two\n"}, {c, "x"}}), InputError);
+  EXPECT_THROW(write_files_atomically({{a, "two\n"}, {c, "x"}}), InputError);
   EXPECT_EQ(read_text_file(a), "one\n");
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir.path()))

@@ -155,7 +155,7 @@ double HandSample::joint_flex(int finger, int joint) const {
 
 TraceHeader parse_trace_header(const std::string& text, const InputLocation& where) {
   if (text.size() > kMaxLineBytes)
-    throw InputError(where, "header line too long");
+    throw InputError(where, "header line longer than " + std::to_string(kMaxLineBytes) + " bytes");
   const Json json = parse_line(text, where);
   const JsonReader header(json, where);
 
@@ -177,10 +177,10 @@ TraceHeader parse_trace_header(const std::string& text, const InputLocation& whe
 
 HandSample parse_trace_sample(const std::string& text, const InputLocation& where,
                               std::string* token) {
+  if (text.size() > kMaxLineBytes)
+    throw InputError(where, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
   if (is_blank(text))
     throw InputError(where, "blank line");
-  if (text.size() > kMaxLineBytes)
-    throw InputError(where, "line too long (" + std::to_string(text.size()) + " bytes)");
   const Json json = parse_line(text, where);
   const JsonReader sample(json, where);
 
@@ -210,26 +210,38 @@ TraceReader::TraceReader(std::istream& in, std::string name, bool skip_bad_lines
 }
 
 bool TraceReader::read_line() {
-  if (!std::getline(in_, text_)) {
-    if (in_.bad())
-      throw InputError({name_, line_ + 1, ""}, "read error");
+  // At most kMaxLineBytes of a line are ever held, however long it is.
+  const LineRead got = read_bounded_line(in_, text_, kMaxLineBytes);
+  if (in_.bad())
+    throw InputError({name_, line_ + 1, ""}, "read error");
+  if (got == LineRead::End)
     return false;
-  }
   ++line_;
-  // Accept CRLF line endings.
-  if (!text_.empty() && text_.back() == '\r')
-    text_.pop_back();
+  too_long_ = got == LineRead::TooLong;
+  // Skipping bad lines (after the header), the rest of a long line is read
+  // and dropped; otherwise it is refused at once (an endless line never ends).
+  if (too_long_ && skip_bad_lines_ && line_ > 1) {
+    LineRead rest = got;
+    while (rest == LineRead::TooLong)
+      rest = read_bounded_line(in_, text_, kMaxLineBytes);
+    text_.clear();
+  }
   return true;
 }
 
 void TraceReader::read_header() {
   if (!read_line())
     throw InputError({name_, 1, ""}, "empty trace: missing the header line");
-  header_ = parse_trace_header(text_, {name_, line_, ""});
+  const InputLocation where{name_, line_, ""};
+  if (too_long_)
+    throw InputError(where, "header line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+  header_ = parse_trace_header(text_, where);
 }
 
 HandSample TraceReader::parse_sample() const {
   const InputLocation where{name_, line_, ""};
+  if (too_long_)
+    throw InputError(where, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
   HandSample s = parse_trace_sample(text_, where);
   if (has_previous_ && !(s.t > previous_t_))
     throw InputError(

@@ -38,14 +38,9 @@ PipelineResult refine_verify_export(const Program& program, const Scene& scene,
 ShortcutCheck shortcut_check_for(const Program& program, const Scene* scene,
                                  const RobotModel& robot, std::string* warning);
 
-/// Writes files that belong together so that they change together or not at
-/// all: each goes to a temporary file created exclusively beside its target,
-/// then all are renamed; when a rename fails, the targets renamed already get
-/// their old contents back. Throws InputError naming the file.
-void write_files_together(const std::vector<std::pair<std::string, std::string>>& files);
-
 /// Writes an export: the text at `path` and, for MOVEMASTER, its metadata at
-/// `path`.meta.json, as one pair. Returns the paths written.
+/// `path`.meta.json, as one pair (core/atomic_file.hpp: both change or
+/// neither). Returns the paths written.
 std::vector<std::string> write_export(const std::string& path, const ExportResult& exported);
 
 }  // namespace vdt::workflow

@@ -40,25 +40,28 @@ J events_json(const TeachSession& session) {
 // the path is empty.
 class SessionJournal {
  public:
-  SessionJournal(TeachSession& session, const std::string& source, const std::string& path)
-      : session_(session), enabled_(!path.empty()) {
+  SessionJournal(TeachSession& session, const std::string& source, const JournalOptions& options)
+      : session_(session), enabled_(!options.path.empty()) {
     if (!enabled_)
       return;
     Program header = session.program();
     header.source = source;
-    journal_.open(path, header);
+    journal_.open(options.path, header);
+    journal_.remove_when_done(options.remove_when_done);
     session.on_waypoint = [this](const Waypoint& w) { journal_.append_waypoint(w); };
     session.on_event = [this](const GripperEvent& e) { journal_.append_event(e); };
   }
   ~SessionJournal() { detach(); }
   SessionJournal(const SessionJournal&) = delete;
   SessionJournal& operator=(const SessionJournal&) = delete;
-  // Detaches from the session and closes the file.
+  // Detaches from the session and closes the file, which stays until the
+  // caller has saved the program. A run ended by an exception instead
+  // removes it when asked to (remove_when_done), so that it does not block
+  // the next run's exclusive create.
   void close() {
     detach();
-    if (enabled_)
-      journal_.close();
-    enabled_ = false;
+    journal_.remove_when_done(false);
+    journal_.close();
   }
 
  private:
@@ -79,7 +82,7 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
   out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
   TeachSession& session = *out.session;
   const std::string source = "vdt teach --input " + run.trace_name;
-  SessionJournal journal(session, source, run.journal_path);
+  SessionJournal journal(session, source, {run.journal_path, run.remove_journal});
   // Steps, sample by sample.
   hand::TraceReader reader(in, run.trace_name, run.skip_bad_lines);
   size_t reported = 0;
@@ -117,12 +120,12 @@ TeachRun teach_from_samples(RobotModel robot, Scene scene,
 }
 
 TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
-                    const std::string& source_name, const std::string& journal_path,
+                    const std::string& source_name, const JournalOptions& journal_options,
                     const LiveTeachOptions& live, const std::atomic<bool>& stop,
                     const LiveStepCallback& after_step, LiveTeachResult& live_result) {
   TeachRun out;
   out.session = std::move(session);
-  SessionJournal journal(*out.session, source_name, journal_path);
+  SessionJournal journal(*out.session, source_name, journal_options);
   live_result = run_live_teaching(*out.session, source, live, stop, after_step);
   journal.close();
   out.program = out.session->program();

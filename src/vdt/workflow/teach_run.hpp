@@ -22,6 +22,8 @@ struct TeachRunOptions {
   std::string trace_name;       ///< the trace's file name, for messages and the program's source
   bool skip_bad_lines = false;  ///< skip malformed trace lines (reported) instead of stopping
   std::string journal_path;     ///< append the journal here; empty: no journal
+  bool remove_journal = false;  ///< remove the journal when the run fails (an exception);
+                                ///< after a run the caller removes it once the program is saved
   std::function<void(const std::string&)> warn;       ///< a skipped line, ...; may be empty
   std::function<void(const TeachSession&)> progress;  ///< every kProgressSamples samples
 };
@@ -50,13 +52,19 @@ TeachRun teach_from_samples(RobotModel robot, Scene scene,
                             const std::vector<hand::HandSample>& samples,
                             const TeachOptions& options, const AfterStep& after_step = {});
 
+/// Where a run keeps its journal (program/journal.hpp).
+struct JournalOptions {
+  std::string path;               ///< empty: no journal
+  bool remove_when_done = false;  ///< remove it when the run fails; else the caller does
+};
+
 /// Teaches live: every sample of `source` through `session` (built by the
 /// caller from the scene and options, so that the source can start the palm on
 /// the robot's hand) until `stop` or a limit of `live` (teach/live.hpp), with
-/// the journal appended per waypoint and event when `journal_path` is not
-/// empty. The program's source is `source_name`. `live_result` receives how it ended.
+/// the journal appended per waypoint and event. The program's source is
+/// `source_name`. `live_result` receives how it ended.
 TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
-                    const std::string& source_name, const std::string& journal_path,
+                    const std::string& source_name, const JournalOptions& journal,
                     const LiveTeachOptions& live, const std::atomic<bool>& stop,
                     const LiveStepCallback& after_step, LiveTeachResult& live_result);
 
