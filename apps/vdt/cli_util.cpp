@@ -1,5 +1,7 @@
 #include "cli_util.hpp"
 
+#include <signal.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -101,6 +103,24 @@ double tidy(double value) {
 
 void print_json(const nlohmann::ordered_json& value) {
   std::cout << value.dump() << "\n";
+}
+
+namespace {
+// Set by SIGINT / SIGTERM once stop_on_signals() has run.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void on_stop_signal(int) {
+  g_stop_requested.store(true);
+}
+}  // namespace
+
+std::atomic<bool>& stop_on_signals() {
+  g_stop_requested.store(false);
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+  return g_stop_requested;
 }
 
 }  // namespace vdt::cli

@@ -3,6 +3,7 @@
 /// parsing of positional arguments, and JSON number formatting.
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -42,6 +43,12 @@ double parse_number(const std::string& text, const std::string& what);
 
 /// Rounds to 1e-6 so printed values do not show float noise (592.0, not 591.9999999999999).
 double tidy(double value);
+
+/// Makes SIGINT and SIGTERM set the returned flag instead of ending the
+/// process, so that a long command (live teaching, streaming, the drive unit,
+/// sending) finishes cleanly; system calls they interrupt return EINTR (no
+/// SA_RESTART). Clears the flag; the handlers stay for the process's life.
+std::atomic<bool>& stop_on_signals();
 
 /// Prints one JSON value on stdout followed by a newline.
 void print_json(const nlohmann::ordered_json& value);

@@ -28,19 +28,14 @@ namespace vdt::cli {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-
-void on_signal(int) {
-  g_stop = true;
+// SIGINT / SIGTERM set this once install_stop_handler() has run; system
+// calls are interrupted (no SA_RESTART).
+std::atomic<bool>* g_stop_flag = nullptr;
+bool stop_requested() {
+  return g_stop_flag != nullptr && g_stop_flag->load();
 }
-
-// SIGINT / SIGTERM set g_stop; system calls are interrupted (no SA_RESTART).
 void install_stop_handler() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  g_stop_flag = &stop_on_signals();
 }
 
 struct DriveUnitArgs {
@@ -74,7 +69,7 @@ int run_drive_unit(const DriveUnitArgs& a) {
   options.max_steps = a.max_steps;
   options.inputs = a.inputs;
   options.on_step = [&](const Joints&, double t) {
-    if (a.time_scale > 0 && t > paced && !g_stop)
+    if (a.time_scale > 0 && t > paced && !stop_requested())
       std::this_thread::sleep_for(std::chrono::duration<double>((t - paced) * a.time_scale));
     paced = std::max(paced, t);
   };
@@ -84,7 +79,7 @@ int run_drive_unit(const DriveUnitArgs& a) {
   print_json({{"port", pty.path}});
   std::cout.flush();
   LineReader reader(pty.master);
-  while (!g_stop) {
+  while (!stop_requested()) {
     const std::optional<std::string> line = reader.read_line(0.2);
     if (!line)
       continue;
@@ -168,7 +163,7 @@ int run_send(const SendArgs& a) {
   for (const auto& [file_line, line] : lines) {
     if (file_line < a.from)
       continue;
-    if (g_stop) {
+    if (stop_requested()) {
       std::cerr << "stopped by a signal before line " << file_line << "\n";
       ::close(fd);
       return 130;
@@ -183,7 +178,7 @@ int run_send(const SendArgs& a) {
     write_all(fd, "ER" + eol, a.port);
     auto er = reader.read_line(a.timeout_s);
     // Ctrl-C while waiting: finish the current command first.
-    if (!er && g_stop)
+    if (!er && stop_requested())
       er = reader.read_line(a.timeout_s);
     ++sent;
     if (!er || *er != "0") {

@@ -1,8 +1,6 @@
 // vdt stream: sends a hand-sensor trace as a live device would, one
 // vdt-hand-stream datagram per sample at its time (the reference sender).
 
-#include <signal.h>
-
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -21,21 +19,11 @@ struct StreamCliOptions {
   bool loop = false;
 };
 
-// Set by SIGINT / SIGTERM: stop sending, print the summary.
-std::atomic<bool> g_stop_stream{false};
-extern "C" void on_stream_signal(int) {
-  g_stop_stream.store(true);
-}
-
 int run_stream(const StreamCliOptions& o) {
   hand::UdpSender sender(o.to);
-  struct sigaction action {};
-  action.sa_handler = on_stream_signal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
-  const hand::StreamSendResult r =
-      hand::stream_trace(o.input, sender, o.rate, o.loop, &g_stop_stream);
+  // SIGINT / SIGTERM: stop sending, print the summary.
+  std::atomic<bool>& stop = stop_on_signals();
+  const hand::StreamSendResult r = hand::stream_trace(o.input, sender, o.rate, o.loop, &stop);
   if (r.failed > 0)
     std::fprintf(stderr, "warning: %llu datagrams were refused (nobody listening?)\n",
                  static_cast<unsigned long long>(r.failed));

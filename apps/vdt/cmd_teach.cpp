@@ -1,8 +1,6 @@
 // vdt teach: a direct-teaching session run headless from a hand-sensor trace
 // or live from a device (--live), and the recovery of a killed session's journal.
 
-#include <signal.h>
-
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -115,32 +113,6 @@ int run_teach(const TeachCliOptions& o) {
                          workflow::teach_summary_json(*taught.session, taught.skipped_lines));
 }
 
-// Set by SIGINT / SIGTERM during a live session.
-std::atomic<bool> g_stop_live{false};
-extern "C" void on_stop_signal(int) {
-  g_stop_live.store(true);
-}
-
-// SIGINT and SIGTERM end the live loop instead of the process, while alive.
-class StopSignals {
- public:
-  StopSignals() {
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    ::sigaction(SIGINT, &action, &old_int_);
-    ::sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
-};
-
 int run_teach_live(const TeachCliOptions& o) {
   if (o.scene.empty() || !o.input.empty())
     throw InputError({"", 0, "--live"}, "vdt teach --live needs --scene and no --input");
@@ -167,12 +139,11 @@ int run_teach_live(const TeachCliOptions& o) {
   LiveTeachOptions live;
   live.duration = o.duration_s;
   live.idle_timeout = o.idle_timeout_s;
-  g_stop_live.store(false);
-  const StopSignals signals;
+  const std::atomic<bool>& stop = stop_on_signals();
   LiveTeachResult result;
   const workflow::TeachRun taught = workflow::teach_live(
       std::move(session), *source, "vdt teach --live " + o.live,
-      {journal_path(o), o.journal.empty()}, live, g_stop_live,
+      {journal_path(o), o.journal.empty()}, live, stop,
       [&](const hand::LiveSample& s, hand::LiveClock::time_point) {
         if (recorder)
           recorder->record(s);
