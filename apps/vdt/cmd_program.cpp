@@ -65,9 +65,7 @@ nlohmann::json load_scene(const std::string& path) {
   return scene;
 }
 
-}  // namespace
-
-void add_program_commands(CLI::App& app) {
+void add_export_command(CLI::App& app) {
   // vdt export PROGRAM --format F -o OUT
   auto ex = std::make_shared<ExportArgs>();
   CLI::App* exp = app.add_subcommand(
@@ -124,7 +122,9 @@ void add_program_commands(CLI::App& app) {
     print_json(report);
     return kExitOk;
   });
+}
 
+void add_import_command(CLI::App& app) {
   // vdt import PROG.txt -o PROGRAM.json
   auto im = std::make_shared<ImportArgs>();
   CLI::App* imp = app.add_subcommand(
@@ -172,7 +172,9 @@ void add_program_commands(CLI::App& app) {
                 {"events", program.events.size()}});
     return kExitOk;
   });
+}
 
+void add_refine_command(CLI::App& app) {
   // vdt refine PROGRAM -o OUT
   auto rf = std::make_shared<RefineArgs>();
   CLI::App* ref = app.add_subcommand(
@@ -217,6 +219,14 @@ void add_program_commands(CLI::App& app) {
                 {"max_deviation_deg", tidy(rad_to_deg(res.max_deviation_rad))}});
     return kExitOk;
   });
+}
+
+}  // namespace
+
+void add_program_commands(CLI::App& app) {
+  add_export_command(app);
+  add_import_command(app);
+  add_refine_command(app);
 }
 
 }  // namespace vdt::cli
