@@ -3,23 +3,18 @@
 // with the option or the file, line and field named.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "support/cli_runner.hpp"
 #include "vdt/core/json_reader.hpp"
 
 namespace vdt {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int code;
-  std::string out, err;
-};
 
 class HardeningCli : public ::testing::Test {
  protected:
@@ -38,12 +33,7 @@ class HardeningCli : public ::testing::Test {
 
   std::string p(const std::string& name) const { return (dir_ / name).string(); }
 
-  CliRun run(const std::string& args) const {
-    const std::string out = p("stdout.txt"), err = p("stderr.txt");
-    const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
-  }
+  test::CliRun run(const std::string& args) const { return test::run_vdt(args, dir_); }
 
   // A copy of the bundled scene with `edit` applied.
   std::string scene_with(const std::function<void(Json&)>& edit) const {
@@ -62,15 +52,15 @@ class HardeningCli : public ::testing::Test {
 // and an unrelated OUT.journal was overwritten, then deleted.
 TEST_F(HardeningCli, TheJournalNeverReplacesAFile) {
   const std::string recording = read_text_file(trace_);
-  const CliRun same = run("teach -q --scene " + scene_ + " --input " + trace_ + " --journal " +
-                          trace_ + " --out " + p("out.json"));
+  const test::CliRun same = run("teach -q --scene " + scene_ + " --input " + trace_ +
+                                " --journal " + trace_ + " --out " + p("out.json"));
   EXPECT_EQ(same.code, 2);
   EXPECT_NE(same.err.find("in.jsonl: cannot create journal: the file exists"), std::string::npos)
       << same.err;
   EXPECT_EQ(read_text_file(trace_), recording);
 
   std::ofstream(p("out.json.journal")) << "not mine";
-  const CliRun existing =
+  const test::CliRun existing =
       run("teach -q --scene " + scene_ + " --input " + trace_ + " --out " + p("out.json"));
   EXPECT_EQ(existing.code, 2) << existing.err;
   EXPECT_EQ(read_text_file(p("out.json.journal")), "not mine");
@@ -86,7 +76,8 @@ TEST_F(HardeningCli, WritesDoNotFollowSymlinks) {
   EXPECT_EQ(read_text_file(p("victim")), "precious");
 
   fs::create_symlink(p("victim"), p("trace_link.jsonl"));
-  const CliRun op = run("operator --scene " + scene_ + " --seed 1 -o " + p("trace_link.jsonl"));
+  const test::CliRun op =
+      run("operator --scene " + scene_ + " --seed 1 -o " + p("trace_link.jsonl"));
   ASSERT_EQ(op.code, 0) << op.err;
   EXPECT_EQ(read_text_file(p("victim")), "precious");
   EXPECT_FALSE(fs::is_symlink(p("trace_link.jsonl")));
@@ -106,7 +97,7 @@ TEST_F(HardeningCli, BadOptionValuesAreRefused) {
       {"teach --scene " + scene_ + " --input " + trace_ + " --out ''", "--out"},
   };
   for (const auto& c : cases) {
-    const CliRun r = run(c.args);
+    const test::CliRun r = run(c.args);
     EXPECT_EQ(r.code, 2) << c.args;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n" << r.err;
   }
@@ -118,7 +109,8 @@ TEST_F(HardeningCli, BadOptionValuesAreRefused) {
 // is a path, or unknown, accepted.
 TEST_F(HardeningCli, SceneRobotFieldsAreCheckedInTheScene) {
   const std::string joints = scene_with([](Json& s) { s["robot"]["joints"][0] = 500; });
-  CliRun r = run("teach -q --scene " + joints + " --input " + trace_ + " --out " + p("o.json"));
+  test::CliRun r =
+      run("teach -q --scene " + joints + " --input " + trace_ + " --out " + p("o.json"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("edited_scene.json: robot.joints[0]: J1 = 500 deg outside"),
             std::string::npos)
@@ -162,7 +154,7 @@ TEST_F(HardeningCli, ExportChangesBothFilesOrNeither) {
       std::string(VDT_SOURCE_DATA_DIR) + "/../tests/data/program/program.golden";
   std::ofstream(p("prog.txt")) << "old";
   fs::create_directories(dir_ / "prog.txt.meta.json" / "blocker");
-  const CliRun r = run("export " + golden + " -o " + p("prog.txt"));
+  const test::CliRun r = run("export " + golden + " -o " + p("prog.txt"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(read_text_file(p("prog.txt")), "old");
   fs::remove_all(dir_ / "prog.txt.meta.json");
