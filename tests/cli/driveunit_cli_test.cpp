@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/cli_runner.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/program_io.hpp"
@@ -21,10 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
+using CliResult = test::CliRun;
 
 class DriveUnitCli : public ::testing::Test {
  protected:
@@ -65,12 +63,7 @@ class DriveUnitCli : public ::testing::Test {
     port_ = Json::parse(buf).at("port").get<std::string>();
   }
 
-  CliResult vdt(const std::string& args) {
-    const std::string out = (dir_ / "out.txt").string(), err = (dir_ / "err.txt").string();
-    const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
-  }
+  CliResult vdt(const std::string& args) { return test::run_vdt(args, dir_); }
 
   std::string write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "support/cli_runner.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
@@ -22,17 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDown = -kPi / 2;
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run_vdt(const std::string& args, const fs::path& dir) {
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
-}
+using test::CliRun;
+using test::run_vdt;
 
 class TeachCli : public ::testing::Test {
  protected:
