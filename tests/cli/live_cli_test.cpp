@@ -5,9 +5,13 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
+#include <fstream>
+#include <iterator>
 
 #include <chrono>
 #include <filesystem>
@@ -210,7 +214,16 @@ TEST_F(LiveCli, SigtermMidStreamWritesACompleteProgram) {
   const std::string uri = live.wait_for_stderr("live from (udp://[0-9.:]+)");
   VdtProcess stream({"stream", "--input", trace_, "--to", uri, "--rate", "8", "--loop"}, dir_,
                     "stream");
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  // Mid-stream: once the journal holds a waypoint (its header is line 1), at
+  // most 20 s, so that a slow (sanitized) start does not end it before any sample.
+  const std::string journal = path("p.json.journal");
+  for (int i = 0; i < 2000; ++i) {
+    if (fs::exists(journal) &&
+        std::count(std::istreambuf_iterator<char>(std::ifstream(journal).rdbuf()),
+                   std::istreambuf_iterator<char>(), '\n') > 1)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   live.signal(SIGTERM);
   const int code = live.wait();
   stream.signal(SIGTERM);
