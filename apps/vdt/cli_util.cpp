@@ -1,6 +1,7 @@
 #include "cli_util.hpp"
 
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cmath>
@@ -85,6 +86,80 @@ void make_options_strict(CLI::App& app) {
   }
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
     make_options_strict(*sub);
+}
+
+namespace {
+
+// Long names of the options whose value is a file the command writes. (The
+// journal is not among them: it is created O_EXCL and never replaces a file.)
+bool is_output_option(const CLI::Option& option) {
+  static const char* const kOutputs[] = {"out",        "output",       "report",    "log", "trace",
+                                         "save-trace", "save-program", "screenshot"};
+  for (const std::string& name : option.get_lnames())
+    for (const char* o : kOutputs)
+      if (name == o)
+        return true;
+  return false;
+}
+
+// A path the command reads or writes, with the option that named it.
+struct NamedPath {
+  std::string option, path;
+  struct stat st {};
+};
+
+// The parsed subcommand that runs: the deepest one chosen.
+const CLI::App* chosen_command(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    const CLI::App* nested = chosen_command(*sub);
+    return nested ? nested : sub;
+  }
+  return nullptr;
+}
+
+// The existing regular files named by a command's options, split into what it
+// writes (with the companions written beside an output) and what it reads.
+void existing_files(const CLI::App& command, std::vector<NamedPath>& outputs,
+                    std::vector<NamedPath>& inputs) {
+  // Files written beside an output: an export's metadata. (A teaching
+  // journal is created O_EXCL and never replaces a file; `--recover
+  // OUT.journal --out OUT` reads it.)
+  static const char* const kCompanions[] = {"", ".meta.json"};
+  const auto add = [](std::vector<NamedPath>& list, const std::string& option,
+                      const std::string& path) {
+    NamedPath n{option, path, {}};
+    if (!path.empty() && ::stat(path.c_str(), &n.st) == 0 && S_ISREG(n.st.st_mode))
+      list.push_back(n);
+  };
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->get_expected_min() == 0)
+      continue;  // a flag
+    const std::string name = option->get_name(false, false);
+    for (const std::string& value : option->results()) {
+      if (is_output_option(*option))
+        for (const char* suffix : kCompanions)
+          add(outputs, name, value + suffix);
+      else
+        add(inputs, name, value);
+    }
+  }
+}
+
+}  // namespace
+
+void refuse_outputs_over_inputs(const CLI::App& app) {
+  const CLI::App* command = chosen_command(app);
+  if (!command)
+    return;
+  std::vector<NamedPath> outputs, inputs;
+  existing_files(*command, outputs, inputs);
+  for (const NamedPath& out : outputs)
+    for (const NamedPath& in : inputs)
+      if (out.st.st_dev == in.st.st_dev && out.st.st_ino == in.st.st_ino)
+        throw InputError({out.path, 0, out.option},
+                         "vdt " + command->get_name() + " would write " + out.path + " (" +
+                             out.option + ") over its input " + in.path + " (" + in.option +
+                             "); choose another output");
 }
 
 double parse_number(const std::string& text, const std::string& what) {

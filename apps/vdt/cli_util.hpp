@@ -34,6 +34,16 @@ Action chosen_action(const CLI::App& app);
 /// no empty string. Call once, after every option has been added.
 void make_options_strict(CLI::App& app);
 
+/// Refuses (vdt::InputError, exit 2) a run of the chosen subcommand of `app`
+/// in which a file it writes is one it reads: an output option (--out, -o,
+/// --output, --report, --log, --trace, --save-trace, --save-program,
+/// --screenshot; the journal is created O_EXCL and never replaces a file),
+/// or the metadata written beside it
+/// (OUT.meta.json), that names the same file (same device and
+/// inode) as any other option or argument naming an existing file. The
+/// message names both options and both paths. Call after parsing.
+void refuse_outputs_over_inputs(const CLI::App& app);
+
 /// Whether `text` is a finite decimal number: [+-]digits[.digits][e[+-]digits].
 bool is_decimal_number(const std::string& text);
 

@@ -15,6 +15,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "emulator_view.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
@@ -39,10 +40,40 @@ void install_stop_handler() {
 }
 
 struct DriveUnitArgs {
-  std::string scene, log;
+  std::string scene, log, screenshot;
   double time_scale = 1.0;
   long max_steps = 100000;
   std::vector<int> inputs;
+  bool gui = false;
+};
+
+// Wall time between two frames of the window [s]: 30 frames a second.
+constexpr double kFramePeriod = 1.0 / 30.0;
+
+// The emulator's window, drawn at most every kFramePeriod of wall time.
+class LiveView {
+ public:
+  using Clock = std::chrono::steady_clock;
+  void open(const Cell& cell) { view_ = std::make_unique<gui::EmulatorView>(cell, gui::EmulatorViewOptions{}); }
+  bool is_open() const { return view_ != nullptr; }
+  gui::EmulatorStatus status;
+  // A frame when one is due; false once the window was closed.
+  bool tick() {
+    if (!view_ || Clock::now() < next_)
+      return true;
+    next_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(kFramePeriod));
+    return view_->draw(status);
+  }
+  // A last frame, written to `path` when it is not empty.
+  void finish(const std::string& path) {
+    if (view_)
+      view_->draw(status, path);
+  }
+
+ private:
+  std::unique_ptr<gui::EmulatorView> view_;
+  Clock::time_point next_{};
 };
 
 // An empty scene: the arm alone on its table.
@@ -63,8 +94,11 @@ int run_drive_unit(const DriveUnitArgs& a) {
     if (!log)
       throw InputError({a.log}, "cannot write the log");
   }
-  // Pacing: the simulated time runs time_scale times slower than the wall clock.
+  // Pacing: the simulated time runs time_scale times slower than the wall
+  // clock; the window (--gui) shows the motion as it goes.
   double paced = 0;
+  bool window_closed = false;
+  LiveView view;
   EmulatorOptions options;
   options.max_steps = a.max_steps;
   options.inputs = a.inputs;
@@ -72,24 +106,36 @@ int run_drive_unit(const DriveUnitArgs& a) {
     if (a.time_scale > 0 && t > paced && !stop_requested())
       std::this_thread::sleep_for(std::chrono::duration<double>((t - paced) * a.time_scale));
     paced = std::max(paced, t);
+    view.status.time_s = t;
+    window_closed = window_closed || !view.tick();
   };
   Emulator emulator(robot, scene, options);
+  // The window before the port: no display is an environment failure (exit 4).
+  if (a.gui)
+    view.open(emulator.arm().cell());
   PseudoTerminal pty = open_pseudo_terminal();
   install_stop_handler();
   print_json({{"port", pty.path}});
   std::cout.flush();
+  view.status.port = pty.path;
   LineReader reader(pty.master);
-  while (!stop_requested()) {
-    const std::optional<std::string> line = reader.read_line(0.2);
-    if (!line)
-      continue;
-    nlohmann::ordered_json entry;
-    const std::optional<std::string> answer = emulator.handle_line(*line, &entry);
-    if (answer)
-      write_all(pty.master, *answer, pty.path);
-    if (log.is_open())
-      log << entry.dump() << "\n" << std::flush;
+  while (!stop_requested() && !window_closed) {
+    const std::optional<std::string> line = reader.read_line(view.is_open() ? kFramePeriod : 0.2);
+    if (line) {
+      nlohmann::ordered_json entry;
+      const std::optional<std::string> answer = emulator.handle_line(*line, &entry);
+      if (answer)
+        write_all(pty.master, *answer, pty.path);
+      if (log.is_open())
+        log << entry.dump() << "\n" << std::flush;
+      ++view.status.commands;
+      view.status.last_command = *line;
+      view.status.error = emulator.error_state();
+      view.status.time_s = emulator.arm().time();
+    }
+    window_closed = !view.tick();
   }
+  view.finish(a.screenshot);
   close_pseudo_terminal(pty);
   return kExitOk;
 }
@@ -204,7 +250,8 @@ void add_driveunit_commands(CLI::App& app) {
       "simulated arm in the scene at the SP speeds, keeps the 629 positions and the stored\n"
       "program, and answers WH, PR, LR, CR, DR and ER in the unit's form ending in CR LF.\n"
       "An illegal command, an unreachable position or a collision is error mode (ER answers\n"
-      "2, motion is ignored until RS). Serves until SIGINT / SIGTERM. docs/movemaster.md.");
+      "2, motion is ignored until RS). Serves until SIGINT / SIGTERM. With a scene, GC grasps\n"
+      "a part and GO releases it as vdt verify replays them (sim). docs/movemaster.md.");
   du->add_option("--scene", d->scene, "Scene file (default: an empty scene)");
   du->add_option("--log", d->log, "Write one JSON line per received command to this file");
   du->add_option("--time-scale", d->time_scale, "Wall seconds per simulated second (0: instant)")
@@ -215,7 +262,16 @@ void add_driveunit_commands(CLI::App& app) {
       ->capture_default_str();
   du->add_option("--inputs", d->inputs, "Values of the input port read by ID / IN in turn")
       ->delimiter(',');
-  set_action(du, [d]() { return run_drive_unit(*d); });
+  du->add_flag("--gui", d->gui,
+               "Show the emulated arm live in a window (the teaching window's renderer); no\n"
+               "display is exit 4. Closing the window stops the emulator");
+  du->add_option("--screenshot", d->screenshot,
+                 "With --gui: write the window's last frame to this PNG when the emulator stops");
+  set_action(du, [d]() {
+    if (!d->screenshot.empty() && !d->gui)
+      throw InputError({"", 0, "--screenshot"}, "--screenshot needs --gui");
+    return run_drive_unit(*d);
+  });
 
   auto s = std::make_shared<SendArgs>();
   CLI::App* se = app.add_subcommand(

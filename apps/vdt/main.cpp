@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
+    refuse_outputs_over_inputs(app);
     const Action action = chosen_action(app);
     return action ? action() : kExitBadInput;
   } catch (const vdt::InputError& e) {

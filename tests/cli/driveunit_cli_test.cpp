@@ -10,9 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
+#include "support/vdt_process.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/program_io.hpp"
@@ -26,54 +29,43 @@ using CliResult = test::CliRun;
 
 class DriveUnitCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vdt_du_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-    log_ = (dir_ / "unit.jsonl").string();
-    start_emulator();
+  // Starts vdt drive-unit (with `extra` arguments) and reads its port from the first line.
+  void start_emulator(const std::vector<std::string>& extra = {}) {
+    log_ = tmp_.file("unit.jsonl");
+    std::vector<std::string> args{"drive-unit", "--time-scale", "0", "--log", log_};
+    args.insert(args.end(), extra.begin(), extra.end());
+    emulator_ = std::make_unique<test::VdtProcess>(args, dir_, "drive-unit");
+    const std::string first = emulator_->wait_for_first_line();
+    ASSERT_FALSE(first.empty());
+    port_ = Json::parse(first).at("port").get<std::string>();
   }
   void TearDown() override {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
+    if (!emulator_)
+      return;
+    emulator_->signal(SIGTERM);
+    emulator_->wait();
   }
-
-  // Starts vdt drive-unit and reads its port from the first line.
-  void start_emulator() {
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
-    pid_ = ::fork();
-    ASSERT_GE(pid_, 0);
-    if (pid_ == 0) {
-      ::dup2(fds[1], 1);
-      ::close(fds[0]);
-      ::execl(VDT_CLI_PATH, VDT_CLI_PATH, "drive-unit", "--time-scale", "0", "--log", log_.c_str(),
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    FILE* out = ::fdopen(fds[0], "r");
-    char buf[256] = {0};
-    ASSERT_NE(std::fgets(buf, sizeof buf, out), nullptr);
-    std::fclose(out);
-    port_ = Json::parse(buf).at("port").get<std::string>();
+  // The emulator's log, one JSON object a command.
+  std::vector<Json> log_entries() const {
+    std::istringstream log(read_text_file(log_));
+    std::vector<Json> out;
+    for (std::string line; std::getline(log, line);)
+      out.push_back(Json::parse(line));
+    return out;
   }
 
   CliResult vdt(const std::string& args) { return test::run_vdt(args, dir_); }
 
   std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
+    const std::string path = tmp_.file(name);
     std::ofstream(path) << text;
     return path;
   }
 
-  fs::path dir_;
+  test::TempDir tmp_;
+  const fs::path& dir_ = tmp_.path();
   std::string log_, port_;
-  pid_t pid_ = -1;
+  std::unique_ptr<test::VdtProcess> emulator_;
 };
 
 const char* kTaught =
@@ -82,6 +74,7 @@ const char* kTaught =
     "MO 3, C\nGO\nTI 5\n";
 
 TEST_F(DriveUnitCli, SentProgramEndsWhereVerifiedImportEnds) {
+  start_emulator();
   const std::string prog = write("taught.txt", std::string(kTaught) + "WH\n");
   const CliResult imp = vdt("import " + prog + " -o " + (dir_ / "p.json").string());
   ASSERT_EQ(imp.code, 0) << imp.err;
@@ -106,6 +99,7 @@ TEST_F(DriveUnitCli, SentProgramEndsWhereVerifiedImportEnds) {
 }
 
 TEST_F(DriveUnitCli, UnreachablePositionStopsAtItsLine) {
+  start_emulator();
   const std::string prog = write("far.txt",
                                  "NT\nPD 1, 0, 320, 180, -90, 0\nPD 2, 0, 900, 180, -90, 0\n"
                                  "MO 1\nMO 2\nMO 1\n");
@@ -121,6 +115,7 @@ TEST_F(DriveUnitCli, UnreachablePositionStopsAtItsLine) {
 }
 
 TEST_F(DriveUnitCli, StoredLoopRunsTheRightNumberOfTimes) {
+  start_emulator();
   const std::string prog = write("loop.txt",
                                  "NT\nPD 1, 0, 320, 180, -90, 0\nPD 2, 0, 320, 120, -90, 0\n"
                                  "10 ' pick three times\n20 RC 3\n30 MO 1\n40 MO 2\n50 NX\n"
@@ -128,15 +123,53 @@ TEST_F(DriveUnitCli, StoredLoopRunsTheRightNumberOfTimes) {
   const CliResult r = vdt("send " + prog + " --port " + port_ + " --flow none");
   ASSERT_EQ(r.code, 0) << r.err;
   // The emulator's log: RN made 6 moves.
-  std::istringstream log(read_text_file(log_));
-  std::string line;
   long rn_moves = -1;
-  while (std::getline(log, line)) {
-    const Json j = Json::parse(line);
+  for (const Json& j : log_entries())
     if (j["command"] == "RN")
       rn_moves = j["moves"].get<long>();
-  }
   EXPECT_EQ(rn_moves, 6);
+}
+
+// A pick and place in a scene: GC grasps the cube in the emulator's scene, it
+// moves with the hand, GO releases it and it settles where vdt verify of the
+// imported program says it ends (within 0.1 mm).
+const char* kPickAndPlace =
+    "NT\nTL 110\nPD 1, 0, 320, 150, -90, 0\nPD 2, 0, 320, 20, -90, 0\n"
+    "PD 3, 150, 280, 150, -90, 30\nPD 4, 150, 280, 20.5, -90, 30\nSP 5\nOG\n"
+    "MO 1, O\nMS 2, 6, O\nGC\nTI 5\nMS 1, 6, C\nMO 3, C\nMS 4, 6, C\nGO\nTI 5\nMS 3, 6, O\n";
+
+TEST_F(DriveUnitCli, SceneGraspMovesThePartWhereVerificationSaysItEnds) {
+  const std::string scene = write(
+      "cube.json", R"({"format": "vdt-scene", "version": 2, "units": {"length": "mm", "angle": )"
+                   R"("deg"}, "objects": [{"name": "cube", "shape": "box", "size": [30, 30, 40], )"
+                   R"("position": [0, 320, 0], "movable": true}]})");
+  start_emulator({"--scene", scene});
+  const std::string prog = write("pick.txt", kPickAndPlace);
+  const std::string json = tmp_.file("pick.json");
+  ASSERT_EQ(vdt("import " + prog + " -o " + json).code, 0);
+  const CliResult verified = vdt("verify " + json + " --scene " + scene);
+  ASSERT_EQ(verified.code, 0) << verified.out << verified.err;
+  const Json expected = Json::parse(verified.out)["objects"]["cube"]["position"];
+  const CliResult sent = vdt("send " + prog + " --scene " + scene + " --port " + port_ +
+                             " --flow none");
+  ASSERT_EQ(sent.code, 0) << sent.err;
+  const std::vector<Json> log = log_entries();
+  bool held_after_gc = false;
+  for (const Json& j : log)
+    if (j["command"] == "GC")
+      held_after_gc = j["held"] == "cube";
+  EXPECT_TRUE(held_after_gc) << "GC did not grasp the cube";
+  ASSERT_FALSE(log.empty());
+  EXPECT_TRUE(log.back()["held"].is_null());
+  const Json end = log.back()["objects"]["cube"]["position"];
+  const Vector3d got(end[0].get<double>(), end[1].get<double>(), end[2].get<double>());
+  const Vector3d want(expected[0].get<double>(), expected[1].get<double>(),
+                      expected[2].get<double>());
+  EXPECT_LT((got - want).norm(), 0.1) << "emulator " << end << ", verify " << expected;
+  // It moved with the hand to the place position and rests on the table.
+  EXPECT_NEAR(got.x(), 150, 1.0);
+  EXPECT_NEAR(got.y(), 280, 1.0);
+  EXPECT_NEAR(got.z(), 0, 0.01);
 }
 
 }  // namespace

@@ -163,5 +163,50 @@ TEST_F(HardeningCli, ExportChangesBothFilesOrNeither) {
   EXPECT_TRUE(fs::exists(p("prog.txt.meta.json")));
 }
 
+// No command writes over a file it reads: an output equal to an input (the
+// same inode: the same path, another spelling or a hard link) is refused
+// with exit 2 naming both, and the input is left as it was.
+TEST_F(HardeningCli, NoOutputIsAnInput) {
+  const std::string golden =
+      std::string(VDT_SOURCE_DATA_DIR) + "/../tests/data/program/program.golden";
+  const std::string prog = p("prog.json"), text = p("prog.txt"), scene = p("scene.json");
+  fs::copy_file(golden, prog);
+  fs::copy_file(scene_, scene);
+  std::ofstream(text) << "NT\nPD 1, 0, 320, 180, -90, 0\nMO 1\n";
+  fs::create_hard_link(prog, p("prog_link.json"));
+  std::ofstream(p("prog.json.meta.json")) << "{}";  // a program named like export's metadata
+  const struct {
+    std::string args, output, input;
+  } cases[] = {
+      {"teach -q --scene " + scene + " --input " + trace_ + " --out " + trace_, trace_, trace_},
+      {"teach -q --scene " + scene + " --input " + trace_ + " -o " + scene, scene, scene},
+      {"export " + prog + " -o " + prog, prog, prog},
+      {"export " + p("prog.json.meta.json") + " -o " + prog, prog + ".meta.json",
+       p("prog.json.meta.json")},
+      {"import " + text + " -o " + text, text, text},
+      {"refine " + prog + " -o " + p("prog_link.json"), p("prog_link.json"), prog},
+      {"refine " + prog + " -o " + (dir_ / "." / "prog.json").string(), "prog.json", prog},
+      {"verify " + prog + " --report " + prog, prog, prog},
+      {"render --scene " + scene + " --out " + scene, scene, scene},
+      {"operator --scene " + scene + " --seed 1 -o " + scene, scene, scene},
+      {"drive-unit --scene " + scene + " --log " + scene, scene, scene},
+  };
+  const std::string before = read_text_file(prog), scene_before = read_text_file(scene);
+  const std::string trace_before = read_text_file(trace_), text_before = read_text_file(text);
+  for (const auto& c : cases) {
+    const test::CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find("over its input"), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.output), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.input), std::string::npos) << c.args << "\n" << r.err;
+  }
+  EXPECT_EQ(read_text_file(prog), before);
+  EXPECT_EQ(read_text_file(scene), scene_before);
+  EXPECT_EQ(read_text_file(trace_), trace_before);
+  EXPECT_EQ(read_text_file(text), text_before);
+  // A different output is fine.
+  EXPECT_EQ(run("refine " + prog + " -o " + p("refined.json")).code, 0);
+}
+
 }  // namespace
 }  // namespace vdt

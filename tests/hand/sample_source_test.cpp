@@ -127,6 +127,8 @@ TEST_F(Sources, BadUrisAreInputErrorsNamingTheOption) {
   const std::string path = write_trace(2, 0.01);
   EXPECT_THROW(open_sample_source("trace:" + path + "?rate=0"), InputError);
   EXPECT_THROW(open_sample_source("trace:" + path + "?pace=2"), InputError);
+  EXPECT_THROW(open_sample_source("trace:" + path + "?rate=0x10"), InputError);  // decimal only
+  EXPECT_THROW(open_sample_source("spacemouse?translation=0x10"), InputError);
 }
 
 TEST_F(Sources, ATraceIsPacedInRealTimeAtItsRateWithTheSamplesUnchanged) {

@@ -99,7 +99,7 @@ TEST(SpaceMouseMapper, ButtonOneTogglesTheGraspButtonTwoAlternatesTheGripperKeys
 TEST(SpaceMouseMapper, RefusesNonPositiveSpeeds) {
   SpaceMouseParams params;
   params.translation_speed = 0;
-  EXPECT_THROW(SpaceMouseMapper(Isometry3d::Identity(), params), std::invalid_argument);
+  EXPECT_THROW(SpaceMouseMapper(Isometry3d::Identity(), params), InputError);
 }
 
 // A stand-in for spacenavd on a socket named by SPNAV_SOCKET: answers the

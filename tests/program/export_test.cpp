@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "support/cli_runner.hpp"
 #include "test_programs.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/program/program_io.hpp"
@@ -173,14 +174,13 @@ TEST_F(Export, BadOptionsAndToolLength) {
 // The command line: exit codes and messages.
 class ExportCli : public Export {
  protected:
-  // Runs vdt with `args`; returns the exit code and fills `output` (stdout and stderr).
+  // Runs vdt with `args` (tests/support's run_vdt); returns the exit code
+  // and fills `output` (stdout, then stderr).
   static int vdt(const std::string& args, std::string* output = nullptr) {
-    const std::string log = temp_path("cli.log");
-    const int status =
-        std::system((std::string(VDT_CLI_PATH) + " " + args + " > " + log + " 2>&1").c_str());
+    const test::CliRun run = test::run_vdt(args, test::temp_dir());
     if (output)
-      *output = read_text(log);
-    return WEXITSTATUS(status);
+      *output = run.out + run.err;
+    return run.code;
   }
 };
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/program.hpp"
 
@@ -56,11 +57,15 @@ inline Program pick_and_place(const RobotModel& model) {
 }
 
 /// A fresh path in the temporary directory, unique to this process.
+/// The folder of this test program's files (tests/support's TempDir, removed at exit).
+inline const std::filesystem::path& temp_dir() {
+  static const TempDir dir("program");
+  return dir.path();
+}
+
+/// A file in temp_dir().
 inline std::string temp_path(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("vdt_program_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (temp_dir() / name).string();
 }
 
 inline void write_text(const std::string& path, const std::string& text) {

@@ -1,12 +1,18 @@
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <regex>
+#include <thread>
 
 #include "support/cli_runner.hpp"
 #include "support/scene_builder.hpp"
 #include "support/temp_dir.hpp"
+#include "support/vdt_process.hpp"
 
 namespace vdt::test {
 
@@ -37,6 +43,83 @@ CliRun run_vdt(const std::string& args, const fs::path& dir) {
   const std::string cmd = std::string(VDT_CLI_PATH) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
+}
+
+VdtProcess::VdtProcess(const std::vector<std::string>& args, const fs::path& dir,
+                       const std::string& name)
+    : out_(dir / (name + ".out")), err_(dir / (name + ".err")) {
+  const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    std::vector<char*> argv{const_cast<char*>("vdt")};
+    for (const std::string& a : args)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(VDT_CLI_PATH, argv.data());
+    ::_exit(127);
+  }
+  ::close(out);
+  ::close(err);
+}
+
+VdtProcess::~VdtProcess() {
+  if (pid_ > 0 && code_ < -1) {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+}
+
+namespace {
+// How often a waiting test looks again.
+constexpr auto kPollInterval = std::chrono::milliseconds(10);
+}  // namespace
+
+std::string VdtProcess::wait_for_stderr(const std::string& pattern, double seconds) {
+  const std::regex re(pattern);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  do {
+    std::smatch m;
+    const std::string text = err();
+    if (std::regex_search(text, m, re))
+      return m.size() > 1 ? m[1].str() : m[0].str();
+    std::this_thread::sleep_for(kPollInterval);
+  } while (std::chrono::steady_clock::now() < deadline);
+  ADD_FAILURE() << "stderr never matched " << pattern << ": " << err();
+  return "";
+}
+
+std::string VdtProcess::wait_for_first_line(double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  do {
+    const std::string text = out();
+    if (const auto end = text.find('\n'); end != std::string::npos)
+      return text.substr(0, end);
+    std::this_thread::sleep_for(kPollInterval);
+  } while (std::chrono::steady_clock::now() < deadline);
+  ADD_FAILURE() << "no line on stdout; stderr: " << err();
+  return "";
+}
+
+void VdtProcess::signal(int sig) {
+  ::kill(pid_, sig);
+}
+
+int VdtProcess::wait() {
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return code_;
+}
+
+std::string VdtProcess::out() const {
+  return read_text_file(out_.string());
+}
+
+std::string VdtProcess::err() const {
+  return read_text_file(err_.string());
 }
 
 Json box_json(const std::string& name, const Vector3d& size_mm, const Vector3d& position_mm,

@@ -1,5 +1,7 @@
 #include "vdt/core/json_reader.hpp"
 
+#include "vdt/core/json_stream.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -154,9 +156,18 @@ std::string field_path(const std::vector<OpenContainer>& stack) {
   return out;
 }
 
-// Parses `source` strictly; errors are InputErrors at `where`'s file.
-Json parse_source(JsonSource& source, const InputLocation& where) {
+// Parses `source` strictly; errors are InputErrors at `where`'s file. With a
+// sink, the elements of the top-level object's arrays go to it as they end.
+Json parse_source(JsonSource& source, const InputLocation& where,
+                  const ArrayElementSink* sink = nullptr) {
   std::vector<OpenContainer> stack;
+  // An element of an array field of the top-level object has just ended:
+  // offered to the sink; false drops it from the document.
+  const auto offer = [&](const Json& element) {
+    if (sink == nullptr || stack.size() != 2 || !stack[0].is_object || stack[1].is_object)
+      return true;
+    return !(*sink)(stack[0].key, stack[1].count, element, source.line());
+  };
   const auto complete_element = [&] {
     if (!stack.empty() && !stack.back().is_object)
       ++stack.back().count;
@@ -179,9 +190,13 @@ Json parse_source(JsonSource& source, const InputLocation& where) {
       }
     } else if (event == E::object_end || event == E::array_end) {
       stack.pop_back();
+      const bool keep = offer(parsed);
       complete_element();
+      return keep;
     } else if (event == E::value) {
+      const bool keep = offer(parsed);
       complete_element();
+      return keep;
     }
     return true;
   };
@@ -225,6 +240,12 @@ Json parse_json(const std::string& text, const InputLocation& where) {
 Json load_json_file(const std::string& path, size_t max_bytes) {
   JsonSource source(open_for_reading(path), path, max_bytes);
   return parse_source(source, {path});
+}
+
+Json load_json_file_streaming(const std::string& path, const ArrayElementSink& sink,
+                              size_t max_bytes) {
+  JsonSource source(open_for_reading(path), path, max_bytes);
+  return parse_source(source, {path}, &sink);
 }
 
 std::string read_text_file(const std::string& path, size_t max_bytes) {

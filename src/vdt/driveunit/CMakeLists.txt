@@ -8,4 +8,4 @@ set(vdt_driveunit_sources
 )
 add_library(vdt_driveunit ${vdt_driveunit_sources})
 add_library(vdt::driveunit ALIAS vdt_driveunit)
-target_link_libraries(vdt_driveunit PUBLIC vdt::program vdt::world)
+target_link_libraries(vdt_driveunit PUBLIC vdt::sim)

@@ -1,5 +1,7 @@
 #include "vdt/driveunit/emulator.hpp"
 
+#include <cmath>
+
 #include "vdt/core/error.hpp"
 
 namespace vdt {
@@ -7,6 +9,29 @@ namespace vdt {
 /// Every answer ends in CR LF, which both public client libraries
 /// (Springwald/Movemaster-RV-M1-Library, max-hans/movemaster-lib) wait for.
 constexpr const char* kAnswerEnd = "\r\n";
+
+namespace {
+
+// Rounds a logged figure to 1e-6 of its unit (mm, degrees), as vdt verify's report.
+double round6(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
+
+}  // namespace
+
+nlohmann::ordered_json object_placements_json(const Cell& cell) {
+  nlohmann::ordered_json objects = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < cell.scene().objects.size(); ++i) {
+    const ObjectPlacement p = placement(cell.object_pose(static_cast<int>(i)));
+    nlohmann::ordered_json position = nlohmann::ordered_json::array(), rpy = position;
+    for (int k = 0; k < 3; ++k) {
+      position.push_back(round6(m_to_mm(p.position[k])));
+      rpy.push_back(round6(rad_to_deg(p.rpy[k])));
+    }
+    objects[cell.scene().objects[i].name] = {{"position", position}, {"rpy", rpy}};
+  }
+  return objects;
+}
 
 Emulator::Emulator(const RobotModel& robot, const Scene& scene, const EmulatorOptions& options) {
   arm_ = std::make_unique<SceneArm>(robot, scene, SceneArmOptions{}, options.on_step);
@@ -42,6 +67,13 @@ std::optional<std::string> Emulator::handle_line(const std::string& line,
             {"time_s", arm_->time()},
             {"moves", arm_->moves() - moves_before},
             {"error", unit_->error_state()}};
+    // Where the scene's parts are, and which one the hand holds.
+    if (!arm_->cell().scene().objects.empty()) {
+      const int held = arm_->held();
+      (*log)["held"] = held >= 0 ? nlohmann::ordered_json(arm_->cell().scene().objects[held].name)
+                                 : nlohmann::ordered_json(nullptr);
+      (*log)["objects"] = object_placements_json(arm_->cell());
+    }
     if (reply.answer)
       (*log)["answer"] = *reply.answer;
     if (reply.error)

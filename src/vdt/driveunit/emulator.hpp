@@ -16,6 +16,10 @@
 
 namespace vdt {
 
+/// The scene's objects where `cell` holds them, by name: "position" of the
+/// bottom-face centre [mm] and "rpy" [deg], as `vdt verify`'s "objects".
+nlohmann::ordered_json object_placements_json(const Cell& cell);
+
 /// Options of the emulator.
 struct EmulatorOptions {
   long max_steps = 100000;  ///< stored-program lines one RN may run
@@ -33,11 +37,14 @@ class Emulator {
   /// Runs one received line (without its ending). Returns the answer to send
   /// (ending in CR LF), or nothing. A line the unit cannot parse puts it into
   /// error mode. `log` receives the command's record: line, command, answer,
-  /// error, moves and the simulated time.
+  /// error, moves and the simulated time; with a scene that has objects also
+  /// "held" (the part in the hand, or null) and "objects" (where each is).
   std::optional<std::string> handle_line(const std::string& line, nlohmann::ordered_json* log);
 
   /// Joints of the arm now [rad].
   const Joints& joints() const { return arm_->joints(); }
+  /// The emulated arm and its cell (for display).
+  const SceneArm& arm() const { return *arm_; }
   /// 0 or 2, as ER answers.
   int error_state() const { return unit_->error_state(); }
 

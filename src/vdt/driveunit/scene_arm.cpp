@@ -1,52 +1,49 @@
 #include "vdt/driveunit/scene_arm.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include "vdt/sim/motion.hpp"
 
 namespace vdt {
 
 SceneArm::SceneArm(const RobotModel& robot, const Scene& scene, const SceneArmOptions& options,
                    std::function<void(const Joints&, double)> on_step)
-    : robot_(robot), options_(options), on_step_(std::move(on_step)), q_(scene.initial_joints) {
-  world_ = std::make_unique<CollisionWorld>(robot_, scene.objects);
-  for (size_t i = 0; i < scene.objects.size(); ++i)
-    world_->set_pose(world_->object_body(static_cast<int>(i)), scene.objects[i].X_WO);
-  rules_ = std::make_unique<RobotCollisionRules>(robot_, *world_);
-  frames_.resize(robot_);
-}
+    : robot_(robot),
+      scene_(scene),
+      options_(options),
+      on_step_(std::move(on_step)),
+      cell_(robot_, scene_) {}
 
 SceneArm::~SceneArm() = default;
 
-std::string SceneArm::collision_at(const Joints& q) {
-  // Fingers open: grasping is not modelled here (see the header).
-  forward_kinematics(robot_, q, robot_.max_opening, frames_);
-  world_->set_robot(frames_);
-  for (const auto& [pair, depth] : rules_->all_collisions(*world_, -1))
+std::string SceneArm::first_collision() const {
+  for (const auto& [pair, depth] : cell_.rules.all_collisions(cell_.world, cell_.gripper.held))
     if (depth > options_.penetration_tolerance)
-      return world_->name(pair.a) + " collides with " +
-             (pair.b == kTable ? std::string("the table") : world_->name(pair.b)) + " (" +
+      return cell_.world.name(pair.a) + " collides with " +
+             (pair.b == kTable ? std::string("the table") : cell_.world.name(pair.b)) + " (" +
              unit_number(m_to_mm(depth)) + " mm deep)";
   return "";
 }
 
-std::string SceneArm::step_to(const Joints& a, const Joints& b, double t0, double duration) {
-  // Joint interpolation in steps of at most max_joint_step.
-  double largest = 0;
-  for (int j = 0; j < kNumJoints; ++j)
-    largest = std::max(largest, std::abs(b[j] - a[j]));
-  const int steps = std::max(1, static_cast<int>(std::ceil(largest / options_.max_joint_step)));
-  for (int k = 1; k <= steps; ++k) {
-    const double s = static_cast<double>(k) / steps;
-    Joints q;
-    for (int j = 0; j < kNumJoints; ++j)
-      q[j] = a[j] + s * (b[j] - a[j]);
-    if (std::string why = collision_at(q); !why.empty())
-      return why;
-    q_ = q;
-    if (on_step_)
-      on_step_(q_, t0 + s * duration);
-  }
-  return "";
+std::string SceneArm::step_to(const Joints& a, const Joints& b, Motion motion, double t0,
+                              double duration) {
+  // sim's steps from a to b; the cell stays at the last collision-free one.
+  std::string why;
+  Joints last = a;
+  const auto failure =
+      for_each_motion_step(robot_, a, b, motion, options_.motion, [&](const Joints& q, double s) {
+        cell_.pose(q);
+        why = first_collision();
+        if (!why.empty())
+          return false;
+        last = q;
+        if (on_step_)
+          on_step_(q, t0 + s * duration);
+        return true;
+      });
+  if (failure && why.empty())
+    why = "the straight line leaves the reach: " + failure->message(robot_);
+  if (!why.empty())
+    cell_.pose(last);
+  return why;
 }
 
 std::string SceneArm::move(const UnitMove& m) {
@@ -56,28 +53,33 @@ std::string SceneArm::move(const UnitMove& m) {
   Joints from = m.from;
   const double share = m.duration / static_cast<double>(path.size());
   for (size_t i = 0; i < path.size(); ++i) {
-    if (std::string why = step_to(from, path[i], t_ + i * share, share); !why.empty())
+    if (std::string why = step_to(from, path[i], m.motion, t_ + i * share, share); !why.empty())
       return why;
     from = path[i];
   }
   t_ += m.duration;
-  q_ = m.to;
+  cell_.pose(m.to);
   ++moves_;
   return "";
 }
 
 void SceneArm::grip(bool close, double duration, bool first) {
+  // The hand's state at power-on is open; a first "C" flag closes it.
   (void)first;
   closed_ = close;
+  if (close)
+    cell_.close(options_.gripper);
+  else
+    cell_.open(options_.gripper);
   t_ += duration;
   if (on_step_)
-    on_step_(q_, t_);
+    on_step_(cell_.q, t_);
 }
 
 void SceneArm::dwell(double seconds) {
   t_ += seconds;
   if (on_step_)
-    on_step_(q_, t_);
+    on_step_(cell_.q, t_);
 }
 
 void SceneArm::note(int file_line, const std::string& text) {

@@ -102,7 +102,9 @@ std::map<std::string, double> parse_query(const std::string& uri, const std::str
     const std::string value = item.substr(eq + 1);
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+    // A decimal number only: no hex ("0x10"), no "inf" / "nan".
+    const bool decimal = value.find_first_not_of("0123456789.eE+-") == std::string::npos;
+    if (value.empty() || !decimal || *end != '\0' || !std::isfinite(v) || !(v > 0))
       uri_error(uri, "option " + key + " needs a positive number, got \"" + value + "\"");
     out[key] = v;
   }

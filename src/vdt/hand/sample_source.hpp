@@ -130,7 +130,7 @@ struct StreamSendResult {
 /// (`rate` 2: twice as fast). The first pass sends the lines as written;
 /// with `loop` later passes go on with shifted times (re-written by
 /// TraceWriter) until `stop` is set. Throws InputError for a bad trace
-/// (std::invalid_argument for a rate that is not positive).
+/// (field "rate" for a rate that is not positive).
 StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double rate,
                               bool loop = false, const std::atomic<bool>* stop = nullptr);
 

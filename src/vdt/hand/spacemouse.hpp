@@ -34,7 +34,7 @@ struct SpaceMouseParams {
 class SpaceMouseMapper {
  public:
   /// The palm starts at X_WP_start (open hand, no key). Throws
-  /// std::invalid_argument for non-positive speeds or scale.
+  /// InputError (field "spacemouse") for non-positive speeds or scale.
   explicit SpaceMouseMapper(const Isometry3d& X_WP_start = Isometry3d::Identity(),
                             const SpaceMouseParams& params = {});
 

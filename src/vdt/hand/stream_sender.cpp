@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "vdt/core/error.hpp"
 #include "vdt/hand/sample_source.hpp"
 
 namespace vdt::hand {
@@ -51,7 +52,7 @@ TraceLines read_trace_lines(const std::string& path) {
 StreamSendResult stream_trace(const std::string& path, UdpSender& sender, double rate, bool loop,
                               const std::atomic<bool>* stop) {
   if (!(rate > 0))
-    throw std::invalid_argument("stream_trace: rate must be positive, got " + std::to_string(rate));
+    throw InputError({path, 0, "rate"}, "the rate must be positive, got " + std::to_string(rate));
   const TraceLines trace = read_trace_lines(path);
   StreamSendResult result;
   sender.send(trace.header);

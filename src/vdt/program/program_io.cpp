@@ -1,7 +1,10 @@
 #include "vdt/program/program_io.hpp"
 
+#include <optional>
+
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/json_reader.hpp"
+#include "vdt/core/json_stream.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/program_json.hpp"
 
@@ -78,9 +81,20 @@ nlohmann::ordered_json program_to_json(const Program& p) {
   return j;
 }
 
-Program program_from_json(const nlohmann::json& json, const std::string& file_name) {
-  const JsonReader r(json, {file_name});
-  // Header.
+namespace {
+
+// Waypoints and events read while the file was parsed (load_program), with
+// the line each waypoint ends on for the checks made once the header is known.
+struct StreamedElements {
+  std::vector<Waypoint> waypoints;
+  std::vector<int> waypoint_lines;
+  std::vector<GripperEvent> events;
+  std::optional<InputError> error;  // the first bad element, thrown once the header is checked
+};
+
+// The header of a program document: format, version (returned), units,
+// robot, source, scene.
+int read_program_header(const JsonReader& r, Program& p) {
   const std::string format = r.string("format");
   if (format != kFormat)
     r.fail("format", "expected \"vdt-program\", got \"" + format + "\"");
@@ -89,33 +103,61 @@ Program program_from_json(const nlohmann::json& json, const std::string& file_na
     r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
                           std::to_string(kProgramFormatVersion));
   internal::check_program_units(r);
-  Program p;
   internal::parse_robot_header(r, p);
   p.source = r.string("source");
   internal::parse_scene(r, p);
+  return version;
+}
 
-  // Waypoints, each checked against the forward kinematics.
+// The array field `key` of the document (what the streaming parse left of it).
+const Json& array_field(const JsonReader& r, const char* key) {
+  const Json& value = r.raw(key);
+  if (!value.is_array())
+    r.fail(key, "expected an array, got " + describe_json(value));
+  return value;
+}
+
+// Builds the program from its document; the waypoints and events are taken
+// from `streamed` when the parse handed them over, else from the document.
+Program program_from_document(const Json& json, const std::string& file_name,
+                              StreamedElements* streamed) {
+  const JsonReader r(json, {file_name});
+  Program p;
+  const int version = read_program_header(r, p);
   const RobotModel model = internal::load_program_robot(p, {file_name});
-  const Json& waypoints = r.raw("waypoints");
-  if (!waypoints.is_array())
-    r.fail("waypoints", "expected an array, got " + describe_json(waypoints));
-  p.waypoints.reserve(waypoints.size());
-  for (size_t i = 0; i < waypoints.size(); ++i) {
-    const InputLocation at = element_location({file_name}, "waypoints", i);
-    p.waypoints.push_back(internal::parse_waypoint(waypoints[i], at));
-    if (version == 1)
-      internal::convert_v1_joints(p.waypoints.back().q);
-    internal::check_waypoint_tcp(p.waypoints.back(), model, at);
+  const Json& waypoints = array_field(r, "waypoints");
+  const Json& events = array_field(r, "events");
+  if (streamed && streamed->error)
+    throw *streamed->error;
+  if (streamed) {
+    p.waypoints = std::move(streamed->waypoints);
+    p.events = std::move(streamed->events);
   }
-  const Json& events = r.raw("events");
-  if (!events.is_array())
-    r.fail("events", "expected an array, got " + describe_json(events));
+  p.waypoints.reserve(p.waypoints.size() + waypoints.size());
+  for (size_t i = 0; i < waypoints.size(); ++i)
+    p.waypoints.push_back(
+        internal::parse_waypoint(waypoints[i], element_location({file_name}, "waypoints", i)));
   for (size_t k = 0; k < events.size(); ++k)
     p.events.push_back(
         internal::parse_event(events[k], element_location({file_name}, "events", k)));
+  // Each waypoint converted from version 1 and checked against the forward kinematics.
+  for (size_t i = 0; i < p.waypoints.size(); ++i) {
+    const int line =
+        streamed && i < streamed->waypoint_lines.size() ? streamed->waypoint_lines[i] : 0;
+    if (version == 1)
+      internal::convert_v1_joints(p.waypoints[i].q);
+    internal::check_waypoint_tcp(p.waypoints[i], model,
+                                 element_location({file_name, line}, "waypoints", i));
+  }
   r.finish();
   check_sequence(p, file_name);
   return p;
+}
+
+}  // namespace
+
+Program program_from_json(const nlohmann::json& json, const std::string& file_name) {
+  return program_from_document(json, file_name, nullptr);
 }
 
 void save_program(const std::string& path, const Program& program) {
@@ -160,7 +202,29 @@ void save_program(const std::string& path, const Program& program) {
 }
 
 Program load_program(const std::string& path) {
-  return program_from_json(load_json_file(path), path);
+  // Streamed: each waypoint and event becomes its compact form as soon as it
+  // is parsed, so no document of the whole program is held.
+  StreamedElements streamed;
+  const auto sink = [&](const std::string& key, size_t index, const Json& element, int line) {
+    if (key != "waypoints" && key != "events")
+      return false;
+    if (streamed.error)
+      return true;  // the program is refused; the rest is only parsed
+    try {
+      const InputLocation at = element_location({path, line}, key, index);
+      if (key == "waypoints") {
+        streamed.waypoints.push_back(internal::parse_waypoint(element, at));
+        streamed.waypoint_lines.push_back(line);
+      } else {
+        streamed.events.push_back(internal::parse_event(element, at));
+      }
+    } catch (const InputError& e) {
+      streamed.error = e;
+    }
+    return true;
+  };
+  const Json document = load_json_file_streaming(path, sink);
+  return program_from_document(document, path, &streamed);
 }
 
 RobotModel load_program_robot(const Program& program) {

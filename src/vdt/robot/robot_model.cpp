@@ -159,18 +159,8 @@ void derive_arm_dimensions(RobotModel& model, const InputLocation& where) {
   model.hand_index = comp[4];
 }
 
-}  // namespace
-
-RobotModel parse_robot_model(const std::string& text, const std::string& where_name,
-                             double tool_length) {
-  const InputLocation where{where_name, 0, ""};
-  const Json doc = parse_json(text, where);
-  const JsonReader r(doc, where);
-  RobotModel model;
-  model.source_path = where_name;
-  model.content_hash = content_hash(text);
-
-  // Header.
+// The header: format, version (returned), units, name.
+int read_robot_header(const JsonReader& r, RobotModel& model) {
   if (r.string("format") != "vdt-robot")
     r.fail("format", "expected \"vdt-robot\"");
   const int version = r.integer("version");
@@ -183,11 +173,20 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     r.fail("name", "must not be empty");
   r.string_or("description", "");
   r.string_or("source", "");
+  return version;
+}
 
-  // Tool and gripper.
-  const JsonReader tool = r.object("tool");
-  const double file_tool_length = tool.positive("length") / kMmPerM;
+// The tool as the file gives it: its length [m] and the components that move with it.
+struct FileTool {
+  double length = 0;
   std::vector<std::string> moves_with_tool;
+};
+
+// The "tool" and "gripper" objects.
+FileTool read_tool_and_gripper(const JsonReader& r, RobotModel& model) {
+  FileTool out;
+  const JsonReader tool = r.object("tool");
+  out.length = tool.positive("length") / kMmPerM;
   if (tool.has("moves_with_tool")) {
     const Json& list = tool.raw("moves_with_tool");
     if (!list.is_array())
@@ -196,15 +195,81 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
       if (!list[i].is_string())
         throw InputError(element_location(tool.where(), "moves_with_tool", i),
                          "expected a component name, got " + describe_json(list[i]));
-      moves_with_tool.push_back(list[i].get<std::string>());
+      out.moves_with_tool.push_back(list[i].get<std::string>());
     }
   }
   tool.finish();
   const JsonReader gripper = r.object("gripper");
   model.max_opening = gripper.positive("max_opening") / kMmPerM;
   gripper.finish();
+  return out;
+}
 
-  // Components, parents before children.
+// A revolute joint J1..J5 of component `comp`: axis and range.
+void read_revolute_joint(const JsonReader& j, int version, RobotModel& model, Component& comp) {
+  const std::string jn = j.choice("name", {"J1", "J2", "J3", "J4", "J5"});
+  const int ji = jn[1] - '1';
+  for (const auto& other : model.components)
+    if (other.joint == JointType::Revolute && other.joint_index == ji)
+      j.fail("name", "joint " + jn + " appears twice");
+  comp.joint = JointType::Revolute;
+  comp.joint_index = ji;
+  comp.axis = read_unit_axis(j, "axis");
+  // Version 1 turned J1 the other way (counter-clockwise seen from
+  // above); its axis, reversed, describes the same arm in today's sense.
+  if (version == 1 && ji == 0)
+    comp.axis = -comp.axis;
+  const auto range = j.numbers("range", 2);
+  if (!(range[0] < range[1]))
+    j.fail("range", "lower limit " + std::to_string(range[0]) + " must be below upper " +
+                        std::to_string(range[1]));
+  model.lower[ji] = deg_to_rad(range[0]);
+  model.upper[ji] = deg_to_rad(range[1]);
+  model.joint_names[ji] = jn;
+}
+
+// A component's "joint": revolute, finger (counted in `fingers`) or fixed.
+void read_joint(const JsonReader& c, int version, size_t i, int& fingers, RobotModel& model,
+                Component& comp) {
+  const JsonReader j = c.object("joint");
+  const std::string type = j.choice("type", {"revolute", "finger", "fixed"});
+  if (type == "revolute") {
+    read_revolute_joint(j, version, model, comp);
+  } else if (type == "finger") {
+    j.string_or("name", "gripper");
+    comp.joint = JointType::Finger;
+    comp.axis = read_unit_axis(j, "axis");
+    if (fingers >= 2)
+      c.fail("joint", "at most two fingers");
+    model.finger_index[fingers++] = static_cast<int>(i);
+  } else {
+    j.string_or("name", "");
+  }
+  j.finish();
+}
+
+// A component's geometry and colour.
+void read_looks(const JsonReader& c, Component& comp) {
+  if (c.has("geometry")) {
+    const Json& geoms = c.raw("geometry");
+    if (!geoms.is_array())
+      c.fail("geometry", "expected an array of shapes");
+    for (size_t g = 0; g < geoms.size(); ++g)
+      comp.geometry.push_back(
+          read_geometry(JsonReader(geoms[g], element_location(c.where(), "geometry", g))));
+  }
+  if (c.has("color")) {
+    const auto rgb = c.numbers("color", 3);
+    for (double v : rgb)
+      if (v < 0 || v > 1)
+        c.fail("color", "components must lie in [0, 1]");
+    comp.color = {rgb[0], rgb[1], rgb[2]};
+  }
+}
+
+// The "components" array, parents before children; exactly two fingers.
+void read_components(const JsonReader& r, const InputLocation& where, int version,
+                     RobotModel& model) {
   const Json& comps = r.raw("components");
   if (!comps.is_array() || comps.empty())
     r.fail("components", "expected a non-empty array of components");
@@ -228,83 +293,54 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
     }
     if (c.has("origin"))
       comp.X_PL0 = read_origin(c.object("origin"));
-    if (c.has("joint")) {
-      const JsonReader j = c.object("joint");
-      const std::string type = j.choice("type", {"revolute", "finger", "fixed"});
-      if (type == "revolute") {
-        const std::string jn = j.choice("name", {"J1", "J2", "J3", "J4", "J5"});
-        const int ji = jn[1] - '1';
-        for (const auto& other : model.components)
-          if (other.joint == JointType::Revolute && other.joint_index == ji)
-            j.fail("name", "joint " + jn + " appears twice");
-        comp.joint = JointType::Revolute;
-        comp.joint_index = ji;
-        comp.axis = read_unit_axis(j, "axis");
-        // Version 1 turned J1 the other way (counter-clockwise seen from
-        // above); its axis, reversed, describes the same arm in today's sense.
-        if (version == 1 && ji == 0)
-          comp.axis = -comp.axis;
-        const auto range = j.numbers("range", 2);
-        if (!(range[0] < range[1]))
-          j.fail("range", "lower limit " + std::to_string(range[0]) + " must be below upper " +
-                              std::to_string(range[1]));
-        model.lower[ji] = deg_to_rad(range[0]);
-        model.upper[ji] = deg_to_rad(range[1]);
-        model.joint_names[ji] = jn;
-      } else if (type == "finger") {
-        j.string_or("name", "gripper");
-        comp.joint = JointType::Finger;
-        comp.axis = read_unit_axis(j, "axis");
-        if (fingers >= 2)
-          c.fail("joint", "at most two fingers");
-        model.finger_index[fingers++] = static_cast<int>(i);
-      } else {
-        j.string_or("name", "");
-      }
-      j.finish();
-    }
-    if (c.has("geometry")) {
-      const Json& geoms = c.raw("geometry");
-      if (!geoms.is_array())
-        c.fail("geometry", "expected an array of shapes");
-      for (size_t g = 0; g < geoms.size(); ++g)
-        comp.geometry.push_back(
-            read_geometry(JsonReader(geoms[g], element_location(c.where(), "geometry", g))));
-    }
-    if (c.has("color")) {
-      const auto rgb = c.numbers("color", 3);
-      for (double v : rgb)
-        if (v < 0 || v > 1)
-          c.fail("color", "components must lie in [0, 1]");
-      comp.color = {rgb[0], rgb[1], rgb[2]};
-    }
+    if (c.has("joint"))
+      read_joint(c, version, i, fingers, model, comp);
+    read_looks(c, comp);
     c.finish();
     index[comp.name] = static_cast<int>(i);
     model.components.push_back(std::move(comp));
   }
   if (fingers != 2)
     r.fail("components", "expected exactly two components with a finger joint");
-  r.finish();
+}
 
-  derive_arm_dimensions(model, where);
-
-  // Tool length: the file's, or the override, moving the listed components.
-  model.dims.tool_length = file_tool_length;
+// Tool length: the file's, or the override [m], moving the listed components.
+void apply_tool_length(const FileTool& file_tool, double tool_length, const InputLocation& where,
+                       RobotModel& model) {
+  model.dims.tool_length = file_tool.length;
   if (tool_length > 0) {
     if (!std::isfinite(tool_length) || tool_length > 1.0)
       throw InputError(where, "tool length " + std::to_string(m_to_mm(tool_length)) +
                                   " mm out of range (0, 1000]");
     model.dims.tool_length = tool_length;
   }
-  for (const auto& n : moves_with_tool) {
+  for (const auto& n : file_tool.moves_with_tool) {
     const int k = model.find(n);
     if (k < 0) {
       InputLocation loc = where;
       loc.field = "tool.moves_with_tool";
       throw InputError(loc, "unknown component \"" + n + "\"");
     }
-    model.components[k].X_PL0.translation().x() += model.dims.tool_length - file_tool_length;
+    model.components[k].X_PL0.translation().x() += model.dims.tool_length - file_tool.length;
   }
+}
+
+}  // namespace
+
+RobotModel parse_robot_model(const std::string& text, const std::string& where_name,
+                             double tool_length) {
+  const InputLocation where{where_name, 0, ""};
+  const Json doc = parse_json(text, where);
+  const JsonReader r(doc, where);
+  RobotModel model;
+  model.source_path = where_name;
+  model.content_hash = content_hash(text);
+  const int version = read_robot_header(r, model);
+  const FileTool file_tool = read_tool_and_gripper(r, model);
+  read_components(r, where, version, model);
+  r.finish();
+  derive_arm_dimensions(model, where);
+  apply_tool_length(file_tool, tool_length, where, model);
   return model;
 }
 
