@@ -16,10 +16,10 @@ namespace vdt::gui {
 
 /// Options of the emulator's window.
 struct EmulatorViewOptions {
-  int width = 1024;            ///< window width [pixels]
-  int height = 720;            ///< window height [pixels]
+  int width = 1024;              ///< window width [pixels]
+  int height = 720;              ///< window height [pixels]
   std::string camera = "front";  ///< a named view (front, side, top, iso) framed on the scene
-  int shadow_map_size = 1024;  ///< key light's depth map [texels]; 0 disables shadows
+  int shadow_map_size = 1024;    ///< key light's depth map [texels]; 0 disables shadows
 };
 
 /// What the status panel shows beside the arm.

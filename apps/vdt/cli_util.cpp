@@ -93,8 +93,8 @@ namespace {
 // Long names of the options whose value is a file the command writes. (The
 // journal is not among them: it is created O_EXCL and never replaces a file.)
 bool is_output_option(const CLI::Option& option) {
-  static const char* const kOutputs[] = {"out",        "output",       "report",    "log", "trace",
-                                         "save-trace", "save-program", "screenshot"};
+  static const char* const kOutputs[] = {"out",   "output",     "report",       "log",
+                                         "trace", "save-trace", "save-program", "screenshot"};
   for (const std::string& name : option.get_lnames())
     for (const char* o : kOutputs)
       if (name == o)
@@ -156,10 +156,10 @@ void refuse_outputs_over_inputs(const CLI::App& app) {
   for (const NamedPath& out : outputs)
     for (const NamedPath& in : inputs)
       if (out.st.st_dev == in.st.st_dev && out.st.st_ino == in.st.st_ino)
-        throw InputError({out.path, 0, out.option},
-                         "vdt " + command->get_name() + " would write " + out.path + " (" +
-                             out.option + ") over its input " + in.path + " (" + in.option +
-                             "); choose another output");
+        throw InputError({out.path, 0, out.option}, "vdt " + command->get_name() + " would write " +
+                                                        out.path + " (" + out.option +
+                                                        ") over its input " + in.path + " (" +
+                                                        in.option + "); choose another output");
 }
 
 double parse_number(const std::string& text, const std::string& what) {

@@ -54,7 +54,9 @@ constexpr double kFramePeriod = 1.0 / 30.0;
 class LiveView {
  public:
   using Clock = std::chrono::steady_clock;
-  void open(const Cell& cell) { view_ = std::make_unique<gui::EmulatorView>(cell, gui::EmulatorViewOptions{}); }
+  void open(const Cell& cell) {
+    view_ = std::make_unique<gui::EmulatorView>(cell, gui::EmulatorViewOptions{});
+  }
   bool is_open() const { return view_ != nullptr; }
   gui::EmulatorStatus status;
   // A frame when one is due; false once the window was closed.

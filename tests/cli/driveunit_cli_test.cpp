@@ -1,6 +1,8 @@
 // vdt send through vdt drive-unit --time-scale 0 on a pseudo-terminal: a
 // program ends where its verified import ends; an unreachable position stops
-// the sender at its line; a stored loop runs the right number of times.
+// the sender at its line; a stored loop runs the right number of times; in a
+// scene, GC grasps a part, which moves with the hand and settles on GO where
+// vdt verify says it ends.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -150,8 +152,8 @@ TEST_F(DriveUnitCli, SceneGraspMovesThePartWhereVerificationSaysItEnds) {
   const CliResult verified = vdt("verify " + json + " --scene " + scene);
   ASSERT_EQ(verified.code, 0) << verified.out << verified.err;
   const Json expected = Json::parse(verified.out)["objects"]["cube"]["position"];
-  const CliResult sent = vdt("send " + prog + " --scene " + scene + " --port " + port_ +
-                             " --flow none");
+  const CliResult sent =
+      vdt("send " + prog + " --scene " + scene + " --port " + port_ + " --flow none");
   ASSERT_EQ(sent.code, 0) << sent.err;
   const std::vector<Json> log = log_entries();
   bool held_after_gc = false;

@@ -158,25 +158,25 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
       {mutated("\"name\":\"rv-m1\"", "\"name\":\"no-such-robot\""),
        "prog.json: robot.name: unknown robot \"no-such-robot\""},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,\"x\",0.0]"),
-       "prog.json: waypoints[0].joints[3]: expected a number"},
+       "prog.json:1: waypoints[0].joints[3]: expected a number"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,1e999,0.0]"),
        "prog.json:1: invalid JSON: number overflow"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-50.0]"),
-       "prog.json: waypoints[0].joints: expected 5 numbers"},
+       "prog.json:1: waypoints[0].joints: expected 5 numbers"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-49.0,0.0]"),
-       "prog.json: waypoints[0].tcp.position:"},
-      {mutated("\"pitch\":-90", "\"pitch\":-89.0"), "prog.json: waypoints[0].tcp.pitch:"},
+       "prog.json:1: waypoints[0].tcp.position:"},
+      {mutated("\"pitch\":-90", "\"pitch\":-89.0"), "prog.json:1: waypoints[0].tcp.pitch:"},
       {mutated("\"t\":1,", "\"t\":-1,"), "prog.json: waypoints[1].t: time -1"},
       {mutated("\"motion\":\"joint\"", "\"motion\":\"fly\""),
-       "prog.json: waypoints[0].motion: unknown value \"fly\""},
-      {mutated("\"held\":null", "\"held\":\"\""), "prog.json: waypoints[0].held: empty name"},
+       "prog.json:1: waypoints[0].motion: unknown value \"fly\""},
+      {mutated("\"held\":null", "\"held\":\"\""), "prog.json:1: waypoints[0].held: empty name"},
       {mutated("\"opening\":30", "\"opening\":true"),
-       "prog.json: waypoints[0].opening: expected a number"},
+       "prog.json:1: waypoints[0].opening: expected a number"},
       {mutated("\"tcp\":{", "\"tcp\":{\"yaw\":0,"),
-       "prog.json: waypoints[0].tcp.yaw: unknown field"},
+       "prog.json:1: waypoints[0].tcp.yaw: unknown field"},
       {mutated("\"waypoint\":4", "\"waypoint\":7"),
        "prog.json: events[1].waypoint: waypoint index 7 outside [0, 6]"},
-      {mutated("\"action\":\"close\"", "\"action\":\"squeeze\""), "prog.json: events[0].action"},
+      {mutated("\"action\":\"close\"", "\"action\":\"squeeze\""), "prog.json:1: events[0].action"},
       {mutated("\"scene\":{", "\"scene\":[{"), "invalid JSON"},
       {"{\"format\": \"vdt-program\",\n \"version\": 1,\n oops}", "prog.json:3: invalid JSON"},
   };
@@ -185,6 +185,32 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
     EXPECT_NE(msg.find(c.expected), std::string::npos)
         << "got: " << msg << "\nexpected: " << c.expected;
   }
+}
+
+// A saved program has one waypoint a line: a bad waypoint is named with its line.
+TEST_F(ProgramIo, ABadWaypointIsNamedWithItsLine) {
+  const std::string path = temp_path("lines.json");
+  save_program(path, pick_and_place(model));
+  std::istringstream in(read_text(path));
+  std::string text, line;
+  int number = 0, bad_line = 0, waypoint = -1;
+  bool in_waypoints = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find("\"waypoints\": [") != std::string::npos)
+      in_waypoints = true;
+    else if (in_waypoints && ++waypoint == 2)
+      if (const auto pos = line.find("\"motion\":\"joint\""); pos != std::string::npos) {
+        line.replace(pos, 16, "\"motion\":\"fly\"");
+        bad_line = number;
+      }
+    text += line + "\n";
+  }
+  ASSERT_GT(bad_line, 0);
+  const std::string msg = load_error(text);
+  EXPECT_NE(msg.find("prog.json:" + std::to_string(bad_line) + ": waypoints[2].motion"),
+            std::string::npos)
+      << msg;
 }
 
 TEST_F(ProgramIo, MissingFileIsAnInputError) {

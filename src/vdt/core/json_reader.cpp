@@ -242,6 +242,12 @@ Json load_json_file(const std::string& path, size_t max_bytes) {
   return parse_source(source, {path});
 }
 
+Json parse_json_streaming(const std::string& text, const InputLocation& where,
+                          const ArrayElementSink& sink) {
+  JsonSource source(text, where.line > 0 ? where.line : 1);
+  return parse_source(source, where, &sink);
+}
+
 Json load_json_file_streaming(const std::string& path, const ArrayElementSink& sink,
                               size_t max_bytes) {
   JsonSource source(open_for_reading(path), path, max_bytes);

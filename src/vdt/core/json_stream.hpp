@@ -26,4 +26,9 @@ using ArrayElementSink =
 Json load_json_file_streaming(const std::string& path, const ArrayElementSink& sink,
                               size_t max_bytes = kMaxJsonFileBytes);
 
+/// parse_json with every check, handing the elements of the top-level
+/// object's array fields to `sink` as they are parsed (as load_json_file_streaming).
+Json parse_json_streaming(const std::string& text, const InputLocation& where,
+                          const ArrayElementSink& sink);
+
 }  // namespace vdt

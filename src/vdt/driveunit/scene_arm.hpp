@@ -21,8 +21,8 @@ namespace vdt {
 
 /// Options of SceneArm.
 struct SceneArmOptions {
-  MotionOptions motion;                                   ///< step limits, as verification's
-  GripperOptions gripper;                                 ///< the gripper's step sizes
+  MotionOptions motion;                                  ///< step limits, as verification's
+  GripperOptions gripper;                                ///< the gripper's step sizes
   double penetration_tolerance = kPenetrationTolerance;  ///< overlaps deeper than this collide [m]
 };
 

@@ -25,12 +25,11 @@ Vector3d spacemouse_to_world(const Vector3d& d) {
 SpaceMouseMapper::SpaceMouseMapper(const Isometry3d& X_WP_start, const SpaceMouseParams& params)
     : params_(params), X_WP_(X_WP_start) {
   if (!(params.translation_speed > 0 && params.rotation_speed > 0 && params.full_scale > 0))
-    throw InputError(
-        {"", 0, "spacemouse"},
-        "the speeds and the full scale must be positive, got translation " +
-        std::to_string(params.translation_speed) + " m/s, rotation " +
-        std::to_string(params.rotation_speed) + " rad/s, full scale " +
-        std::to_string(params.full_scale));
+    throw InputError({"", 0, "spacemouse"},
+                     "the speeds and the full scale must be positive, got translation " +
+                         std::to_string(params.translation_speed) + " m/s, rotation " +
+                         std::to_string(params.rotation_speed) + " rad/s, full scale " +
+                         std::to_string(params.full_scale));
 }
 
 void SpaceMouseMapper::set_motion(const int axes[6]) {

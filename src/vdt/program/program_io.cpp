@@ -201,17 +201,23 @@ void save_program(const std::string& path, const Program& program) {
   out.commit();
 }
 
-Program load_program(const std::string& path) {
-  // Streamed: each waypoint and event becomes its compact form as soon as it
-  // is parsed, so no document of the whole program is held.
+namespace {
+
+// Reads a program through `parse`, which parses the document handing its
+// array elements to the sink it is given (a file or a text).
+template <typename Parse>
+Program read_program_streamed(const std::string& name, Parse&& parse) {
+  // Each waypoint and event becomes its compact form as soon as it is
+  // parsed, so no document of the whole program is held.
   StreamedElements streamed;
-  const auto sink = [&](const std::string& key, size_t index, const Json& element, int line) {
+  const ArrayElementSink sink = [&](const std::string& key, size_t index, const Json& element,
+                                    int line) {
     if (key != "waypoints" && key != "events")
       return false;
     if (streamed.error)
       return true;  // the program is refused; the rest is only parsed
     try {
-      const InputLocation at = element_location({path, line}, key, index);
+      const InputLocation at = element_location({name, line}, key, index);
       if (key == "waypoints") {
         streamed.waypoints.push_back(internal::parse_waypoint(element, at));
         streamed.waypoint_lines.push_back(line);
@@ -223,8 +229,21 @@ Program load_program(const std::string& path) {
     }
     return true;
   };
-  const Json document = load_json_file_streaming(path, sink);
-  return program_from_document(document, path, &streamed);
+  const Json document = parse(sink);
+  return program_from_document(document, name, &streamed);
+}
+
+}  // namespace
+
+Program internal::parse_program_text(const std::string& text, const std::string& file_name) {
+  return read_program_streamed(file_name, [&](const ArrayElementSink& sink) {
+    return parse_json_streaming(text, {file_name}, sink);
+  });
+}
+
+Program load_program(const std::string& path) {
+  return read_program_streamed(
+      path, [&](const ArrayElementSink& sink) { return load_json_file_streaming(path, sink); });
 }
 
 RobotModel load_program_robot(const Program& program) {

@@ -65,4 +65,9 @@ void parse_scene(const JsonReader& header, Program& program);
 /// failures are reported at `where` field "robot.name".
 RobotModel load_program_robot(const Program& program, const InputLocation& where);
 
+/// Reads a program from `text` as load_program reads a file: streamed, each
+/// waypoint and event turned into its compact form as it is parsed, with
+/// every check of program_from_json. `file_name` names it in messages.
+Program parse_program_text(const std::string& text, const std::string& file_name);
+
 }  // namespace vdt::internal
