@@ -52,42 +52,38 @@ TEST(SceneArm, MovesAreCheckedForCollisions) {
 // with the hand, GO lets it go and it settles on the table.
 TEST(SceneArm, GraspedPartsMoveWithTheHandAndSettleOnRelease) {
   const RobotModel robot = load_robot_model("rv-m1", 0.110);
-  const Scene scene = parse_scene(Json{
-    {"format", "vdt-scene"}, {"version", 2}, {"units", {{"length", "mm"}, {"angle", "deg"}}}, {
-      "objects", {
-        {
-          {"name", "cube"}, {"shape", "box"}, {"size", {30, 30, 40}}, {"position", {0, 320, 0}}, {
-            "movable", true
-          }
-        }
-      }
-    }}
-},
-                                  "cube.json");
-const auto solve = [&](double x, double y, double z) {
-  const IkResult ik = solve_ik(robot, Pose5{Vector3d(x, y, z), -kPi / 2, 0}, Joints{});
-  EXPECT_TRUE(ik.ok());
-  return ik.q;
-};
-SceneArm arm(robot, scene);
-UnitMove m;
-m.from = arm.joints();
-m.to = solve(0, 0.320, 0.020);
-m.duration = 1;
-ASSERT_EQ(arm.move(m), "");
-arm.grip(true, 0.3, false);
-ASSERT_EQ(arm.held(), 0);
-EXPECT_LT(arm.cell().gripper.opening(), robot.max_opening);  // stopped on the cube
-m.from = arm.joints();
-m.to = solve(0.150, 0.280, 0.030);
-ASSERT_EQ(arm.move(m), "");
-const Vector3d carried = arm.cell().object_pose(0).translation();
-EXPECT_NEAR(carried.x(), 0.150, 1e-4);
-EXPECT_NEAR(carried.z(), 0.010, 1e-4);  // lifted with the hand
-arm.grip(false, 0.4, false);
-EXPECT_EQ(arm.held(), -1);
-EXPECT_NEAR(arm.cell().object_pose(0).translation().z(), 0.0, 1e-5);  // settled
-EXPECT_NEAR(arm.cell().gripper.opening(), robot.max_opening, 1e-12);
+  const Scene scene = parse_scene(
+      Json::parse(R"({"format": "vdt-scene", "version": 2, "units": {"length": "mm", "angle": )"
+                  R"("deg"}, "objects": [{"name": "cube", "shape": "box", "size": [30, 30, 40], )"
+                  R"("position": [0, 320, 0], "movable": true}]})"),
+      "cube.json");
+  const auto solve = [&](double x, double y, double z) {
+    const IkResult ik = solve_ik(robot, Pose5{Vector3d(x, y, z), -kPi / 2, 0}, Joints{});
+    EXPECT_TRUE(ik.ok());
+    return ik.q;
+  };
+  SceneArm arm(robot, scene);
+  UnitMove m;
+  m.duration = 1;
+  for (const double z : {0.150, 0.020}) {  // above the cube, then down around it
+    m.from = arm.joints();
+    m.to = solve(0, 0.320, z);
+    m.motion = z < 0.1 ? Motion::Straight : Motion::Joint;
+    ASSERT_EQ(arm.move(m), "") << "to z = " << z;
+  }
+  arm.grip(true, 0.3, false);
+  ASSERT_EQ(arm.held(), 0);
+  EXPECT_LT(arm.cell().gripper.opening(), robot.max_opening);  // stopped on the cube
+  m.from = arm.joints();
+  m.to = solve(0.150, 0.280, 0.030);
+  ASSERT_EQ(arm.move(m), "");
+  const Vector3d carried = arm.cell().object_pose(0).translation();
+  EXPECT_NEAR(carried.x(), 0.150, 1e-4);
+  EXPECT_NEAR(carried.z(), 0.010, 1e-4);  // lifted with the hand
+  arm.grip(false, 0.4, false);
+  EXPECT_EQ(arm.held(), -1);
+  EXPECT_NEAR(arm.cell().object_pose(0).translation().z(), 0.0, 1e-5);  // settled
+  EXPECT_NEAR(arm.cell().gripper.opening(), robot.max_opening, 1e-12);
 }
 
 }  // namespace
