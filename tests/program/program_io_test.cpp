@@ -199,7 +199,7 @@ TEST_F(ProgramIo, ABadWaypointIsNamedWithItsLine) {
     ++number;
     if (line.find("\"waypoints\": [") != std::string::npos)
       in_waypoints = true;
-    else if (in_waypoints && ++waypoint == 2)
+    else if (in_waypoints && ++waypoint == 3)
       if (const auto pos = line.find("\"motion\":\"joint\""); pos != std::string::npos) {
         line.replace(pos, 16, "\"motion\":\"fly\"");
         bad_line = number;
@@ -208,7 +208,7 @@ TEST_F(ProgramIo, ABadWaypointIsNamedWithItsLine) {
   }
   ASSERT_GT(bad_line, 0);
   const std::string msg = load_error(text);
-  EXPECT_NE(msg.find("prog.json:" + std::to_string(bad_line) + ": waypoints[2].motion"),
+  EXPECT_NE(msg.find("prog.json:" + std::to_string(bad_line) + ": waypoints[3].motion"),
             std::string::npos)
       << msg;
 }
