@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages vdt needs to build, test and render. Idempotent:
-# packages already present are left alone, and nothing is fetched outside apt.
+# Installs the Debian 12 packages vdt needs to build, test and render, then
+# MediaPipe Hands (npm, pinned by web/vendor/package-lock.json) for the browser
+# page. Idempotent: packages already present are left alone, and nothing is
+# fetched outside apt and that one npm package.
 set -euo pipefail
 
 packages=(
@@ -12,10 +14,13 @@ packages=(
   libspnav-dev python3
   xvfb xauth
   clang-14 libclang-rt-14-dev
+  libcivetweb-dev libssl-dev chromium nodejs npm
 )
 
 missing=()
 for p in "${packages[@]}"; do
+  # A nodejs from elsewhere (NodeSource) ships its own npm and conflicts with Debian's.
+  if [ "$p" = npm ] && command -v npm >/dev/null; then continue; fi
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
     missing+=("$p")
   fi
@@ -23,12 +28,21 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+# MediaPipe Hands for the browser page (vdt serves it from here; libssl-dev
+# gives civetweb the libssl.so it loads for --tls).
+vendor="$(dirname "$0")/../web/vendor"
+if [ -f "$vendor/node_modules/@mediapipe/hands/hands.js" ]; then
+  echo "install-deps: @mediapipe/hands already in web/vendor"
+else
+  echo "install-deps: npm ci @mediapipe/hands into web/vendor"
+  npm ci --prefix "$vendor" --no-audit --no-fund
+fi

@@ -41,11 +41,13 @@ void add_gui_commands(CLI::App& app) {
                   "each sample's line as received, so the file teaches again the same program");
   cmd->add_option("--input", o->input,
                   "Drive the hand live from a device instead of the mouse: udp://HOST:PORT,\n"
-                  "trace:FILE[?rate=R] or spacemouse[?translation=MM_S&rotation=DEG_S]\n"
-                  "(docs/hand.md); the sidebar shows its rate, drops and latency");
+                  "trace:FILE[?rate=R], spacemouse[?translation=MM_S&rotation=DEG_S] or\n"
+                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM&replay=DIR&cert=PEM&key=PEM]\n"
+                  "(a webcam or headset page; its URL is printed on stderr) (docs/hand.md);\n"
+                  "the sidebar shows its rate, drops and latency");
   cmd->add_flag("--allow-remote", o->allow_remote,
-                "With --input udp://: allow a non-loopback address; only samples carrying the "
-                "token printed on stderr are then used");
+                "With --input udp:// or browser: allow a non-loopback address; only samples (or "
+                "page requests) carrying the token printed on stderr are then used");
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT [pixels]")->capture_default_str();
   cmd->add_option("--camera", o->camera, "Initial view: front | side | top | iso")
       ->capture_default_str();

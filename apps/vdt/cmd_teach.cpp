@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -24,6 +25,8 @@ namespace {
 struct TeachCliOptions {
   std::string scene, input, out, recover, journal;
   std::string live, save_trace;
+  std::vector<std::string> tls;  // certificate and key (PEM) for --live browser
+  std::string replay_dir;
   bool filter = false, skip_bad_lines = false, no_contacts = false, no_aux = false;
   bool quiet = false, allow_remote = false;
   double duration_s = 0, idle_timeout_s = 0;
@@ -86,9 +89,11 @@ int finish_teaching(const TeachCliOptions& o, const workflow::TeachRun& taught,
 }
 
 int run_teach(const TeachCliOptions& o) {
-  if (o.duration_s > 0 || o.idle_timeout_s > 0 || !o.save_trace.empty() || o.allow_remote)
+  if (o.duration_s > 0 || o.idle_timeout_s > 0 || !o.save_trace.empty() || o.allow_remote ||
+      !o.tls.empty() || !o.replay_dir.empty())
     throw InputError({"", 0, "--live"},
-                     "--duration, --idle-timeout, --save-trace and --allow-remote need --live");
+                     "--duration, --idle-timeout, --save-trace, --allow-remote, --tls and "
+                     "--replay-dir need --live");
   if (o.scene.empty() || o.input.empty())
     throw InputError({"", 0, "--scene/--input"},
                      "vdt teach needs --scene and --input (or --live, or --recover)");
@@ -126,6 +131,11 @@ int run_teach_live(const TeachCliOptions& o) {
   if (o.allow_remote)
     source_options.token = hand::make_session_token();
   source_options.X_WP_start = palm_on_robot_hand(*session);
+  if (!o.tls.empty()) {
+    source_options.tls_cert = o.tls[0];
+    source_options.tls_key = o.tls[1];
+  }
+  source_options.replay_dir = o.replay_dir;
   std::unique_ptr<hand::SampleSource> source = hand::open_sample_source(o.live, source_options);
   std::optional<hand::TraceRecorder> recorder;
   if (!o.save_trace.empty())
@@ -204,8 +214,12 @@ void add_teach_commands(CLI::App& app) {
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   cmd->add_option("--live", o->live,
                   "Teach live from a device instead of --input: udp://HOST:PORT (listen for\n"
-                  "vdt-hand-stream datagrams), trace:FILE[?rate=R] (a trace paced in real time)\n"
-                  "or spacemouse[?translation=MM_S&rotation=DEG_S] (docs/hand.md). SIGINT or\n"
+                  "vdt-hand-stream datagrams), trace:FILE[?rate=R] (a trace paced in real time),\n"
+                  "spacemouse[?translation=MM_S&rotation=DEG_S] or\n"
+                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM] (serve the webcam /\n"
+                  "headset hand-tracking page, default 127.0.0.1:8765; its URL with the token is\n"
+                  "printed on stderr as {\"url\": ...}; refused requests count as \"token\" drops)\n"
+                  "(docs/hand.md). SIGINT or\n"
                   "SIGTERM, --duration or --idle-timeout end it and write the program; the\n"
                   "summary adds \"received\", \"dropped\" (by reason) and \"ended\"");
   cmd->add_option("--duration", o->duration_s, "With --live: end after this many seconds")
@@ -218,8 +232,16 @@ void add_teach_commands(CLI::App& app) {
                   "With --live: record the samples used as a trace file (teach it again with "
                   "--input for the same program)");
   cmd->add_flag("--allow-remote", o->allow_remote,
-                "With --live udp://: allow a non-loopback address; only samples carrying the "
-                "token printed on stderr are then used");
+                "With --live udp:// or browser: allow a non-loopback address; only samples (or "
+                "page requests) carrying the token printed on stderr are then used");
+  cmd->add_option("--tls", o->tls,
+                  "With --live browser: serve https / wss with this certificate and private key "
+                  "(PEM files; for a headset on the network, docs/hand.md)")
+      ->expected(2)
+      ->type_name("CERT KEY");
+  cmd->add_option("--replay-dir", o->replay_dir,
+                  "With --live browser: the folder of recorded landmark files the page may play "
+                  "(URL option &replay=NAME)");
   set_action(cmd, [o]() {
     if (!o->recover.empty())
       return run_recover(*o);

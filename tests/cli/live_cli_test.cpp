@@ -19,6 +19,7 @@
 #include <regex>
 #include <thread>
 
+#include "support/child_process.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/hand/sample_source.hpp"
 #include "vdt/program/program_io.hpp"
@@ -30,63 +31,7 @@ namespace fs = std::filesystem;
 
 const fs::path kScenes = fs::path(VDT_TEST_DATA_DIR) / ".." / ".." / "scenes";
 
-// A vdt process with its stdout and stderr in files.
-class VdtProcess {
- public:
-  VdtProcess(const std::vector<std::string>& args, const fs::path& dir, const std::string& name)
-      : out_(dir / (name + ".out")), err_(dir / (name + ".err")) {
-    // The files exist before the child runs, so they can be read at once.
-    const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(out, 1);
-      ::dup2(err, 2);
-      std::vector<char*> argv{const_cast<char*>("vdt")};
-      for (const std::string& a : args)
-        argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(VDT_CLI_PATH, argv.data());
-      ::_exit(127);
-    }
-    ::close(out);
-    ::close(err);
-  }
-  ~VdtProcess() {
-    if (pid_ > 0 && code_ < -1) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  // Waits (at most 10 s) until stderr matches `pattern`; its first group.
-  std::string wait_for_stderr(const std::string& pattern) {
-    const std::regex re(pattern);
-    for (int i = 0; i < 1000; ++i) {
-      std::smatch m;
-      const std::string err = read_text_file(err_.string());
-      if (std::regex_search(err, m, re))
-        return m.size() > 1 ? m[1].str() : m[0].str();
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ADD_FAILURE() << "stderr never matched " << pattern << ": " << read_text_file(err_.string());
-    return "";
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-  // Waits for the exit; the exit code (-1 when killed by a signal).
-  int wait() {
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return code_;
-  }
-  std::string out() const { return read_text_file(out_.string()); }
-  std::string err() const { return read_text_file(err_.string()); }
-
- private:
-  fs::path out_, err_;
-  pid_t pid_ = -1;
-  int code_ = -2;
-};
+using test::VdtProcess;
 
 class LiveCli : public ::testing::Test {
  protected:

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "vdt/core/error.hpp"
+#include "vdt/hand/browser_source.hpp"
 
 // Last: libspnav pulls in Xlib, whose macros (None, Bool) clash with C++ names.
 #include <spnav.h>
@@ -324,7 +325,11 @@ std::unique_ptr<SampleSource> open_sample_source(const std::string& uri,
       params.rotation_speed = deg_to_rad(opts.at("rotation"));
     return std::make_unique<SpaceMouseSource>(uri, params, options.X_WP_start);
   }
-  uri_error(uri, "unknown input, expected udp://HOST:PORT, trace:FILE[?rate=R] or spacemouse");
+  if (base == "browser" || base.rfind("browser:", 0) == 0)
+    return internal::open_browser_source(uri, base.substr(7), query, options);
+  uri_error(uri,
+            "unknown input, expected udp://HOST:PORT, trace:FILE[?rate=R], spacemouse or "
+            "browser[:PORT]");
 }
 
 std::string make_session_token() {

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -73,8 +74,18 @@ struct SourceOptions {
   bool allow_remote = false;
   /// The session's token; samples must carry it when non-empty.
   std::string token;
-  /// Where a device that integrates motion (SpaceMouse) starts the palm.
+  /// Where a device that integrates motion (SpaceMouse) starts the palm,
+  /// and where the browser's calibration puts it.
   Isometry3d X_WP_start = Isometry3d::Identity();
+  /// Browser: certificate and private key files (PEM) to serve https and
+  /// wss instead of http and ws (a headset on the network); both or neither.
+  std::string tls_cert, tls_key;
+  /// Browser: the folder whose files the page may replay (`?replay=NAME`);
+  /// empty: none.
+  std::string replay_dir;
+  /// Browser: receives the one line `{"url": "http://HOST:PORT/?token=..."}`
+  /// once the server listens; when empty the line goes to stderr.
+  std::function<void(const std::string&)> announce;
 };
 
 /// Opens the source named by `uri` (see the header comment). Throws

@@ -1,4 +1,5 @@
 #include "vdt/hand/trace.hpp"
+#include "vdt/hand/trace_keys.hpp"
 
 #include <cassert>
 #include <charconv>
@@ -91,8 +92,28 @@ void read_flex(const JsonReader& sample, bool strict, HandSample& out) {
   out.flex_count = static_cast<int>(flex.size());
 }
 
+// Fixed-precision decimal, without a "-0.000" for tiny negatives.
+void append_fixed(std::string& out, double v, int decimals) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  assert(res.ec == std::errc());
+  std::string_view s(buf, static_cast<size_t>(res.ptr - buf));
+  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string_view::npos)
+    s.remove_prefix(1);
+  out += s;
+}
+
+void require_finite(double v, const char* what) {
+  if (!std::isfinite(v))
+    throw std::invalid_argument(std::string("TraceWriter: ") + what + " is not finite: " + show(v));
+}
+
+}  // namespace
+
+namespace internal {
+
 // Reads the optional "keys" array of key names.
-void read_keys(const JsonReader& sample, HandSample& out) {
+void read_trace_keys(const JsonReader& sample, HandSample& out) {
   if (!sample.has("keys"))
     return;
   const Json& keys = sample.raw("keys");
@@ -115,23 +136,7 @@ void read_keys(const JsonReader& sample, HandSample& out) {
   }
 }
 
-// Fixed-precision decimal, without a "-0.000" for tiny negatives.
-void append_fixed(std::string& out, double v, int decimals) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  assert(res.ec == std::errc());
-  std::string_view s(buf, static_cast<size_t>(res.ptr - buf));
-  if (s.front() == '-' && s.find_first_not_of("-0.") == std::string_view::npos)
-    s.remove_prefix(1);
-  out += s;
-}
-
-void require_finite(double v, const char* what) {
-  if (!std::isfinite(v))
-    throw std::invalid_argument(std::string("TraceWriter: ") + what + " is not finite: " + show(v));
-}
-
-}  // namespace
+}  // namespace internal
 
 double HandSample::mean_flex() const {
   if (flex_count <= 0)
@@ -194,7 +199,7 @@ HandSample parse_trace_sample(const std::string& text, const InputLocation& wher
     s.X_WP = read_palm(sample, s.valid);
   if (s.valid || sample.has("flex"))
     read_flex(sample, s.valid, s);
-  read_keys(sample, s);
+  internal::read_trace_keys(sample, s);
   // A stream sample may carry the session's token; a trace line may not.
   if (token != nullptr)
     *token = sample.string_or("token", "");

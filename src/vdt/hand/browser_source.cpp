@@ -1,0 +1,483 @@
+// The browser source: civetweb serves the page, its script and MediaPipe's
+// files on /, and takes landmark messages on the WebSocket /ws. Every request
+// needs the session's token (a query parameter); a refused one gets 403 and
+// is counted as a "token" drop. Handlers run on civetweb's threads: the state
+// they share with next() is behind one mutex, and nothing thrown leaves them.
+
+#include "vdt/hand/browser_source.hpp"
+
+#include <civetweb.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "vdt/core/environment_error.hpp"
+#include "vdt/core/error.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/hand/landmarks.hpp"
+
+namespace vdt::hand::internal {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUriField = "--input";
+// civetweb worker threads: the page's requests and one WebSocket at a time
+// need few; each is one thread of the 2-core machines vdt runs on.
+constexpr const char* kServerThreads = "4";
+// Largest file served [bytes]: MediaPipe's largest (the SIMD wasm) is 9 MB.
+constexpr size_t kMaxServedFileBytes = size_t{64} << 20;
+// Where MediaPipe Hands' files are, under the web folder (npm --prefix web/vendor).
+constexpr const char* kMediaPipeDir = "vendor/node_modules/@mediapipe/hands";
+// Files of the web folder the page may load, besides "/" (index.html).
+constexpr const char* kPageFiles[] = {"index.html", "app.js"};
+
+struct MimeType {
+  const char* extension;
+  const char* type;
+};
+constexpr MimeType kMimeTypes[] = {
+    {".html", "text/html; charset=utf-8"},   {".js", "text/javascript; charset=utf-8"},
+    {".wasm", "application/wasm"},           {".json", "application/json"},
+    {".jsonl", "text/plain; charset=utf-8"}, {".binarypb", "application/octet-stream"},
+    {".tflite", "application/octet-stream"}, {".data", "application/octet-stream"}};
+
+[[noreturn]] void uri_error(const std::string& uri, const std::string& what) {
+  throw InputError({"", 0, kUriField}, "\"" + uri + "\": " + what);
+}
+
+// The web folder: $VDT_WEB_DIR when set, else the source tree's web/.
+fs::path web_dir() {
+  if (const char* env = std::getenv("VDT_WEB_DIR"); env && *env)
+    return env;
+  return VDT_SOURCE_WEB_DIR;
+}
+
+// A file name the page may ask for: 1..128 of [A-Za-z0-9._-], not starting with '.'.
+bool safe_file_name(const std::string& name) {
+  constexpr size_t kMaxNameLength = 128;
+  if (name.empty() || name.size() > kMaxNameLength || name.front() == '.')
+    return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+  });
+}
+
+const char* mime_type(const std::string& name) {
+  for (const MimeType& m : kMimeTypes) {
+    const std::string ext = m.extension;
+    if (name.size() >= ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
+      return m.type;
+  }
+  return "application/octet-stream";
+}
+
+// What the URI says: where to listen and how to map the hand.
+struct BrowserUri {
+  std::string host = "127.0.0.1";
+  int port = kDefaultBrowserPort;
+  WorkspaceMapping mapping;
+  CalibrationParams calibration;
+  std::string tls_cert, tls_key, replay_dir;
+};
+
+double positive_number(const std::string& uri, const std::string& key, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0))
+    uri_error(uri, "option " + key + " needs a positive number, got \"" + text + "\"");
+  return v;
+}
+
+// "X,Y,Z" in mm to metres.
+Vector3d offset_mm(const std::string& uri, const std::string& text) {
+  Vector3d v;
+  std::stringstream ss(text);
+  std::string part;
+  int i = 0;
+  while (std::getline(ss, part, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (i > 2 || part.empty() || *end != '\0' || !std::isfinite(x) || std::abs(x) > 1e6)
+      uri_error(uri, "option offset needs X,Y,Z in mm, got \"" + text + "\"");
+    v[i++] = mm_to_m(x);
+  }
+  if (i != 3)
+    uri_error(uri, "option offset needs X,Y,Z in mm, got \"" + text + "\"");
+  return v;
+}
+
+// The options after '?': scale, offset (mm), distance (mm), cert, key, replay.
+void parse_browser_query(const std::string& uri, const std::string& query, BrowserUri& out) {
+  std::stringstream ss(query);
+  std::string item;
+  while (std::getline(ss, item, '&')) {
+    const auto eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    if (eq == std::string::npos || value.empty())
+      uri_error(uri, "option \"" + item + "\" needs KEY=VALUE");
+    if (key == "scale")
+      out.mapping.scale = positive_number(uri, key, value);
+    else if (key == "offset")
+      out.mapping.offset_W = offset_mm(uri, value);
+    else if (key == "distance")
+      out.calibration.distance = mm_to_m(positive_number(uri, key, value));
+    else if (key == "cert")
+      out.tls_cert = value;
+    else if (key == "key")
+      out.tls_key = value;
+    else if (key == "replay")
+      out.replay_dir = value;
+    else
+      uri_error(uri, "unknown option \"" + item +
+                         "\", expected scale, offset, distance, cert, key or replay");
+  }
+}
+
+// "browser", "browser:PORT" or "browser:HOST:PORT", then the query.
+BrowserUri parse_browser_uri(const std::string& uri, const std::string& rest,
+                             const std::string& query, const SourceOptions& options) {
+  BrowserUri out;
+  if (!rest.empty()) {
+    std::string host_port = rest.substr(1);
+    const auto colon = host_port.rfind(':');
+    std::string port = host_port;
+    if (colon != std::string::npos) {
+      out.host = host_port.substr(0, colon);
+      port = host_port.substr(colon + 1);
+      if (out.host.size() > 2 && out.host.front() == '[' && out.host.back() == ']')
+        out.host = out.host.substr(1, out.host.size() - 2);
+    }
+    if (port.empty() || port.size() > 5 ||
+        port.find_first_not_of("0123456789") != std::string::npos || std::stoi(port) > 65535 ||
+        out.host.empty())
+      uri_error(uri, "expected browser[:[HOST:]PORT] with PORT in 0..65535");
+    out.port = std::stoi(port);
+  }
+  out.tls_cert = options.tls_cert;
+  out.tls_key = options.tls_key;
+  out.replay_dir = options.replay_dir;
+  parse_browser_query(uri, query, out);
+  if (out.tls_cert.empty() != out.tls_key.empty())
+    uri_error(uri, "TLS needs both a certificate and a key (--tls CERT KEY)");
+  if (!is_loopback_host(out.host) && !options.allow_remote)
+    uri_error(uri, "listening on non-loopback address \"" + out.host + "\" needs --allow-remote");
+  return out;
+}
+
+// The value of `name` in a query string; empty when absent.
+std::string query_value(const char* query, const char* name) {
+  if (query == nullptr)
+    return "";
+  char buf[128];
+  const int n = mg_get_var(query, std::strlen(query), name, buf, sizeof buf);
+  return n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
+}
+
+// Compares two tokens in time independent of where they differ.
+bool same_token(const std::string& a, const std::string& b) {
+  if (a.size() != b.size())
+    return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+class BrowserSource final : public SampleSource {
+ public:
+  BrowserSource(const std::string& uri, BrowserUri config, const SourceOptions& options);
+  ~BrowserSource() override;
+  BrowserSource(const BrowserSource&) = delete;
+  BrowserSource& operator=(const BrowserSource&) = delete;
+
+  std::optional<LiveSample> next(double timeout_s) override;
+  std::string describe() const override { return describe_; }
+  SourceCounts counts() const override;
+
+ private:
+  static int on_request(mg_connection* conn, void* self);
+  static int on_ws_connect(const mg_connection* conn, void* self);
+  static int on_ws_data(mg_connection* conn, int bits, char* data, size_t length, void* self);
+
+  bool authorised(const mg_request_info* request);
+  int serve(mg_connection* conn, const mg_request_info* request);
+  void serve_file(mg_connection* conn, const fs::path& path);
+  std::string handle_message(std::string_view bytes);
+  std::string prepare_server_files(const std::string& uri);
+
+  BrowserUri config_;
+  std::string token_;
+  std::string describe_;
+  fs::path web_;
+  fs::path pem_dir_;  // the certificate and key joined for civetweb (TLS only)
+  mg_context* context_ = nullptr;
+
+  mutable std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<LiveSample> queue_;
+  StreamGate gate_;
+  LandmarkMapper mapper_;
+  SourceCounts own_;  // counted here: messages, refused requests, parse refusals
+};
+
+// Starts civetweb on the address of `config` and announces the URL.
+BrowserSource::BrowserSource(const std::string& uri, BrowserUri config,
+                             const SourceOptions& options)
+    : config_(std::move(config)),
+      token_(options.token.empty() ? make_session_token() : options.token),
+      web_(web_dir()),
+      mapper_(options.X_WP_start, config_.mapping, config_.calibration) {
+  const bool tls = !config_.tls_cert.empty();
+  const std::string certificate = prepare_server_files(uri);
+  const bool v6 = config_.host.find(':') != std::string::npos;
+  const std::string listen = (v6 ? "[" + config_.host + "]" : config_.host) + ":" +
+                             std::to_string(config_.port) + (tls ? "s" : "");
+  std::vector<const char*> opts = {"listening_ports",
+                                   listen.c_str(),
+                                   "num_threads",
+                                   kServerThreads,
+                                   "enable_directory_listing",
+                                   "no"};
+  if (tls) {
+    opts.insert(opts.end(), {"ssl_certificate", certificate.c_str()});
+  }
+  opts.push_back(nullptr);
+  mg_callbacks callbacks{};
+  context_ = mg_start(&callbacks, this, opts.data());
+  if (context_ == nullptr)
+    uri_error(uri, "cannot listen on " + listen +
+                       (tls ? " with TLS (certificate or key bad?)" : "") + " (port in use?)");
+  mg_set_websocket_handler(context_, "/ws", &BrowserSource::on_ws_connect, nullptr,
+                           &BrowserSource::on_ws_data, nullptr, this);
+  mg_set_request_handler(context_, "/", &BrowserSource::on_request, this);
+
+  // The port actually bound (0 picks one), then the one announced line.
+  mg_server_port ports[1];
+  const int bound = mg_get_server_ports(context_, 1, ports) > 0 ? ports[0].port : config_.port;
+  const std::string host_shown = v6 ? "[" + config_.host + "]" : config_.host;
+  describe_ = "browser:" + host_shown + ":" + std::to_string(bound);
+  const std::string url = std::string(tls ? "https" : "http") + "://" + host_shown + ":" +
+                          std::to_string(bound) + "/?token=" + token_;
+  const std::string line = "{\"url\": \"" + url + "\"}";
+  if (options.announce) {
+    options.announce(line);
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+    std::fflush(stderr);
+  }
+}
+
+// TLS: civetweb wants the key and the certificate in one PEM file; they are
+// joined into a private file (0600, in a fresh folder) removed at the end.
+std::string BrowserSource::prepare_server_files(const std::string& uri) {
+  if (config_.tls_cert.empty())
+    return "";
+  const std::string key = read_text_file(config_.tls_key);
+  const std::string cert = read_text_file(config_.tls_cert);
+  if ((mg_init_library(MG_FEATURES_SSL) & MG_FEATURES_SSL) == 0)
+    throw EnvironmentError("\"" + uri +
+                           "\": civetweb cannot load OpenSSL (libssl.so, package libssl-dev) "
+                           "for --tls");
+  char pattern[] = "/tmp/vdt-tls-XXXXXX";
+  if (::mkdtemp(pattern) == nullptr)
+    uri_error(uri, "cannot create a folder for the TLS key");
+  pem_dir_ = pattern;
+  const fs::path pem = pem_dir_ / "server.pem";
+  std::ofstream out(pem, std::ios::binary);
+  fs::permissions(pem, fs::perms::owner_read | fs::perms::owner_write);
+  out << key << (key.empty() || key.back() == '\n' ? "" : "\n") << cert;
+  if (!out.flush())
+    uri_error(uri, "cannot write the joined TLS key and certificate");
+  return pem.string();
+}
+
+BrowserSource::~BrowserSource() {
+  if (context_ != nullptr)
+    mg_stop(context_);
+  if (!pem_dir_.empty()) {
+    std::error_code ignored;
+    fs::remove_all(pem_dir_, ignored);
+  }
+}
+
+std::optional<LiveSample> BrowserSource::next(double timeout_s) {
+  std::unique_lock lock(mutex_);
+  const auto deadline =
+      LiveClock::now() + std::chrono::duration_cast<LiveClock::duration>(
+                             std::chrono::duration<double>(std::max(0.0, timeout_s)));
+  if (!arrived_.wait_until(lock, deadline, [&] { return !queue_.empty(); }))
+    return std::nullopt;
+  LiveSample s = std::move(queue_.front());
+  queue_.pop_front();
+  return s;
+}
+
+SourceCounts BrowserSource::counts() const {
+  std::lock_guard lock(mutex_);
+  SourceCounts c = own_;
+  c.used = gate_.used();
+  for (size_t i = 0; i < c.drops.count.size(); ++i)
+    c.drops.count[i] += gate_.drops().count[i];
+  return c;
+}
+
+// The token must be in the request's query; a refusal is counted.
+bool BrowserSource::authorised(const mg_request_info* request) {
+  if (same_token(query_value(request->query_string, "token"), token_))
+    return true;
+  std::lock_guard lock(mutex_);
+  ++own_.received;
+  ++own_.drops[DropReason::Token];
+  return false;
+}
+
+int BrowserSource::on_request(mg_connection* conn, void* self) {
+  try {
+    return static_cast<BrowserSource*>(self)->serve(conn, mg_get_request_info(conn));
+  } catch (...) {
+    mg_send_http_error(conn, 500, "%s", "internal error");
+    return 500;
+  }
+}
+
+// "/" is the page; "/NAME" a file of kPageFiles; "/mp/NAME" MediaPipe's;
+// "/replay/NAME" a file of the replay folder.
+int BrowserSource::serve(mg_connection* conn, const mg_request_info* request) {
+  if (!authorised(request)) {
+    mg_send_http_error(conn, 403, "%s", "a valid ?token= is required");
+    return 403;
+  }
+  const std::string path = request->local_uri != nullptr ? request->local_uri : "";
+  const auto in = [&](const std::string& prefix) { return path.rfind(prefix, 0) == 0; };
+  std::string name;
+  fs::path file;
+  if (path == "/") {
+    file = web_ / "index.html";
+  } else if (in("/mp/") && safe_file_name(name = path.substr(4))) {
+    file = web_ / kMediaPipeDir / name;
+  } else if (in("/replay/") && safe_file_name(name = path.substr(8)) &&
+             !config_.replay_dir.empty()) {
+    file = fs::path(config_.replay_dir) / name;
+  } else if (safe_file_name(name = path.substr(1)) &&
+             std::find_if(std::begin(kPageFiles), std::end(kPageFiles),
+                          [&](const char* f) { return name == f; }) != std::end(kPageFiles)) {
+    file = web_ / name;
+  }
+  std::error_code ec;
+  if (file.empty() || !fs::is_regular_file(file, ec)) {
+    mg_send_http_error(conn, 404, "%s", "not found");
+    return 404;
+  }
+  serve_file(conn, file);
+  return 200;
+}
+
+void BrowserSource::serve_file(mg_connection* conn, const fs::path& path) {
+  const std::string body = read_text_file(path.string(), kMaxServedFileBytes);
+  mg_printf(conn,
+            "HTTP/1.1 200 OK\r\nContent-Type: %s\r\nContent-Length: %zu\r\n"
+            "Cache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n"
+            "Connection: close\r\n\r\n",
+            mime_type(path.filename().string()), body.size());
+  mg_write(conn, body.data(), body.size());
+}
+
+int BrowserSource::on_ws_connect(const mg_connection* conn, void* self) {
+  try {
+    auto* source = static_cast<BrowserSource*>(self);
+    if (source->authorised(mg_get_request_info(conn)))
+      return 0;
+    mg_send_http_error(const_cast<mg_connection*>(conn), 403, "%s", "a valid ?token= is required");
+  } catch (...) {
+  }
+  return 1;
+}
+
+int BrowserSource::on_ws_data(mg_connection* conn, int bits, char* data, size_t length,
+                              void* self) {
+  const int opcode = bits & 0xf;
+  if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE)
+    return 0;
+  if (opcode != MG_WEBSOCKET_OPCODE_TEXT)
+    return 1;
+  try {
+    const std::string reply =
+        static_cast<BrowserSource*>(self)->handle_message(std::string_view(data, length));
+    mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, reply.data(), reply.size());
+  } catch (...) {
+  }
+  return 1;
+}
+
+// One message: parsed, mapped, written as a trace line and passed through the
+// stream's gate like a datagram. The reply tells the page how it went.
+std::string BrowserSource::handle_message(std::string_view bytes) {
+  const LandmarkParse parsed = parse_landmark_message(bytes);
+  const LiveClock::time_point arrival = LiveClock::now();
+  std::unique_lock lock(mutex_);
+  ++own_.received;
+  Json reply = {{"type", "ack"}};
+  std::string error = parsed.error;
+  if (!parsed.message) {
+    ++own_.drops[parsed.oversize ? DropReason::Oversize : DropReason::Malformed];
+  } else if (auto sample = mapper_.map(*parsed.message)) {
+    // The sample as its trace line: what the gate parses and a recording keeps.
+    std::ostringstream line;
+    try {
+      TraceWriter writer(line);
+      writer.write_header();
+      writer.write(*sample);
+      const std::string text = line.str();
+      const auto first_end = text.find('\n');
+      if (auto used = gate_.accept(text.substr(first_end + 1))) {
+        queue_.push_back(LiveSample{std::move(*used), gate_.last_line(), arrival});
+        arrived_.notify_one();
+      } else {
+        error = gate_.last_drop_detail();
+      }
+    } catch (const std::exception& e) {
+      ++own_.drops[DropReason::Malformed];
+      error = e.what();
+    }
+  } else if (!mapper_.status().refused.empty()) {
+    ++own_.drops[DropReason::Malformed];
+    error = mapper_.status().refused;
+  }
+  if (parsed.message && parsed.message->sent_ms)
+    reply["sent_ms"] = *parsed.message->sent_ms;
+  const MapperStatus& status = mapper_.status();
+  reply["calibrated"] = status.calibrated;
+  reply["progress"] = status.progress;
+  reply["depth_mm"] = m_to_mm(std::isfinite(status.depth) ? status.depth : 0.0);
+  reply["used"] = gate_.used();
+  reply["dropped"] = gate_.drops().total() + own_.drops.total();
+  if (!error.empty())
+    reply["error"] = error;
+  return reply.dump();
+}
+
+}  // namespace
+
+std::unique_ptr<SampleSource> open_browser_source(const std::string& uri, const std::string& rest,
+                                                  const std::string& query,
+                                                  const SourceOptions& options) {
+  if (!rest.empty() && rest.front() != ':')
+    uri_error(uri, "expected browser[:[HOST:]PORT]");
+  return std::make_unique<BrowserSource>(uri, parse_browser_uri(uri, rest, query, options),
+                                         options);
+}
+
+}  // namespace vdt::hand::internal
