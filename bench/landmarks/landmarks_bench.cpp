@@ -1,12 +1,14 @@
 // BM_LandmarksToSample: a parsed MediaPipe or WebXR frame to a HandSample
 // (palm pose, 15 flex values, webcam depth, workspace mapping), against the
-// goal of 5 us a frame (goal_ratio = goal / measured: above 1 meets it).
+// goal of 5 us a frame (goal_ratio = goal / measured CPU time: above 1
+// meets it).
 // BM_LandmarkMessageToSample: the same frame from its JSON text through the
 // stream's gate, as the browser source does it, for the share of parsing.
 
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <sstream>
 
 #include "support/landmark_builder.hpp"
@@ -16,7 +18,13 @@
 namespace {
 
 using namespace vdt;
-using Clock = std::chrono::steady_clock;
+
+// This thread's CPU time [s]: the figure on a machine shared with other work.
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Goal for one frame [s] (issue 13: under 5 us, a 1/3000 of a 60 Hz frame).
 constexpr double kFrameGoal = 5e-6;
@@ -36,9 +44,9 @@ std::vector<std::string> frame_texts(bool webxr) {
   return out;
 }
 
-void report(benchmark::State& state, Clock::duration elapsed) {
-  const double per_frame =
-      std::chrono::duration<double>(elapsed).count() / static_cast<double>(state.iterations());
+// Per-frame CPU time and its ratio to the goal, from the CPU time the loop took.
+void report(benchmark::State& state, double cpu_seconds) {
+  const double per_frame = cpu_seconds / static_cast<double>(state.iterations());
   state.counters["us_per_frame"] = per_frame * 1e6;
   state.counters["goal_ratio"] = kFrameGoal / per_frame;
 }
@@ -51,12 +59,12 @@ void BM_LandmarksToSample(benchmark::State& state) {
   calibration.duration = 0;  // calibrated by the first frame
   hand::LandmarkMapper mapper(make_pose(Vector3d(0.25, 0, 0.3)), {}, calibration);
   size_t i = 0;
-  const Clock::time_point start = Clock::now();
+  const double start = thread_cpu_seconds();
   for (auto _ : state) {
     auto sample = mapper.map(frames[i++ % frames.size()]);
     benchmark::DoNotOptimize(sample);
   }
-  report(state, Clock::now() - start);
+  report(state, thread_cpu_seconds() - start);
   state.SetLabel(state.range(0) == 1 ? "webxr" : "mediapipe");
 }
 BENCHMARK(BM_LandmarksToSample)->Arg(0)->Arg(1);
@@ -69,7 +77,7 @@ void BM_LandmarkMessageToSample(benchmark::State& state) {
   hand::StreamGate gate;
   double t_shift = 0;
   size_t i = 0;
-  const Clock::time_point start = Clock::now();
+  const double start = thread_cpu_seconds();
   for (auto _ : state) {
     hand::LandmarkMessage m = *hand::parse_landmark_message(texts[i % texts.size()]).message;
     m.t += t_shift;  // times keep increasing over the ring's passes
@@ -83,7 +91,7 @@ void BM_LandmarkMessageToSample(benchmark::State& state) {
     const std::string text = line.str();
     benchmark::DoNotOptimize(gate.accept(text.substr(text.find('\n') + 1)));
   }
-  report(state, Clock::now() - start);
+  report(state, thread_cpu_seconds() - start);
   state.SetLabel(state.range(0) == 1 ? "webxr" : "mediapipe");
 }
 BENCHMARK(BM_LandmarkMessageToSample)->Arg(0)->Arg(1);

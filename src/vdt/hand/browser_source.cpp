@@ -259,7 +259,7 @@ BrowserSource::BrowserSource(const std::string& uri, BrowserUri config,
   context_ = mg_start(&callbacks, this, opts.data());
   if (context_ == nullptr)
     uri_error(uri, "cannot listen on " + listen +
-                       (tls ? " with TLS (certificate or key bad?)" : "") + " (port in use?)");
+                       (tls ? " with TLS (a bad certificate or key, or no libssl.so?)" : "") + " (port in use?)");
   mg_set_websocket_handler(context_, "/ws", &BrowserSource::on_ws_connect, nullptr,
                            &BrowserSource::on_ws_data, nullptr, this);
   mg_set_request_handler(context_, "/", &BrowserSource::on_request, this);
@@ -287,10 +287,10 @@ std::string BrowserSource::prepare_server_files(const std::string& uri) {
     return "";
   const std::string key = read_text_file(config_.tls_key);
   const std::string cert = read_text_file(config_.tls_cert);
-  if ((mg_init_library(MG_FEATURES_SSL) & MG_FEATURES_SSL) == 0)
-    throw EnvironmentError("\"" + uri +
-                           "\": civetweb cannot load OpenSSL (libssl.so, package libssl-dev) "
-                           "for --tls");
+  // (mg_init_library's result does not tell; a missing libssl.so makes mg_start fail.)
+  if (mg_check_feature(MG_FEATURES_SSL) == 0)
+    throw EnvironmentError("\"" + uri + "\": this civetweb is built without TLS");
+  mg_init_library(MG_FEATURES_SSL);
   char pattern[] = "/tmp/vdt-tls-XXXXXX";
   if (::mkdtemp(pattern) == nullptr)
     uri_error(uri, "cannot create a folder for the TLS key");
