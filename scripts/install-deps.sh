@@ -14,7 +14,7 @@ packages=(
   libspnav-dev python3
   xvfb xauth
   clang-14 libclang-rt-14-dev
-  libcivetweb-dev libssl-dev chromium nodejs npm
+  libcivetweb-dev chromium nodejs npm
 )
 
 missing=()
@@ -37,8 +37,7 @@ else
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# MediaPipe Hands for the browser page (vdt serves it from here; libssl-dev
-# gives civetweb the libssl.so it loads for --tls).
+# MediaPipe Hands for the browser page (vdt serves it from here).
 vendor="$(dirname "$0")/../web/vendor"
 if [ -f "$vendor/node_modules/@mediapipe/hands/hands.js" ]; then
   echo "install-deps: @mediapipe/hands already in web/vendor"

@@ -42,7 +42,7 @@ void add_gui_commands(CLI::App& app) {
   cmd->add_option("--input", o->input,
                   "Drive the hand live from a device instead of the mouse: udp://HOST:PORT,\n"
                   "trace:FILE[?rate=R], spacemouse[?translation=MM_S&rotation=DEG_S] or\n"
-                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM&replay=DIR&cert=PEM&key=PEM]\n"
+                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM&replay=DIR]\n"
                   "(a webcam or headset page; its URL is printed on stderr) (docs/hand.md);\n"
                   "the sidebar shows its rate, drops and latency");
   cmd->add_flag("--allow-remote", o->allow_remote,

@@ -235,8 +235,9 @@ void add_teach_commands(CLI::App& app) {
                 "With --live udp:// or browser: allow a non-loopback address; only samples (or "
                 "page requests) carrying the token printed on stderr are then used");
   cmd->add_option("--tls", o->tls,
-                  "With --live browser: serve https / wss with this certificate and private key "
-                  "(PEM files; for a headset on the network, docs/hand.md)")
+                  "With --live browser: serve https / wss with this certificate and key (PEM). "
+                  "Refused (exit 4) with Debian's civetweb 1.15, which crashes on TLS "
+                  "connections; docs/hand.md gives the alternatives for a headset")
       ->expected(2)
       ->type_name("CERT KEY");
   cmd->add_option("--replay-dir", o->replay_dir,

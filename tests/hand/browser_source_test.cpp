@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "support/landmark_builder.hpp"
+#include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/hand/sample_source.hpp"
 
@@ -37,10 +38,10 @@ Opened open_browser(const std::string& uri, SourceOptions options = {}) {
   return o;
 }
 
-// The HTTP status of GET `path` (-1 when no connection); https with `tls`.
-int http_status(int port, const std::string& path, bool tls = false) {
+// The HTTP status of GET `path` (-1 when no connection).
+int http_status(int port, const std::string& path) {
   char error[256] = "";
-  mg_connection* c = mg_download("127.0.0.1", port, tls ? 1 : 0, error, sizeof error,
+  mg_connection* c = mg_download("127.0.0.1", port, 0, error, sizeof error,
                                  "GET %s HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", path.c_str());
   if (c == nullptr)
     return -1;
@@ -122,22 +123,19 @@ TEST(BrowserSource, LandmarkMessagesBecomeSamplesAfterTheCalibration) {
   mg_close_connection(ws);
 }
 
-TEST(BrowserSource, TlsServesHttpsWithTheToken) {
-  // A self-signed certificate for 127.0.0.1 made for this test (100 years).
-  const std::string dir = std::string(VDT_TEST_DATA_DIR) + "/hand/";
+// Debian's civetweb 1.15 crashes on TLS connections (docs/hand.md), so --tls
+// is refused as an environment failure rather than served.
+TEST(BrowserSource, TlsIsRefusedWithTheReason) {
   SourceOptions options;
-  options.tls_cert = dir + "tls_test_cert.pem";
-  options.tls_key = dir + "tls_test_key.pem";
-  std::string line;
-  options.announce = [&](const std::string& l) { line = l; };
-  const auto source = open_sample_source("browser:0", options);
-  std::smatch m;
-  const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
-  ASSERT_TRUE(std::regex_match(line, m, re)) << line;
-  const int port = std::stoi(m[1].str());
-  EXPECT_EQ(http_status(port, "/?token=" + m[2].str(), /*tls=*/true), 200);
-  EXPECT_EQ(http_status(port, "/", /*tls=*/true), 403);
-  EXPECT_EQ(source->counts().drops[DropReason::Token], 1u);
+  options.tls_cert = "cert.pem";
+  options.tls_key = "key.pem";
+  options.announce = [](const std::string&) {};
+  try {
+    open_sample_source("browser:0", options);
+    ADD_FAILURE() << "no error";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("civetweb"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BrowserSource, BadUrisAreRefused) {

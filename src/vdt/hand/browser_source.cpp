@@ -16,7 +16,6 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -216,13 +215,12 @@ class BrowserSource final : public SampleSource {
   int serve(mg_connection* conn, const mg_request_info* request);
   void serve_file(mg_connection* conn, const fs::path& path);
   std::string handle_message(std::string_view bytes);
-  std::string prepare_server_files(const std::string& uri);
+  void refuse_tls(const std::string& uri);
 
   BrowserUri config_;
   std::string token_;
   std::string describe_;
   fs::path web_;
-  fs::path pem_dir_;  // the certificate and key joined for civetweb (TLS only)
   mg_context* context_ = nullptr;
 
   mutable std::mutex mutex_;
@@ -240,26 +238,16 @@ BrowserSource::BrowserSource(const std::string& uri, BrowserUri config,
       token_(options.token.empty() ? make_session_token() : options.token),
       web_(web_dir()),
       mapper_(options.X_WP_start, config_.mapping, config_.calibration) {
-  const bool tls = !config_.tls_cert.empty();
-  const std::string certificate = prepare_server_files(uri);
+  refuse_tls(uri);
   const bool v6 = config_.host.find(':') != std::string::npos;
-  const std::string listen = (v6 ? "[" + config_.host + "]" : config_.host) + ":" +
-                             std::to_string(config_.port) + (tls ? "s" : "");
-  std::vector<const char*> opts = {"listening_ports",
-                                   listen.c_str(),
-                                   "num_threads",
-                                   kServerThreads,
-                                   "enable_directory_listing",
-                                   "no"};
-  if (tls) {
-    opts.insert(opts.end(), {"ssl_certificate", certificate.c_str()});
-  }
-  opts.push_back(nullptr);
+  const std::string listen =
+      (v6 ? "[" + config_.host + "]" : config_.host) + ":" + std::to_string(config_.port);
+  const char* opts[] = {"listening_ports",          listen.c_str(), "num_threads", kServerThreads,
+                        "enable_directory_listing", "no",           nullptr};
   mg_callbacks callbacks{};
-  context_ = mg_start(&callbacks, this, opts.data());
+  context_ = mg_start(&callbacks, this, opts);
   if (context_ == nullptr)
-    uri_error(uri, "cannot listen on " + listen +
-                       (tls ? " with TLS (a bad certificate or key, or no libssl.so?)" : "") + " (port in use?)");
+    uri_error(uri, "cannot listen on " + listen + " (port in use?)");
   mg_set_websocket_handler(context_, "/ws", &BrowserSource::on_ws_connect, nullptr,
                            &BrowserSource::on_ws_data, nullptr, this);
   mg_set_request_handler(context_, "/", &BrowserSource::on_request, this);
@@ -269,8 +257,8 @@ BrowserSource::BrowserSource(const std::string& uri, BrowserUri config,
   const int bound = mg_get_server_ports(context_, 1, ports) > 0 ? ports[0].port : config_.port;
   const std::string host_shown = v6 ? "[" + config_.host + "]" : config_.host;
   describe_ = "browser:" + host_shown + ":" + std::to_string(bound);
-  const std::string url = std::string(tls ? "https" : "http") + "://" + host_shown + ":" +
-                          std::to_string(bound) + "/?token=" + token_;
+  const std::string url =
+      "http://" + host_shown + ":" + std::to_string(bound) + "/?token=" + token_;
   const std::string line = "{\"url\": \"" + url + "\"}";
   if (options.announce) {
     options.announce(line);
@@ -280,37 +268,23 @@ BrowserSource::BrowserSource(const std::string& uri, BrowserUri config,
   }
 }
 
-// TLS: civetweb wants the key and the certificate in one PEM file; they are
-// joined into a private file (0600, in a fresh folder) removed at the end.
-std::string BrowserSource::prepare_server_files(const std::string& uri) {
+// TLS: Debian's civetweb 1.15 (bookworm, OpenSSL 3) starts an https
+// listener but its worker crashes on the first TLS connection (it calls a
+// NULL OpenSSL function pointer; checked with a 20-line civetweb server and
+// curl), so vdt refuses --tls instead of serving a listener that dies.
+// docs/hand.md gives the ways a headset reaches the page without it.
+void BrowserSource::refuse_tls(const std::string& uri) {
   if (config_.tls_cert.empty())
-    return "";
-  const std::string key = read_text_file(config_.tls_key);
-  const std::string cert = read_text_file(config_.tls_cert);
-  // (mg_init_library's result does not tell; a missing libssl.so makes mg_start fail.)
-  if (mg_check_feature(MG_FEATURES_SSL) == 0)
-    throw EnvironmentError("\"" + uri + "\": this civetweb is built without TLS");
-  mg_init_library(MG_FEATURES_SSL);
-  char pattern[] = "/tmp/vdt-tls-XXXXXX";
-  if (::mkdtemp(pattern) == nullptr)
-    uri_error(uri, "cannot create a folder for the TLS key");
-  pem_dir_ = pattern;
-  const fs::path pem = pem_dir_ / "server.pem";
-  std::ofstream out(pem, std::ios::binary);
-  fs::permissions(pem, fs::perms::owner_read | fs::perms::owner_write);
-  out << key << (key.empty() || key.back() == '\n' ? "" : "\n") << cert;
-  if (!out.flush())
-    uri_error(uri, "cannot write the joined TLS key and certificate");
-  return pem.string();
+    return;
+  throw EnvironmentError("\"" + uri +
+                         "\": --tls is not available: Debian's civetweb 1.15 crashes on TLS "
+                         "connections with OpenSSL 3 (docs/hand.md: use adb reverse or a TLS "
+                         "proxy for a headset)");
 }
 
 BrowserSource::~BrowserSource() {
   if (context_ != nullptr)
     mg_stop(context_);
-  if (!pem_dir_.empty()) {
-    std::error_code ignored;
-    fs::remove_all(pem_dir_, ignored);
-  }
 }
 
 std::optional<LiveSample> BrowserSource::next(double timeout_s) {
