@@ -45,29 +45,33 @@ CliRun run_vdt(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text_file(out), read_text_file(err)};
 }
 
-VdtProcess::VdtProcess(const std::vector<std::string>& args, const fs::path& dir,
-                       const std::string& name)
-    : out_(dir / (name + ".out")), err_(dir / (name + ".err")) {
+ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
+                           const fs::path& dir, const std::string& name, bool own_group)
+    : out_(dir / (name + ".out")), err_(dir / (name + ".err")), group_(own_group) {
   const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   pid_ = ::fork();
   if (pid_ == 0) {
+    if (own_group)
+      ::setpgid(0, 0);
     ::dup2(out, 1);
     ::dup2(err, 2);
-    std::vector<char*> argv{const_cast<char*>("vdt")};
+    std::vector<char*> argv{const_cast<char*>(program.c_str())};
     for (const std::string& a : args)
       argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    ::execv(VDT_CLI_PATH, argv.data());
+    ::execv(program.c_str(), argv.data());
     ::_exit(127);
   }
+  if (own_group)
+    ::setpgid(pid_, pid_);
   ::close(out);
   ::close(err);
 }
 
-VdtProcess::~VdtProcess() {
+ChildProcess::~ChildProcess() {
   if (pid_ > 0 && code_ < -1) {
-    ::kill(pid_, SIGKILL);
+    signal(SIGKILL);
     ::waitpid(pid_, nullptr, 0);
   }
 }
@@ -75,9 +79,11 @@ VdtProcess::~VdtProcess() {
 namespace {
 // How often a waiting test looks again.
 constexpr auto kPollInterval = std::chrono::milliseconds(10);
+// A browser's log can be long [bytes].
+constexpr size_t kMaxLogBytes = size_t{64} << 20;
 }  // namespace
 
-std::string VdtProcess::wait_for_stderr(const std::string& pattern, double seconds) {
+std::string ChildProcess::wait_for_stderr(const std::string& pattern, double seconds) {
   const std::regex re(pattern);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   do {
@@ -91,7 +97,7 @@ std::string VdtProcess::wait_for_stderr(const std::string& pattern, double secon
   return "";
 }
 
-std::string VdtProcess::wait_for_first_line(double seconds) {
+std::string ChildProcess::wait_for_first_line(double seconds) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   do {
     const std::string text = out();
@@ -103,24 +109,28 @@ std::string VdtProcess::wait_for_first_line(double seconds) {
   return "";
 }
 
-void VdtProcess::signal(int sig) {
-  ::kill(pid_, sig);
+void ChildProcess::signal(int sig) {
+  ::kill(group_ ? -pid_ : pid_, sig);
 }
 
-int VdtProcess::wait() {
+int ChildProcess::wait() {
   int status = 0;
   ::waitpid(pid_, &status, 0);
   code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return code_;
 }
 
-std::string VdtProcess::out() const {
-  return read_text_file(out_.string());
+std::string ChildProcess::out() const {
+  return read_text_file(out_.string(), kMaxLogBytes);
 }
 
-std::string VdtProcess::err() const {
-  return read_text_file(err_.string());
+std::string ChildProcess::err() const {
+  return read_text_file(err_.string(), kMaxLogBytes);
 }
+
+VdtProcess::VdtProcess(const std::vector<std::string>& args, const fs::path& dir,
+                       const std::string& name)
+    : ChildProcess(VDT_CLI_PATH, args, dir, name) {}
 
 Json box_json(const std::string& name, const Vector3d& size_mm, const Vector3d& position_mm,
               bool movable, double yaw_deg) {

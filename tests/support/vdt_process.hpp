@@ -1,6 +1,7 @@
 #pragma once
-// A vdt process running in the background for a test (a listener, an
-// emulator, a session to be signalled), with its stdout and stderr in files.
+// A child process running in the background for a test (a listener, an
+// emulator, a session to be signalled, a browser), with its stdout and stderr
+// in files that can be read while it runs.
 
 #include <sys/types.h>
 
@@ -10,17 +11,18 @@
 
 namespace vdt::test {
 
-/// Starts `vdt ARGS` (the build's vdt) at construction; kills it (SIGKILL)
-/// on destruction unless it has been waited for.
-class VdtProcess {
+/// Starts `program ARGS` at construction; kills it (SIGKILL, its group when it
+/// has one) on destruction unless it has been waited for.
+class ChildProcess {
  public:
   /// stdout and stderr go to DIR/NAME.out and DIR/NAME.err, which exist
-  /// before the child runs.
-  VdtProcess(const std::vector<std::string>& args, const std::filesystem::path& dir,
-             const std::string& name);
-  ~VdtProcess();
-  VdtProcess(const VdtProcess&) = delete;
-  VdtProcess& operator=(const VdtProcess&) = delete;
+  /// before the child runs. With `own_group` the child leads a process group
+  /// of its own, so that signal() reaches the helpers it starts (a browser's).
+  ChildProcess(const std::string& program, const std::vector<std::string>& args,
+               const std::filesystem::path& dir, const std::string& name, bool own_group = false);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
 
   /// Waits (at most `seconds`) until stderr matches the regular expression
   /// `pattern`; returns its first group (or the whole match), or "" after
@@ -29,7 +31,7 @@ class VdtProcess {
   /// Waits (at most `seconds`) for the first complete line of stdout; "" after
   /// adding a test failure.
   std::string wait_for_first_line(double seconds = 10);
-  /// Sends signal `sig`.
+  /// Sends signal `sig` (to the child's group when it has its own).
   void signal(int sig);
   /// Waits for the exit; the exit code (-1 when killed by a signal).
   int wait();
@@ -41,6 +43,14 @@ class VdtProcess {
   std::filesystem::path out_, err_;
   pid_t pid_ = -1;
   int code_ = -2;  // -2: not waited for
+  bool group_ = false;
+};
+
+/// The build's vdt as a child process.
+class VdtProcess : public ChildProcess {
+ public:
+  VdtProcess(const std::vector<std::string>& args, const std::filesystem::path& dir,
+             const std::string& name);
 };
 
 }  // namespace vdt::test
