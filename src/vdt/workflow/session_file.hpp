@@ -1,0 +1,49 @@
+#pragma once
+/// A teaching session in one file (`vdt-teach-session`, version 1,
+/// docs/gui.md "Session file"): the scene, the operator's samples so far, the
+/// program as it stands and the undo/redo history, so teaching can stop and
+/// go on another day. Written by save_session, read strictly (every field
+/// checked, unknown fields refused) by parse_session.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vdt/workflow/workspace.hpp"
+
+namespace vdt::workflow {
+
+/// The format's name and version in the file's "format" / "version".
+inline constexpr const char* kSessionFormat = "vdt-teach-session";
+inline constexpr int kSessionVersion = 1;
+
+/// What a session file holds.
+struct SessionFile {
+  nlohmann::json scene;                   ///< the scene in its file format (mm, deg)
+  std::string scene_path;                 ///< where the scene was read from (informative)
+  std::vector<hand::HandSample> history;  ///< the samples fed so far
+  Program program;                        ///< the program as it stands
+  std::vector<EditStep> undo;             ///< steps that can be undone, oldest first
+  std::vector<EditStep> redo;             ///< steps that can be redone, next last
+};
+
+/// The session file's text for `workspace` taught in the scene read from `scene_path`.
+std::string session_to_text(const TeachWorkspace& workspace, const std::string& scene_path);
+
+/// Reads a session file's text; `name` names it in messages. Throws
+/// InputError naming the file and the field (e.g. "undo[2].before.waypoints[0].q").
+SessionFile parse_session(const std::string& text, const std::string& name);
+
+/// Writes `workspace` to `path` atomically.
+void save_session(const std::string& path, const TeachWorkspace& workspace,
+                  const std::string& scene_path);
+/// Reads the file at `path` (parse_session).
+SessionFile load_session(const std::string& path);
+
+/// A workspace in the session's scene with its history fed again, its
+/// program frozen and its undo history. Throws InputError for a bad scene.
+std::unique_ptr<TeachWorkspace> open_session(const SessionFile& file, const TeachOptions& options,
+                                             const std::string& name);
+
+}  // namespace vdt::workflow

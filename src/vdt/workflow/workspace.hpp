@@ -1,0 +1,99 @@
+#pragma once
+/// A teaching workspace: a teaching session fed with the operator's samples
+/// (kept, so a taught segment can be undone by replaying the history up to
+/// it), the program as it stands (the session's while recording, a frozen
+/// copy after Stop), the edits of that program, and one undo/redo history
+/// over both. The window is a client of this class; so are tests, without a
+/// window. Lengths [m], angles [rad], time [s].
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vdt/teach/session.hpp"
+#include "vdt/workflow/edit.hpp"
+
+namespace vdt::workflow {
+
+/// A teaching session, its history and the edits of its program.
+class TeachWorkspace {
+ public:
+  /// Teaches in `scene` with `robot` (copies).
+  TeachWorkspace(Scene scene, RobotModel robot, TeachOptions options);
+
+  /// Feeds one sample to the session and keeps it. While recording, a taught
+  /// segment begins where the robot's hand becomes bound and where a gripper
+  /// event is recorded; it ends at the next such point, when the hand is let
+  /// go, at stop() and before any edit, undo or redo. Each segment that
+  /// recorded something is one undo step.
+  void step(const hand::HandSample& sample);
+
+  const TeachSession& session() const { return *session_; }
+  const Scene& scene() const { return scene_; }
+  const RobotModel& robot() const { return robot_; }
+  const TeachOptions& options() const { return options_; }
+  /// Samples fed to the present session, from its start.
+  const std::vector<hand::HandSample>& history() const { return history_; }
+
+  /// Recording: program() is the session's; stop() freezes a copy (ending
+  /// the open segment), record() goes back to the session's program.
+  bool recording() const { return !frozen_; }
+  void record();
+  void stop();
+  /// The program as it stands.
+  const Program& program() const { return frozen_ ? *frozen_ : session_->program(); }
+  /// Replaces the program by `program`, frozen (an opened or refined one);
+  /// not an undo step.
+  void freeze(Program program) { frozen_ = std::move(program); }
+
+  /// The edits (edit.hpp) of program(); an edit while recording first stops
+  /// (the edited program is then frozen). Each done edit is one undo step.
+  EditResult delete_waypoint(int index);
+  EditResult set_waypoint_pose(int index, const Pose5& pose);
+  /// Inserts the robot's present joints and opening after waypoint `after`.
+  EditResult insert_waypoint(int after);
+  EditResult move_event(int event, int waypoint);
+  EditResult set_motion(int index, Motion motion);
+
+  /// Takes back the last step: an edit restores the program before it; a
+  /// taught segment restarts the session on the history before it (the
+  /// objects it moved go back, recording resumes). Returns the step, or null
+  /// when there is none.
+  const EditStep* undo();
+  /// Does the last undone step again (a segment's samples are fed again).
+  const EditStep* redo();
+  const EditHistory& edits() const { return edits_; }
+
+  /// Restores a saved state: the history fed to a fresh session, the
+  /// program (frozen when given) and the undo history.
+  void restore(std::vector<hand::HandSample> history, std::optional<Program> frozen,
+               std::vector<EditStep> undo, std::vector<EditStep> redo);
+  /// The frozen program, if any.
+  const std::optional<Program>& frozen() const { return frozen_; }
+  /// Starts over: a fresh session, no history, no program, no steps.
+  void reset();
+
+ private:
+  void feed(const hand::HandSample& sample);
+  void open_segment(size_t start);
+  void close_segment(size_t end);
+  void refeed(size_t keep);
+  EditResult apply(EditKind kind, std::string description, const EditResult& result,
+                   Program edited);
+  const Program& editable();
+
+  Scene scene_;
+  RobotModel robot_;
+  TeachOptions options_;
+  std::unique_ptr<TeachSession> session_;
+  std::vector<hand::HandSample> history_;
+  std::optional<Program> frozen_;
+  EditHistory edits_;
+  EditChecker checker_;
+  std::optional<size_t> segment_start_;  // history index of the open segment's first sample
+  size_t segment_size_ = 0;              // waypoints + events when it opened
+  bool replaying_ = false;               // re-feeding: no segments are recorded
+};
+
+}  // namespace vdt::workflow
