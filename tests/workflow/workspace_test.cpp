@@ -196,6 +196,16 @@ TEST_F(WorkspaceTest, ASavedSessionOpensWithTheSameProgramAndHistory) {
             workflow::session_to_text(workspace_, "pillar.json"));
 }
 
+TEST(SessionFile, TheFuzzersSeedReads) {
+  // fuzz/seeds/session/small.json: the golden program with one step to undo.
+  const workflow::SessionFile f = workflow::load_session(
+      std::string(VDT_SOURCE_DATA_DIR) + "/../fuzz/seeds/session/small.json");
+  EXPECT_EQ(f.history.size(), 1u);
+  EXPECT_EQ(f.program.waypoints.size(), 7u);
+  ASSERT_EQ(f.undo.size(), 1u);
+  EXPECT_EQ(f.undo[0].kind, EditKind::DeleteWaypoint);
+}
+
 TEST(SessionFile, MalformedInputIsRefusedNamingTheField) {
   const auto refuses = [](const std::string& text, const std::string& field) {
     try {
