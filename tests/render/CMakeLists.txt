@@ -13,3 +13,8 @@ set_tests_properties(render.surfaceless_environment PROPERTIES
   TIMEOUT 600
   ENVIRONMENT "EGL_PLATFORM=surfaceless"
   ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
+
+# `vdt render --program` end to end (render_cli_test.cpp): the program is built
+# and saved with vdt::program, then vdt runs as a subprocess.
+target_link_libraries(test_render PRIVATE vdt::program)
+add_dependencies(test_render vdt)

@@ -309,8 +309,34 @@ std::string with_defines(const char* source, const std::vector<const char*>& nam
 
 }  // namespace
 
+// The key light's frame for one picture.
+struct LightFrame {
+  Eigen::Matrix4d light_matrix = Eigen::Matrix4d::Identity();  // W to the light's clip box
+  Eigen::Vector3d to_key_W = Eigen::Vector3d::UnitZ();         // towards the key light
+  double texel_world = 0.0;                                    // a shadow-map texel's size [m]
+  bool cast_shadows = false;
+};
+
 // All GL objects and per-frame scratch space of a Renderer.
 struct Renderer::Gpu {
+  // Construction, in order (see Renderer::Renderer).
+  void link_programs(bool soft_shadows);
+  void build_meshes();
+  void build_line_buffers();
+  void build_shadow_map(int shadow_map_size);
+  void create_targets(int msaa_samples);
+  // One picture, in order (see Renderer::render).
+  void collect_solids(const DrawList& list, const Eigen::Matrix4d& view);
+  void collect_lines(const DrawList& list);
+  void upload_and_reset_state();
+  void shadow_pass(const LightFrame& light);
+  void lit_pass(const DrawList& list, const Camera& camera, const Eigen::Matrix4f& view_proj_f,
+                const LightFrame& light, const RenderOptions& options);
+  void outline_pass(const Eigen::Matrix4f& view_proj_f, int width, int height,
+                    const RenderOptions& options);
+  void line_and_translucent_pass(const DrawList& list, const Eigen::Matrix4f& view_proj_f,
+                                 int width, int height);
+
   // Programs and their uniform locations.
   GLuint lit_program = 0;    // solids
   GLuint table_program = 0;  // the table: the lit program with VDT_TABLE
@@ -420,32 +446,12 @@ struct Renderer::Gpu {
   }
 };
 
-Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
-  // A current context of at least OpenGL 3.3 is needed.
-  const char* version = nullptr;
-  if (internal::has_current_gl_context()) {
-    version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  }
-  if (version == nullptr) {
-    throw std::runtime_error("Renderer: no current OpenGL context");
-  }
-  if (epoxy_gl_version() < 33 || epoxy_is_desktop_gl() == 0) {
-    throw std::runtime_error(std::string("Renderer: needs desktop OpenGL 3.3, context is ") +
-                             version);
-  }
-  if (!options_.light_direction_W.allFinite() || !(options_.light_direction_W.norm() > 0.0)) {
-    std::ostringstream message;
-    message << "Renderer: light_direction_W must be finite and non-zero, got ("
-            << options_.light_direction_W.transpose() << ")";
-    throw std::invalid_argument(message.str());
-  }
-  // GL objects exist (and are deleted by ~Gpu) only past the checks above.
-  gpu_ = std::make_unique<Gpu>();
-  Gpu& gpu = *gpu_;
-
+// The GL programs and their uniforms.
+void Renderer::Gpu::link_programs(bool soft_shadows) {
+  Gpu& gpu = *this;
   // Programs: the lit fragment shader in two variants (solids, the table).
   std::vector<const char*> lit_defines;
-  if (options_.soft_shadows) {
+  if (soft_shadows) {
     lit_defines.push_back("VDT_SOFT_SHADOWS");
   }
   gpu.lit_program =
@@ -470,7 +476,11 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   gpu.outline_color = glGetUniformLocation(gpu.outline_program, "u_color");
   gpu.line_view_proj = glGetUniformLocation(gpu.line_program, "u_view_proj");
   gpu.line_viewport = glGetUniformLocation(gpu.line_program, "u_viewport_px");
+}
 
+// The unit meshes and the solids' vertex array with its instance buffer.
+void Renderer::Gpu::build_meshes() {
+  Gpu& gpu = *this;
   // Unit meshes, all in one vertex and one index buffer.
   std::vector<Vertex> vertices;
   std::vector<GLuint> indices;
@@ -509,7 +519,11 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
     glVertexAttribDivisor(location, 1);
   }
   gpu.bind_instances(0);
+}
 
+// The lines' vertex array and instance buffer.
+void Renderer::Gpu::build_line_buffers() {
+  Gpu& gpu = *this;
   // Lines: a 4-corner strip per segment, instanced.
   glGenVertexArrays(1, &gpu.line_vao);
   glBindVertexArray(gpu.line_vao);
@@ -536,14 +550,18 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
     glVertexAttribDivisor(location, 1);
   }
   glBindVertexArray(0);
+}
 
+// The key light's shadow map and its framebuffer.
+void Renderer::Gpu::build_shadow_map(int shadow_map_size) {
+  Gpu& gpu = *this;
   // Shadow map: depth texture compared in the shader (sampler2DShadow, the
   // linear filter giving 2 x 2 PCF a tap). 16 bits are plenty over the light
   // box (a few hundredths of a millimetre) and halve the bytes a lookup pulls
   // through the cache, which is what a software rasteriser's frame time
   // follows. The map's edge is always empty (the box has a margin), so
   // clamping to it reads "lit" beyond the map. A 1 x 1 map when shadows are off.
-  gpu.shadow_size = std::max(1, options_.shadow_map_size);
+  gpu.shadow_size = std::max(1, shadow_map_size);
   glGenTextures(1, &gpu.shadow_texture);
   glBindTexture(GL_TEXTURE_2D, gpu.shadow_texture);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT16, gpu.shadow_size, gpu.shadow_size, 0,
@@ -565,16 +583,50 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   if (shadow_status != GL_FRAMEBUFFER_COMPLETE) {
     throw std::runtime_error("OpenGL: shadow framebuffer incomplete");
   }
+}
 
+// The offscreen target's objects (storage comes with the first image size).
+void Renderer::Gpu::create_targets(int msaa_samples) {
+  Gpu& gpu = *this;
   // Offscreen target objects; storage comes with the first image size.
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  gpu.samples = options_.msaa_samples <= 1 ? 0 : std::min(options_.msaa_samples, max_samples);
+  gpu.samples = msaa_samples <= 1 ? 0 : std::min(msaa_samples, max_samples);
   glGenFramebuffers(1, &gpu.draw_fbo);
   glGenFramebuffers(1, &gpu.resolve_fbo);
   glGenRenderbuffers(1, &gpu.draw_color);
   glGenRenderbuffers(1, &gpu.draw_depth);
   glGenRenderbuffers(1, &gpu.resolve_color);
+}
+
+Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
+  // A current context of at least OpenGL 3.3 is needed.
+  const char* version = nullptr;
+  if (internal::has_current_gl_context()) {
+    version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  }
+  if (version == nullptr) {
+    throw std::runtime_error("Renderer: no current OpenGL context");
+  }
+  if (epoxy_gl_version() < 33 || epoxy_is_desktop_gl() == 0) {
+    throw std::runtime_error(std::string("Renderer: needs desktop OpenGL 3.3, context is ") +
+                             version);
+  }
+  if (!options_.light_direction_W.allFinite() || !(options_.light_direction_W.norm() > 0.0)) {
+    std::ostringstream message;
+    message << "Renderer: light_direction_W must be finite and non-zero, got ("
+            << options_.light_direction_W.transpose() << ")";
+    throw std::invalid_argument(message.str());
+  }
+  // GL objects exist (and are deleted by ~Gpu) only past the checks above.
+  gpu_ = std::make_unique<Gpu>();
+  Gpu& gpu = *gpu_;
+
+  gpu.link_programs(options_.soft_shadows);
+  gpu.build_meshes();
+  gpu.build_line_buffers();
+  gpu.build_shadow_map(options_.shadow_map_size);
+  gpu.create_targets(options_.msaa_samples);
   check_gl("Renderer construction");
 }
 
@@ -584,25 +636,58 @@ void Renderer::render(const DrawList& list, const Camera& camera, int width, int
   render(list, camera, Viewport{0, 0, width, height});
 }
 
-void Renderer::render(const DrawList& list, const Camera& camera, const Viewport& viewport,
-                      bool clear) {
-  const int width = viewport.width;
-  const int height = viewport.height;
-  if (width <= 0 || height <= 0) {
-    throw std::invalid_argument("Renderer: image size must be positive, got " +
-                                std::to_string(width) + " x " + std::to_string(height));
-  }
-  if (viewport.x < 0 || viewport.y < 0) {
-    throw std::invalid_argument("Renderer: viewport origin must not be negative, got (" +
-                                std::to_string(viewport.x) + ", " + std::to_string(viewport.y) +
-                                ")");
-  }
-  Gpu& gpu = *gpu_;
-  // Camera matrices (these throw for a bad camera before any GL state changes).
-  const Eigen::Matrix4d view_proj =
-      camera.projection_matrix(static_cast<double>(width) / height) * camera.view_matrix();
-  const Eigen::Matrix4d view = camera.view_matrix();
+namespace {
 
+// The key light's frame: an ortho box around the opaque solids and their
+// shadows on the table (the corners pushed along the light down to z = 0).
+LightFrame key_light_frame(const DrawList& list, const RenderOptions& options, int shadow_size) {
+  LightFrame frame;
+  const Eigen::Vector3d light_W = options.light_direction_W.normalized();
+  frame.to_key_W = -light_W;
+  Eigen::Vector3d light_x = light_W.unitOrthogonal();
+  Eigen::Vector3d light_y = light_W.cross(light_x);
+  Eigen::AlignedBox3d casters_W;
+  for (const Solid& solid : list.solids) {
+    if (!solid.color.translucent()) {
+      const Eigen::Vector3d half = 0.5 * solid.size;
+      for (int corner = 0; corner < 8; ++corner) {
+        casters_W.extend(solid.X_WG * Eigen::Vector3d((corner & 1) ? half.x() : -half.x(),
+                                                      (corner & 2) ? half.y() : -half.y(),
+                                                      (corner & 4) ? half.z() : -half.z()));
+      }
+    }
+  }
+  frame.cast_shadows = options.shadow_map_size > 0 && !casters_W.isEmpty();
+  if (frame.cast_shadows) {
+    Eigen::AlignedBox3d box_L;  // in (light_x, light_y, light_W) coordinates
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p_W =
+          casters_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
+      box_L.extend(Eigen::Vector3d(p_W.dot(light_x), p_W.dot(light_y), p_W.dot(light_W)));
+      if (light_W.z() < -1e-6 && p_W.z() > 0.0) {
+        const Eigen::Vector3d q_W = p_W + (-p_W.z() / light_W.z()) * light_W;
+        box_L.extend(Eigen::Vector3d(q_W.dot(light_x), q_W.dot(light_y), q_W.dot(light_W)));
+      }
+    }
+    // A little margin so PCF taps at the edges stay inside.
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.02 + 0.02 * box_L.diagonal().norm());
+    box_L.extend(box_L.min() - margin);
+    box_L.extend(box_L.max() + margin);
+    const Eigen::Vector3d scale = 2.0 * box_L.diagonal().cwiseInverse();
+    const Eigen::Vector3d offset = -(box_L.min().cwiseProduct(scale)) - Eigen::Vector3d::Ones();
+    frame.light_matrix.row(0) << scale.x() * light_x.transpose(), offset.x();
+    frame.light_matrix.row(1) << scale.y() * light_y.transpose(), offset.y();
+    frame.light_matrix.row(2) << scale.z() * light_W.transpose(), offset.z();
+    frame.texel_world = std::max(box_L.diagonal().x(), box_L.diagonal().y()) / shadow_size;
+  }
+  return frame;
+}
+
+}  // namespace
+
+// This frame's solid instances, in runs (see the comment inside).
+void Renderer::Gpu::collect_solids(const DrawList& list, const Eigen::Matrix4d& view) {
+  Gpu& gpu = *this;
   // Sort the solids into runs: opaque ones front to back (so depth testing
   // skips the shading of what nearer ones hide; consecutive solids of one
   // mesh share a draw call), highlighted per mesh (drawn again for the
@@ -667,7 +752,11 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     const Solid& solid = list.solids[i];
     gpu.instances.push_back(make_instance(solid.X_WG, solid.size, solid.color));
   }
+}
 
+// This frame's line instances.
+void Renderer::Gpu::collect_lines(const DrawList& list) {
+  Gpu& gpu = *this;
   // Lines: opaque ones first, then translucent ones.
   gpu.line_instances.clear();
   for (const bool translucent : {false, true}) {
@@ -691,18 +780,11 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
       gpu.opaque_lines = static_cast<int>(gpu.line_instances.size());
     }
   }
+}
 
-  // Remember the caller's framebuffer and viewport.
-  GLint caller_framebuffer = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &caller_framebuffer);
-  GLint caller_read_framebuffer = 0;
-  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &caller_read_framebuffer);
-  GLint caller_viewport[4] = {0, 0, 0, 0};
-  glGetIntegerv(GL_VIEWPORT, caller_viewport);
-  GLint caller_scissor[4] = {0, 0, 0, 0};
-  glGetIntegerv(GL_SCISSOR_BOX, caller_scissor);
-  const GLboolean caller_scissor_test = glIsEnabled(GL_SCISSOR_TEST);
-
+// The instances to the GPU and the fixed state the passes rely on.
+void Renderer::Gpu::upload_and_reset_state() {
+  Gpu& gpu = *this;
   // Upload this frame's instances (the buffers grow only when too small).
   glBindVertexArray(gpu.solid_vao);
   upload(gpu.instance_vbo, gpu.instance_capacity, gpu.instances);
@@ -720,57 +802,18 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
+}
 
-  // Key light frame: ortho box around the opaque solids and their shadows on
-  // the table (the corners pushed along the light down to z = 0).
-  const Eigen::Vector3d light_W = options_.light_direction_W.normalized();
-  const Eigen::Vector3d to_key_W = -light_W;
-  Eigen::Vector3d light_x = light_W.unitOrthogonal();
-  Eigen::Vector3d light_y = light_W.cross(light_x);
-  Eigen::AlignedBox3d casters_W;
-  for (const Solid& solid : list.solids) {
-    if (!solid.color.translucent()) {
-      const Eigen::Vector3d half = 0.5 * solid.size;
-      for (int corner = 0; corner < 8; ++corner) {
-        casters_W.extend(solid.X_WG * Eigen::Vector3d((corner & 1) ? half.x() : -half.x(),
-                                                      (corner & 2) ? half.y() : -half.y(),
-                                                      (corner & 4) ? half.z() : -half.z()));
-      }
-    }
-  }
-  Eigen::Matrix4d light_matrix = Eigen::Matrix4d::Identity();
-  double texel_world = 0.0;
-  const bool cast_shadows = options_.shadow_map_size > 0 && !casters_W.isEmpty();
-  if (cast_shadows) {
-    Eigen::AlignedBox3d box_L;  // in (light_x, light_y, light_W) coordinates
-    for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d p_W =
-          casters_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
-      box_L.extend(Eigen::Vector3d(p_W.dot(light_x), p_W.dot(light_y), p_W.dot(light_W)));
-      if (light_W.z() < -1e-6 && p_W.z() > 0.0) {
-        const Eigen::Vector3d q_W = p_W + (-p_W.z() / light_W.z()) * light_W;
-        box_L.extend(Eigen::Vector3d(q_W.dot(light_x), q_W.dot(light_y), q_W.dot(light_W)));
-      }
-    }
-    // A little margin so PCF taps at the edges stay inside.
-    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.02 + 0.02 * box_L.diagonal().norm());
-    box_L.extend(box_L.min() - margin);
-    box_L.extend(box_L.max() + margin);
-    const Eigen::Vector3d scale = 2.0 * box_L.diagonal().cwiseInverse();
-    const Eigen::Vector3d offset = -(box_L.min().cwiseProduct(scale)) - Eigen::Vector3d::Ones();
-    light_matrix.row(0) << scale.x() * light_x.transpose(), offset.x();
-    light_matrix.row(1) << scale.y() * light_y.transpose(), offset.y();
-    light_matrix.row(2) << scale.z() * light_W.transpose(), offset.z();
-    texel_world = std::max(box_L.diagonal().x(), box_L.diagonal().y()) / gpu.shadow_size;
-  }
-
+// Pass 1.
+void Renderer::Gpu::shadow_pass(const LightFrame& light) {
+  Gpu& gpu = *this;
   // Pass 1: the key light's depth map from the opaque solids.
   glBindFramebuffer(GL_FRAMEBUFFER, gpu.shadow_fbo);
   glViewport(0, 0, gpu.shadow_size, gpu.shadow_size);
   glClear(GL_DEPTH_BUFFER_BIT);
-  if (cast_shadows) {
+  if (light.cast_shadows) {
     glUseProgram(gpu.shadow_program);
-    const Eigen::Matrix4f light_f = to_float(light_matrix);
+    const Eigen::Matrix4f light_f = to_float(light.light_matrix);
     glUniformMatrix4fv(gpu.shadow_light_matrix, 1, GL_FALSE, light_f.data());
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.5f, 2.0f);
@@ -779,27 +822,18 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
+}
 
-  // Pass 2: the caller's framebuffer, cleared to the background.
-  // The clear is kept to the viewport by the scissor box; the rest of the
-  // framebuffer (a GUI's panels, say) is left as it is.
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(caller_framebuffer));
-  glViewport(viewport.x, viewport.y, width, height);
-  if (clear) {
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(viewport.x, viewport.y, width, height);
-    const Rgba& background = options_.background;
-    glClearColor(background.r, background.g, background.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_SCISSOR_TEST);
-  }
-
+// Lit solids and the table.
+void Renderer::Gpu::lit_pass(const DrawList& list, const Camera& camera,
+                             const Eigen::Matrix4f& view_proj_f, const LightFrame& light,
+                             const RenderOptions& options) {
+  Gpu& gpu = *this;
   // Lit solids and the table.
-  const Eigen::Matrix4f view_proj_f = to_float(view_proj);
-  const Eigen::Matrix4f light_f = to_float(light_matrix);
+  const Eigen::Matrix4f light_f = to_float(light.light_matrix);
   const Eigen::Vector3f eye_f = camera.eye.cast<float>();
-  const Eigen::Vector3f to_key_f = to_key_W.cast<float>();
-  Eigen::Vector3d to_fill_W(-to_key_W.x(), -to_key_W.y(), 0.5);
+  const Eigen::Vector3f to_key_f = light.to_key_W.cast<float>();
+  Eigen::Vector3d to_fill_W(-light.to_key_W.x(), -light.to_key_W.y(), 0.5);
   to_fill_W.normalize();
   const Eigen::Vector3f to_fill_f = to_fill_W.cast<float>();
   const auto set_lighting = [&](GLuint program, const LitUniforms& u) {
@@ -808,13 +842,13 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     glUniform3fv(u.eye, 1, eye_f.data());
     glUniform3fv(u.to_key, 1, to_key_f.data());
     glUniform3fv(u.to_fill, 1, to_fill_f.data());
-    glUniform1f(u.key, options_.key_strength);
-    glUniform1f(u.fill, options_.fill_strength);
-    glUniform1f(u.ambient, options_.ambient_strength);
+    glUniform1f(u.key, options.key_strength);
+    glUniform1f(u.fill, options.fill_strength);
+    glUniform1f(u.ambient, options.ambient_strength);
     glUniformMatrix4fv(u.light_matrix, 1, GL_FALSE, light_f.data());
     glUniform1i(u.shadow_map, 0);
     glUniform2f(u.shadow_texel, 1.0f / gpu.shadow_size, 1.0f / gpu.shadow_size);
-    glUniform1f(u.normal_offset, static_cast<float>(1.5 * texel_world));
+    glUniform1f(u.normal_offset, static_cast<float>(1.5 * light.texel_world));
   };
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, gpu.shadow_texture);
@@ -835,18 +869,23 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     gpu.draw(gpu.table_range);
     glEnable(GL_CULL_FACE);
   }
+}
 
+// Outlines of highlighted solids.
+void Renderer::Gpu::outline_pass(const Eigen::Matrix4f& view_proj_f, int width, int height,
+                                 const RenderOptions& options) {
+  Gpu& gpu = *this;
   // Outlines of highlighted solids: their back faces pushed outwards.
   bool any_highlight = false;
   for (const Range& range : gpu.highlighted) {
     any_highlight = any_highlight || range.count > 0;
   }
   if (any_highlight) {
-    const Rgba& color = options_.highlight_color;
+    const Rgba& color = options.highlight_color;
     glUseProgram(gpu.outline_program);
     glUniformMatrix4fv(gpu.outline_view_proj, 1, GL_FALSE, view_proj_f.data());
     glUniform2f(gpu.outline_viewport, static_cast<float>(width), static_cast<float>(height));
-    glUniform1f(gpu.outline_width, options_.highlight_width_px);
+    glUniform1f(gpu.outline_width, options.highlight_width_px);
     glUniform4f(gpu.outline_color, color.r, color.g, color.b, 1.0f);
     glCullFace(GL_FRONT);
     for (const Range& range : gpu.highlighted) {
@@ -854,7 +893,13 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     }
     glCullFace(GL_BACK);
   }
+}
 
+// Opaque lines, then translucent solids and lines.
+void Renderer::Gpu::line_and_translucent_pass(const DrawList& list,
+                                              const Eigen::Matrix4f& view_proj_f, int width,
+                                              int height) {
+  Gpu& gpu = *this;
   // Opaque lines.
   glUseProgram(gpu.line_program);
   glUniformMatrix4fv(gpu.line_view_proj, 1, GL_FALSE, view_proj_f.data());
@@ -906,6 +951,63 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, sizeof(LineInstance),
                           reinterpret_cast<const void*>(offsetof(LineInstance, width_px)));
   }
+}
+
+void Renderer::render(const DrawList& list, const Camera& camera, const Viewport& viewport,
+                      bool clear) {
+  const int width = viewport.width;
+  const int height = viewport.height;
+  if (width <= 0 || height <= 0) {
+    throw std::invalid_argument("Renderer: image size must be positive, got " +
+                                std::to_string(width) + " x " + std::to_string(height));
+  }
+  if (viewport.x < 0 || viewport.y < 0) {
+    throw std::invalid_argument("Renderer: viewport origin must not be negative, got (" +
+                                std::to_string(viewport.x) + ", " + std::to_string(viewport.y) +
+                                ")");
+  }
+  Gpu& gpu = *gpu_;
+  // Camera matrices (these throw for a bad camera before any GL state changes).
+  const Eigen::Matrix4d view_proj =
+      camera.projection_matrix(static_cast<double>(width) / height) * camera.view_matrix();
+  const Eigen::Matrix4d view = camera.view_matrix();
+
+  gpu.collect_solids(list, view);
+  gpu.collect_lines(list);
+
+  // Remember the caller's framebuffer and viewport.
+  GLint caller_framebuffer = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &caller_framebuffer);
+  GLint caller_read_framebuffer = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &caller_read_framebuffer);
+  GLint caller_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, caller_viewport);
+  GLint caller_scissor[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_SCISSOR_BOX, caller_scissor);
+  const GLboolean caller_scissor_test = glIsEnabled(GL_SCISSOR_TEST);
+
+  gpu.upload_and_reset_state();
+  const LightFrame light = key_light_frame(list, options_, gpu.shadow_size);
+  gpu.shadow_pass(light);
+
+  // Pass 2: the caller's framebuffer, cleared to the background.
+  // The clear is kept to the viewport by the scissor box; the rest of the
+  // framebuffer (a GUI's panels, say) is left as it is.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(caller_framebuffer));
+  glViewport(viewport.x, viewport.y, width, height);
+  if (clear) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(viewport.x, viewport.y, width, height);
+    const Rgba& background = options_.background;
+    glClearColor(background.r, background.g, background.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+  }
+
+  const Eigen::Matrix4f view_proj_f = to_float(view_proj);
+  gpu.lit_pass(list, camera, view_proj_f, light, options_);
+  gpu.outline_pass(view_proj_f, width, height, options_);
+  gpu.line_and_translucent_pass(list, view_proj_f, width, height);
 
   // Leave blending off, depth writes on, and the caller's framebuffers and viewport.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(caller_read_framebuffer));
