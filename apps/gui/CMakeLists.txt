@@ -27,6 +27,8 @@ add_library(vdt_gui
   program_replay.cpp
   gui_app.cpp
   panels.cpp
+  program_panel.cpp
+  commands.cpp
   ${imgui_backends})
 add_library(vdt::gui ALIAS vdt_gui)
 target_include_directories(vdt_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

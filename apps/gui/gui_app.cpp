@@ -23,6 +23,7 @@
 
 #include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
+#include "vdt/core/units.hpp"
 #include "vdt/render/renderer.hpp"
 
 namespace vdt::gui {
@@ -49,32 +50,13 @@ Modifiers modifiers_of(GLFWwindow* window) {
           down(GLFW_KEY_LEFT_ALT, GLFW_KEY_RIGHT_ALT)};
 }
 
-// The keys the view listens to, by GLFW code.
+// The keys the view listens to (kKeys), by GLFW code; the keypad's digits
+// are the digits.
 const char* key_name(int key) {
-  switch (key) {
-    case GLFW_KEY_SPACE:
-      return "space";
-    case GLFW_KEY_C:
-      return "c";
-    case GLFW_KEY_O:
-      return "o";
-    case GLFW_KEY_H:
-      return "h";
-    case GLFW_KEY_1:
-    case GLFW_KEY_KP_1:
-      return "1";
-    case GLFW_KEY_2:
-    case GLFW_KEY_KP_2:
-      return "2";
-    case GLFW_KEY_3:
-    case GLFW_KEY_KP_3:
-      return "3";
-    case GLFW_KEY_4:
-    case GLFW_KEY_KP_4:
-      return "4";
-    default:
-      return nullptr;
-  }
+  if (key >= GLFW_KEY_KP_0 && key <= GLFW_KEY_KP_9)
+    key = GLFW_KEY_0 + (key - GLFW_KEY_KP_0);
+  const KeySpec* k = find_key(key);
+  return k ? k->name : nullptr;
 }
 
 // Mesa's DRI drivers leave allocations behind when glfwTerminate unloads them
@@ -228,12 +210,18 @@ void GuiApp::install_callbacks() {
       return;
     if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS)
       glfwSetWindowShouldClose(w, GLFW_TRUE);
+    const bool typing = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard;
+    // Ctrl+Z / Ctrl+Y: undo / redo (not while typing: the field's own).
+    if (action == GLFW_PRESS && !typing && modifiers_of(w).ctrl &&
+        (key == GLFW_KEY_Z || key == GLFW_KEY_Y)) {
+      app_of(w).execute({key == GLFW_KEY_Z ? "undo" : "redo"});
+      return;
+    }
     const char* name = key_name(key);
     if (!name)
       return;
     const bool down = action == GLFW_PRESS;
     // Typing in a text field is not teaching; releasing Space always ends the grasp.
-    const bool typing = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureKeyboard;
     if (typing && !(key == GLFW_KEY_SPACE && !down))
       return;
     app_of(w).on_key(name, down);
@@ -353,7 +341,7 @@ void GuiApp::apply_script_events() {
         input_.turn_world(e.axis_W, e.angle);
         break;
       case ScriptEventKind::Command:
-        execute({e.command, e.path, e.format, e.tolerance_mm, e.tolerance_deg});
+        execute(Command::from_script(e));
         break;
       case ScriptEventKind::Quit:
         quit_ = true;
@@ -405,6 +393,7 @@ void GuiApp::make_sample() {
 }
 
 void GuiApp::start_replay() {
+  replay_marks_t_ = -1;
   replay_ = std::make_unique<ProgramReplay>(controller_->program(), controller_->program_scene(),
                                             controller_->program_robot());
   ui_.show_replay = true;
@@ -418,115 +407,45 @@ void GuiApp::show_replay_at(double t) {
   ui_.show_replay = true;
 }
 
-void GuiApp::execute(const Command& c) {
-  try {
-    const auto need_path = [&] {
-      if (c.path.empty())
-        throw InputError({"", 0, "path"}, "command \"" + c.name + "\" needs a file path");
-    };
-    std::string status;
-    if (c.name == "record") {
-      controller_->record();
-      status = "recording (the session records while the robot is bound)";
-    } else if (c.name == "stop") {
-      controller_->stop();
-      status = "stopped: " + std::to_string(controller_->program().waypoints.size()) +
-               " waypoints frozen";
-    } else if (c.name == "undo") {
-      const auto s = controller_->undo_last_segment();
-      if (!s)
-        throw InputError({"", 0, "undo"}, "nothing to undo: no recorded segment");
-      if (s->t > 0 && s->valid)
-        input_.set_palm(s->X_WP);
-      status = "undone: back to " + std::to_string(controller_->program().waypoints.size()) +
-               " waypoints";
-    } else if (c.name == "refine") {
-      RefineOptions o;
-      o.tolerance_m = mm_to_m(c.tolerance_mm);
-      o.tolerance_rad = deg_to_rad(c.tolerance_deg);
-      refine_result_ = controller_->refine(o);
-      status = "refined: " + std::to_string(refine_result_->points_before) + " -> " +
-               std::to_string(refine_result_->points_after) + " waypoints (program frozen)";
-    } else if (c.name == "verify") {
-      report_ = controller_->verify();
-      start_replay();
-      size_t goals_not_met = 0;
-      for (const GoalResult& g : report_->goals)
-        goals_not_met += !g.met;
-      status = report_->ok()
-                   ? "verify: ok"
-                   : "verify: " + std::to_string(report_->problems.size()) + " problem(s), " +
-                         std::to_string(goals_not_met) + " goal(s) not met";
-      if (!report_->ok())
-        ui_.status_error = true;
-    } else if (c.name == "save_program") {
-      need_path();
-      controller_->save_program(c.path);
-      status = "saved " + c.path;
-    } else if (c.name == "load_program") {
-      need_path();
-      controller_->load_program(c.path);
-      report_.reset();
-      start_replay();
-      status = "loaded " + c.path + " (frozen; replay shown)";
-    } else if (c.name == "export") {
-      need_path();
-      const ExportResult r =
-          controller_->export_to(c.path, parse_export_format(c.format, "format"));
-      if (!r.ok())
-        throw InputError({"", 0, "waypoints[" + std::to_string(r.failed_waypoint) + "]"},
-                         r.failure);
-      status = "exported " + c.path + (r.meta.empty() ? "" : " (+ .meta.json)");
-    } else if (c.name == "trace_start") {
-      need_path();
-      controller_->start_trace(c.path, trace_source());
-      status = "recording the input to " + c.path;
-    } else if (c.name == "trace_stop") {
-      controller_->stop_trace();
-      status = "trace closed";
-    } else if (c.name == "play_trace") {
-      need_path();
-      controller_->play_trace(c.path);
-      trace_clock_ = controller_->trace_start_time() - kFramePeriod;
-      ui_.show_replay = false;
-      status = "playing " + c.path;
-    } else if (c.name == "screenshot") {
-      need_path();
-      pending_screenshot_ = c.path;
-      status = "screenshot " + c.path;
-    } else if (c.name == "replay") {
-      start_replay();
-      status = "replaying the program";
-    } else if (c.name == "live") {
-      ui_.show_replay = false;
-      status = "live view";
-    } else if (c.name == "open_scene") {
-      need_path();
-      controller_->open_scene(c.path);
-      replay_.reset();
-      report_.reset();
-      refine_result_.reset();
-      ui_.show_replay = false;
-      input_.set_palm(palm_on_robot_hand(controller_->session()));
-      viz::build_draw_list(controller_->session(), viz_, list_);
-      frame_box_W_ = list_.bounds();
-      set_view(render::CameraView::kIso);
-      status = "opened " + c.path;
-    } else if (c.name == "save_scene") {
-      need_path();
-      controller_->save_scene(c.path);
-      status = "saved " + c.path;
-    } else {
-      throw InputError({"", 0, "command"}, "unknown command \"" + c.name + "\"");
-    }
-    if (!(c.name == "verify" && report_ && !report_->ok()))
-      ui_.status_error = false;
-    ui_.status = status;
-  } catch (const std::exception& e) {
-    ui_.status = c.name + ": " + e.what();
-    ui_.status_error = true;
+void GuiApp::after_restart() {
+  replay_.reset();
+  report_.reset();
+  refine_result_.reset();
+  ui_.show_replay = false;
+  ui_.selected = -1;
+  input_.set_palm(palm_on_robot_hand(controller_->session()));
+  viz::build_draw_list(controller_->session(), viz_, list_);
+  frame_box_W_ = list_.bounds();
+  set_view(render::CameraView::kIso);
+}
+
+void GuiApp::refresh_replay() {
+  if (controller_->program().waypoints.empty()) {
+    replay_.reset();
+    ui_.show_replay = false;
+    return;
   }
-  std::fprintf(stderr, "vdt gui: frame %ld: %s\n", frame_, ui_.status.c_str());
+  const double t = replay_ ? replay_->time() : controller_->program().waypoints.front().t;
+  const bool shown = ui_.show_replay;
+  start_replay();
+  replay_->seek(t);
+  ui_.show_replay = shown;
+}
+
+void GuiApp::select_waypoint(int index) {
+  const Program& p = controller_->program();
+  if (index < 0 || index >= static_cast<int>(p.waypoints.size())) {
+    ui_.selected = -1;
+    return;
+  }
+  ui_.selected = index;
+  ui_.scroll_to_selected = true;
+  const Waypoint& w = p.waypoints[index];
+  for (int i = 0; i < 3; ++i)
+    ui_.edit_position_mm[i] = static_cast<float>(m_to_mm(w.pose.p_WT[i]));
+  ui_.edit_pitch_deg = static_cast<float>(rad_to_deg(w.pose.pitch));
+  ui_.edit_roll_deg = static_cast<float>(rad_to_deg(w.pose.roll));
+  show_replay_at(w.t);
 }
 
 void GuiApp::draw_view(int fb_width, int fb_height) {
@@ -539,6 +458,16 @@ void GuiApp::draw_view(int fb_width, int fb_height) {
     state.finger_travel = at.finger_travel;
     state.X_WO = replay_->X_WO();
     state.held = at.held;
+    // The collisions then, found again only when the time moved.
+    if (replay_marks_t_ != replay_->time()) {
+      replay_marks_ = viz::penetrations_at(replay_->robot(), replay_->scene(), at.q,
+                                           at.finger_travel, replay_->X_WO(), at.held);
+      replay_pairs_.clear();
+      for (const viz::ContactMark& m : replay_marks_)
+        replay_pairs_.push_back(m.pair);
+      replay_marks_t_ = replay_->time();
+    }
+    state.contacts = replay_pairs_;
     viz::build_draw_list(replay_->robot(), replay_->scene(), state, viz_, replay_frames_, list_);
   } else {
     viz::build_draw_list(controller_->session(), viz_, list_);
@@ -582,40 +511,7 @@ int GuiApp::run() {
     if (replay_)
       replay_->advance(kFramePeriod);
 
-    // Panels, then the view, then the panels over it.
-    int fb_width = 0, fb_height = 0;
-    glfwGetFramebufferSize(window_, &fb_width, &fb_height);
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
-    if (!options_.hide_panels)
-      draw_panels(*this);
-    ImGui::Render();
-    if (fb_width > 0 && fb_height > 0) {
-      // One clear of the whole window to the view's background (llvmpipe
-      // clears a whole framebuffer for free, a rectangle by drawing it); the
-      // sidebar draws its own background over its part.
-      const render::Rgba& background = renderer_->options().background;
-      glClearColor(background.r, background.g, background.b, 1.0f);
-      glClearDepth(1.0);
-      glDisable(GL_SCISSOR_TEST);
-      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      draw_view(fb_width, fb_height);
-      glViewport(0, 0, fb_width, fb_height);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      const bool last = quit_ || (options_.frames > 0 && frame_ + 1 == options_.frames);
-      if (last && !options_.screenshot.empty())
-        write_screenshot(options_.screenshot, fb_width, fb_height);
-      if (!pending_screenshot_.empty()) {
-        try {
-          write_screenshot(pending_screenshot_, fb_width, fb_height);
-        } catch (const std::exception& e) {
-          ui_.status = std::string("screenshot: ") + e.what();
-          ui_.status_error = true;
-        }
-        pending_screenshot_.clear();
-      }
-    }
+    draw_frame();
     glfwSwapBuffers(window_);
     if (live_)
       live_->frame_shown(hand::LiveClock::now());
@@ -630,38 +526,76 @@ int GuiApp::run() {
       fps_ = (frame_ - 1) / seconds;
   }
   controller_->stop_trace();
-
   if (!options_.save_program.empty())
     controller_->save_program(options_.save_program);
-  if (options_.report_fps) {
-    const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const TeachCounters& counters = controller_->session().counters();
-    const int rejected_goals = counters.out_of_reach + counters.joint_limit + counters.contact;
-    nlohmann::ordered_json out = {{"frames", frame_},
-                                  {"mean_fps", std::round(fps_ * 100) / 100},
-                                  {"width", options_.width},
-                                  {"height", options_.height},
-                                  {"scene", options_.scene},
-                                  {"gl_renderer", gl_renderer ? gl_renderer : ""},
-                                  {"samples", controller_->session().counters().samples},
-                                  {"rejected_goals", rejected_goals},
-                                  {"waypoints", controller_->program().waypoints.size()}};
-    if (live_) {
-      // The live input's figures (the sidebar's), latencies in ms.
-      const LiveStatus st = live_->status();
-      const auto ms = [](double s) { return std::round(s * 1e6) / 1e3; };
-      out["live"] = {
-          {"source", st.source},
-          {"received", st.counts.received},
-          {"used", st.counts.used},
-          {"dropped", st.counts.drops.total()},
-          {"latency_state_ms", {{"median", ms(st.to_state.median)}, {"p99", ms(st.to_state.p99)}}},
-          {"latency_screen_ms",
-           {{"median", ms(st.to_frame.median)}, {"p99", ms(st.to_frame.p99)}}}};
-    }
-    std::cout << out.dump() << std::endl;
-  }
+  if (options_.report_fps)
+    print_fps_report();
   return 0;
+}
+
+void GuiApp::draw_frame() {
+  // Panels, then the view, then the panels over it.
+  int fb_width = 0, fb_height = 0;
+  glfwGetFramebufferSize(window_, &fb_width, &fb_height);
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  if (!options_.hide_panels)
+    draw_panels(*this);
+  ImGui::Render();
+  if (fb_width > 0 && fb_height > 0) {
+    // One clear of the whole window to the view's background (llvmpipe
+    // clears a whole framebuffer for free, a rectangle by drawing it); the
+    // sidebar draws its own background over its part.
+    const render::Rgba& background = renderer_->options().background;
+    glClearColor(background.r, background.g, background.b, 1.0f);
+    glClearDepth(1.0);
+    glDisable(GL_SCISSOR_TEST);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_view(fb_width, fb_height);
+    glViewport(0, 0, fb_width, fb_height);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    const bool last = quit_ || (options_.frames > 0 && frame_ + 1 == options_.frames);
+    if (last && !options_.screenshot.empty())
+      write_screenshot(options_.screenshot, fb_width, fb_height);
+    if (!pending_screenshot_.empty()) {
+      try {
+        write_screenshot(pending_screenshot_, fb_width, fb_height);
+      } catch (const std::exception& e) {
+        ui_.status = std::string("screenshot: ") + e.what();
+        ui_.status_error = true;
+      }
+      pending_screenshot_.clear();
+    }
+  }
+}
+
+void GuiApp::print_fps_report() const {
+  const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const TeachCounters& counters = controller_->session().counters();
+  const int rejected_goals = counters.out_of_reach + counters.joint_limit + counters.contact;
+  nlohmann::ordered_json out = {{"frames", frame_},
+                                {"mean_fps", std::round(fps_ * 100) / 100},
+                                {"width", options_.width},
+                                {"height", options_.height},
+                                {"scene", options_.scene},
+                                {"gl_renderer", gl_renderer ? gl_renderer : ""},
+                                {"samples", controller_->session().counters().samples},
+                                {"rejected_goals", rejected_goals},
+                                {"waypoints", controller_->program().waypoints.size()}};
+  if (live_) {
+    // The live input's figures (the sidebar's), latencies in ms.
+    const LiveStatus st = live_->status();
+    const auto ms = [](double s) { return std::round(s * 1e6) / 1e3; };
+    out["live"] = {
+        {"source", st.source},
+        {"received", st.counts.received},
+        {"used", st.counts.used},
+        {"dropped", st.counts.drops.total()},
+        {"latency_state_ms", {{"median", ms(st.to_state.median)}, {"p99", ms(st.to_state.p99)}}},
+        {"latency_screen_ms", {{"median", ms(st.to_frame.median)}, {"p99", ms(st.to_frame.p99)}}}};
+  }
+  std::cout << out.dump() << std::endl;
 }
 
 int run_gui(const GuiOptions& options) {

@@ -17,6 +17,7 @@
 #include "teach_controller.hpp"
 #include "vdt/render/draw_list.hpp"
 #include "vdt/render/renderer.hpp"
+#include "vdt/viz/problem_marks.hpp"
 #include "vdt/viz/scene_draw.hpp"
 
 struct GLFWwindow;
@@ -51,13 +52,24 @@ struct Command {
         format(std::move(format_)),
         tolerance_mm(tolerance_mm_),
         tolerance_deg(tolerance_deg_) {}
+  /// The command of a script's "command" event.
+  static Command from_script(const ScriptEvent& e);
 
-  std::string name;                   ///< one of kCommandNames
+  std::string name;                   ///< one of kCommands
   std::string path;                   ///< file to read or write
   std::string format = "movemaster";  ///< export: movemaster | csv | json
   double tolerance_mm = 1.0;          ///< refine [mm]
   double tolerance_deg = 1.0;         ///< refine [deg]
+  int index = -1;                     ///< waypoint commands: the waypoint (0-based)
+  int event_index = -1;               ///< move_event: the gripper event
+  Pose5 pose;                         ///< set_waypoint: TCP [m], pitch, roll [rad]
+  double time = 0;                    ///< scrub: program time [s]
+  std::string tab;                    ///< tab: robot | program | help
+  std::string motion;                 ///< set_motion: joint | straight
 };
+
+/// The sidebar's tabs.
+enum class Tab { Robot, Program, Help };
 
 /// Settings of the panels that are the UI's own (not the model's).
 struct UiState {
@@ -70,8 +82,16 @@ struct UiState {
   int export_format = 0;  ///< 0 movemaster, 1 csv, 2 json
   float tolerance_mm = 1.0f;
   float tolerance_deg = 1.0f;
+  char session_path[512] = "session.vdt-session.json";
   std::string status;  ///< last command's outcome, one line
   bool status_error = false;
+  std::optional<Tab> select_tab;          ///< a tab to bring forward on the next frame
+  int selected = -1;                      ///< selected waypoint, -1 none
+  bool scroll_to_selected = false;        ///< the list scrolls to it on the next frame
+  float edit_position_mm[3] = {0, 0, 0};  ///< the selected waypoint's pose as typed
+  float edit_pitch_deg = 0;
+  float edit_roll_deg = 0;
+  bool show_plots = true;  ///< joints and opening plotted under the timeline
 };
 
 /// The application: window, renderer, input, controller and panels.
@@ -100,9 +120,14 @@ class GuiApp {
   const std::optional<VerifyReport>& report() const { return report_; }
   const std::optional<RefineResult>& refine_result() const { return refine_result_; }
   ProgramReplay* replay() { return replay_ ? replay_.get() : nullptr; }
+  /// The parts penetrating each other at the replay's time (outlined in the
+  /// view, their contact region ringed by the panels).
+  const std::vector<viz::ContactMark>& replay_marks() const { return replay_marks_; }
   /// The live device driving the hand (--input), or null.
   const LiveInput* live() const { return live_.get(); }
   UiState& ui() { return ui_; }
+  /// What the view drew in the last frame.
+  const render::DrawList& view_list() const { return list_; }
   double fps() const { return fps_; }
   /// Width of the panels' sidebar at the window's right edge [screen
   /// coordinates]; 0 with --hide-panels. The view is the rest of the window.
@@ -110,6 +135,11 @@ class GuiApp {
   long frame() const { return frame_; }
   /// Seeks the replay to a time and shows it (a click on a problem).
   void show_replay_at(double t);
+  /// Selects waypoint `index` (-1: none): the view shows the robot there and
+  /// the pose fields take its pose.
+  void select_waypoint(int index);
+
+  friend struct Commands;  // commands.cpp: one handler per kCommands entry
 
  private:
   struct MouseState;
@@ -123,9 +153,18 @@ class GuiApp {
   /// The view's rectangle of the framebuffer: the window left of the sidebar.
   render::Viewport view_viewport(int fb_width, int fb_height) const;
   void draw_view(int fb_width, int fb_height);
+  /// One frame: the panels, the view under them, the screenshots due.
+  void draw_frame();
+  /// The --report-fps line on stdout.
+  void print_fps_report() const;
   void write_screenshot(const std::string& path, int fb_width, int fb_height);
   void set_view(render::CameraView view);
   void start_replay();
+  /// After the session started over (another scene or session): no replay,
+  /// report or refinement; the palm on the robot's hand; the view framed.
+  void after_restart();
+  /// The replay of the program as it stands now, at the same time (after an edit).
+  void refresh_replay();
   void install_callbacks();
 
   GuiOptions options_;
@@ -139,6 +178,9 @@ class GuiApp {
   render::DrawList list_;
   RobotFrames replay_frames_;
   std::unique_ptr<ProgramReplay> replay_;
+  std::vector<viz::ContactMark> replay_marks_;  // at replay_marks_t_
+  std::vector<ContactPair> replay_pairs_;
+  double replay_marks_t_ = -1;
   std::unique_ptr<LiveInput> live_;
   std::optional<VerifyReport> report_;
   std::optional<RefineResult> refine_result_;
@@ -157,8 +199,15 @@ class GuiApp {
 /// bad scene or script, std::runtime_error when no window can be opened.
 int run_gui(const GuiOptions& options);
 
+/// Whether the command `name` has a handler (every kCommands entry must).
+bool has_command_handler(const std::string& name);
+
 /// Draws the ImGui panels (panels.cpp).
 void draw_panels(GuiApp& app);
+/// The Program tab's waypoint list and editor, and its timeline with the
+/// plots (program_panel.cpp).
+void program_editor(GuiApp& app);
+void timeline_panel(GuiApp& app);
 
 /// The sidebar's width for a window `window_width` wide [screen coordinates]:
 /// a third of it, within [300, 420].

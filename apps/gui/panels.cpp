@@ -58,6 +58,28 @@ void status_line(const SessionState& s, ImVec4& color, std::string& text) {
   }
 }
 
+// The replay's collisions: a ring at each contact region, labelled with the
+// two parts and the depth.
+void contact_rings(GuiApp& app, float view_width, float view_height) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  const render::Rgba& c = viz::kContactMarkColor;
+  const ImU32 color = ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, 1.0f));
+  for (const viz::ContactMark& m : app.replay_marks()) {
+    const auto pixel = app.camera().camera().project_to_pixel(m.p_W, static_cast<int>(view_width),
+                                                              static_cast<int>(view_height));
+    if (!pixel)
+      continue;
+    const ImVec2 at(vp->Pos.x + static_cast<float>(pixel->x()),
+                    vp->Pos.y + static_cast<float>(pixel->y()));
+    draw->AddCircle(at, viz::kContactMarkRadiusPx, color, 32, viz::kContactMarkWidthPx);
+    char label[160];
+    std::snprintf(label, sizeof label, "%s - %s: %.2f mm", m.part_a.c_str(), m.part_b.c_str(),
+                  m_to_mm(m.depth));
+    draw->AddText(ImVec2(at.x + 18, at.y - 8), color, label);
+  }
+}
+
 void view_overlay(GuiApp& app) {
   // Top centre of the view: the state (or the replay's time) in its colour.
   ImVec4 color;
@@ -79,6 +101,9 @@ void view_overlay(GuiApp& app) {
   draw->AddRectFilled(ImVec2(at.x - 8, at.y - 4), ImVec2(at.x + size.x + 8, at.y + size.y + 4),
                       IM_COL32(20, 20, 24, 200), 4.0f);
   draw->AddText(at, ImGui::ColorConvertFloat4ToU32(color), text.c_str());
+
+  if (app.ui().show_replay && app.replay())
+    contact_rings(app, view_width, vp->Size.y);
 
   // A refused goal's reason also beside the robot's hand, where the eye is.
   const TeachSession& session = app.controller().session();
@@ -106,30 +131,50 @@ void view_overlay(GuiApp& app) {
                 nullptr, wrap);
 }
 
+// The parts in contact now, by name.
+void contact_pairs(const TeachSession& session) {
+  const std::vector<ContactPair> pairs = session.touching_pairs();
+  if (pairs.empty()) {
+    ImGui::Text("in contact: nothing");
+    return;
+  }
+  std::string text = "in contact:";
+  for (const ContactPair& p : pairs)
+    text += " " + session.world().name(p.a) + " - " + session.world().name(p.b) + ";";
+  ImGui::TextWrapped("%s", text.c_str());
+}
+
 // The "Robot" tab: joints, tool pose, the teaching state, the view.
 void robot_tab(GuiApp& app) {
   const TeachSession& session = app.controller().session();
   const SessionState& s = session.state();
   const RobotModel& robot = session.robot();
 
+  // The joints shown are the view's: the timeline's time in the replay.
+  const bool replayed = app.ui().show_replay && app.replay();
+  const Joints q = replayed ? app.replay()->instant().q : s.q;
+  if (replayed)
+    ImGui::TextColored(ImVec4(0.45f, 0.75f, 1.0f, 1.0f), "at the timeline's t = %.2f s",
+                       app.replay()->time());
+
   // Joints: value and where it lies in its range.
   if (ImGui::CollapsingHeader("Joints [deg]", ImGuiTreeNodeFlags_DefaultOpen)) {
     for (int j = 0; j < kNumJoints; ++j) {
       const double lo = robot.lower[j], hi = robot.upper[j];
-      const float fraction = hi > lo ? static_cast<float>((s.q[j] - lo) / (hi - lo)) : 0.0f;
+      const float fraction = hi > lo ? static_cast<float>((q[j] - lo) / (hi - lo)) : 0.0f;
       char overlay[96];
       std::snprintf(overlay, sizeof overlay, "%s %8.2f  [%.0f, %.0f]", robot.joint_names[j].c_str(),
-                    rad_to_deg(s.q[j]), rad_to_deg(lo), rad_to_deg(hi));
+                    rad_to_deg(q[j]), rad_to_deg(lo), rad_to_deg(hi));
       ImGui::ProgressBar(fraction, ImVec2(-1, 0), overlay);
     }
   }
 
   // The tool centre point in mm and degrees.
   if (ImGui::CollapsingHeader("TCP pose", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const Vector3d p = session.frames().X_WT.translation() * kMmPerM;
-    const double pitch = s.q[1] + s.q[2] + s.q[3], roll = s.q[4];
+    const Pose5 tcp = tool_pose5(robot, q);
+    const Vector3d p = tcp.p_WT * kMmPerM;
     ImGui::Text("position  %8.2f %8.2f %8.2f mm", p.x(), p.y(), p.z());
-    ImGui::Text("pitch %7.2f deg   roll %7.2f deg", rad_to_deg(pitch), rad_to_deg(roll));
+    ImGui::Text("pitch %7.2f deg   roll %7.2f deg", rad_to_deg(tcp.pitch), rad_to_deg(tcp.roll));
   }
 
   // Operator, binding, gripper, constraint.
@@ -149,10 +194,10 @@ void robot_tab(GuiApp& app) {
       ImGui::Text("  axis offset %.3f mm", m_to_mm(s.aux.axis_offset));
     const TeachCounters& c = session.counters();
     ImGui::Text("t %.3f s  samples %d  waypoints %d", s.t, c.samples, c.waypoints);
-    ImGui::Text("grasps %d  bindings %d  rejected %d/%d/%d", c.grasps, c.bindings, c.out_of_reach,
-                c.joint_limit, c.contact);
-    const size_t touching = session.touching_pairs().size();
-    ImGui::Text("parts in contact: %zu pair(s)", touching);
+    ImGui::Text("grasps %d  bindings %d", c.grasps, c.bindings);
+    ImGui::TextWrapped("rejected: out of reach %d, joint limit %d, contact %d, gripper blocked %d",
+                       c.out_of_reach, c.joint_limit, c.contact, c.gripper_blocked);
+    contact_pairs(session);
   }
 
   // The view.
@@ -167,21 +212,6 @@ void robot_tab(GuiApp& app) {
     }
     ImGui::Checkbox("show hand (H)", &app.ui().show_hand);
   }
-}
-
-void waypoint_list(const Program& program) {
-  ImGui::BeginChild("waypoints", ImVec2(0, 140), true);
-  ImGuiListClipper clipper;
-  clipper.Begin(static_cast<int>(program.waypoints.size()));
-  while (clipper.Step()) {
-    for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
-      const Waypoint& w = program.waypoints[i];
-      ImGui::Text("%4d %7.3f s %6.1f %6.1f %6.1f %6.1f %6.1f  %5.1f mm %s", i, w.t,
-                  rad_to_deg(w.q[0]), rad_to_deg(w.q[1]), rad_to_deg(w.q[2]), rad_to_deg(w.q[3]),
-                  rad_to_deg(w.q[4]), m_to_mm(w.opening), w.held.c_str());
-    }
-  }
-  ImGui::EndChild();
 }
 
 // Always shown, above the tabs: the robot's state, recording, frame rate.
@@ -221,23 +251,73 @@ void sidebar_header(GuiApp& app) {
   if (ImGui::Button(ctl.recording() ? "Stop" : "Record"))
     app.execute({ctl.recording() ? "stop" : "record"});
   ImGui::SameLine();
-  char undo[48];
-  std::snprintf(undo, sizeof undo, "Undo segment (%d)", ctl.segments());
+  const workflow::EditHistory& edits = ctl.workspace().edits();
+  char undo[48], redo[48];
+  std::snprintf(undo, sizeof undo, "Undo (%zu)", edits.undo_steps().size());
+  std::snprintf(redo, sizeof redo, "Redo (%zu)", edits.redo_steps().size());
   if (ImGui::Button(undo))
     app.execute({"undo"});
+  if (ImGui::IsItemHovered() && edits.can_undo())
+    ImGui::SetTooltip("Ctrl+Z: %s", edits.undo_steps().back().description.c_str());
+  ImGui::SameLine();
+  if (ImGui::Button(redo))
+    app.execute({"redo"});
+  if (ImGui::IsItemHovered() && edits.can_redo())
+    ImGui::SetTooltip("Ctrl+Y: %s", edits.redo_steps().back().description.c_str());
   ImGui::SameLine();
   ImGui::TextDisabled("%.1f fps", app.fps());
   if (app.live() != nullptr)
     live_status(*app.live());
 }
 
-// The "Program" tab: waypoints, refine, verify and its replay, files.
-void program_tab(GuiApp& app) {
+// Files: program, export, scene, trace, session.
+void files_section(GuiApp& app) {
   UiState& ui = app.ui();
   const TeachController& ctl = app.controller();
-  const Program& program = ctl.program();
-  if (ImGui::CollapsingHeader("Waypoints"))
-    waypoint_list(program);
+  if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::InputText("program", ui.program_path, sizeof ui.program_path);
+    if (ImGui::Button("Save program"))
+      app.execute({"save_program", ui.program_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Open program"))
+      app.execute({"load_program", ui.program_path});
+    ImGui::InputText("export", ui.export_path, sizeof ui.export_path);
+    const char* formats[] = {"movemaster", "csv", "json"};
+    ImGui::SetNextItemWidth(140);
+    ImGui::Combo("format", &ui.export_format, formats, 3);
+    ImGui::SameLine();
+    if (ImGui::Button("Export"))
+      app.execute({"export", ui.export_path, formats[ui.export_format]});
+    ImGui::InputText("scene", ui.scene_path, sizeof ui.scene_path);
+    if (ImGui::Button("Open scene"))
+      app.execute({"open_scene", ui.scene_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Save scene"))
+      app.execute({"save_scene", ui.scene_path});
+    ImGui::InputText("trace", ui.trace_path, sizeof ui.trace_path);
+    if (ImGui::Button(ctl.tracing() ? "Stop trace" : "Record trace"))
+      app.execute({ctl.tracing() ? "trace_stop" : "trace_start", ui.trace_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Play trace"))
+      app.execute({"play_trace", ui.trace_path});
+    if (ctl.playing_trace())
+      ImGui::Text("playing a trace ...");
+    ImGui::InputText("session", ui.session_path, sizeof ui.session_path);
+    if (ImGui::Button("Save session"))
+      app.execute({"save_session", ui.session_path});
+    ImGui::SameLine();
+    if (ImGui::Button("Open session"))
+      app.execute({"open_session", ui.session_path});
+  }
+}
+
+// The "Program" tab: waypoints, timeline, refine, verify, files.
+void program_tab(GuiApp& app) {
+  UiState& ui = app.ui();
+  if (ImGui::CollapsingHeader("Waypoints", ImGuiTreeNodeFlags_DefaultOpen))
+    program_editor(app);
+  if (ImGui::CollapsingHeader("Timeline", ImGuiTreeNodeFlags_DefaultOpen))
+    timeline_panel(app);
 
   // Refinement.
   if (ImGui::CollapsingHeader("Refine", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -278,91 +358,48 @@ void program_tab(GuiApp& app) {
           app.show_replay_at(p.t);
       }
     }
-    if (ProgramReplay* replay = app.replay(); replay && ui.show_replay) {
-      if (ImGui::Button(replay->playing ? "Pause" : "Play")) {
-        if (!replay->playing && replay->time() >= replay->end())
-          replay->seek(replay->begin());
-        replay->playing = !replay->playing;
-      }
-      ImGui::SameLine();
-      if (ImGui::Button("<"))
-        replay->step_back();
-      ImGui::SameLine();
-      if (ImGui::Button(">"))
-        replay->step_forward();
-      ImGui::SameLine();
-      float speed = static_cast<float>(replay->speed);
-      ImGui::SetNextItemWidth(120);
-      if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.1fx"))
-        replay->speed = speed;
-      float t = static_cast<float>(replay->time());
-      ImGui::SetNextItemWidth(-1);
-      if (ImGui::SliderFloat("##time", &t, static_cast<float>(replay->begin()),
-                             static_cast<float>(replay->end()), "t = %.2f s"))
-        replay->seek(t);
-    }
   }
 
-  // Files.
-  if (ImGui::CollapsingHeader("Files", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::InputText("program", ui.program_path, sizeof ui.program_path);
-    if (ImGui::Button("Save program"))
-      app.execute({"save_program", ui.program_path});
-    ImGui::SameLine();
-    if (ImGui::Button("Open program"))
-      app.execute({"load_program", ui.program_path});
-    ImGui::InputText("export", ui.export_path, sizeof ui.export_path);
-    const char* formats[] = {"movemaster", "csv", "json"};
-    ImGui::SetNextItemWidth(140);
-    ImGui::Combo("format", &ui.export_format, formats, 3);
-    ImGui::SameLine();
-    if (ImGui::Button("Export"))
-      app.execute({"export", ui.export_path, formats[ui.export_format]});
-    ImGui::InputText("scene", ui.scene_path, sizeof ui.scene_path);
-    if (ImGui::Button("Open scene"))
-      app.execute({"open_scene", ui.scene_path});
-    ImGui::SameLine();
-    if (ImGui::Button("Save scene"))
-      app.execute({"save_scene", ui.scene_path});
-    ImGui::InputText("trace", ui.trace_path, sizeof ui.trace_path);
-    if (ImGui::Button(ctl.tracing() ? "Stop trace" : "Record trace"))
-      app.execute({ctl.tracing() ? "trace_stop" : "trace_start", ui.trace_path});
-    ImGui::SameLine();
-    if (ImGui::Button("Play trace"))
-      app.execute({"play_trace", ui.trace_path});
-    if (ctl.playing_trace())
-      ImGui::Text("playing a trace ...");
-  }
+  files_section(app);
 }
 
 // The "Help" tab: the controls and the steps of a pick-and-place, so the
 // window can be used without the manual (docs/gui.md has the same).
 void help_tab() {
-  static const char* const kControls[][2] = {
+  // The mouse; the keys come from kKeys, the table the key callback reads.
+  static const char* const kMouse[][2] = {
       {"left-drag", "move the palm in the view plane"},
       {"wheel", "move the palm in depth (5 mm a notch)"},
       {"Shift + left-drag", "turn the palm"},
-      {"Space / right button (held)", "grasp gesture: binds the robot's hand"},
-      {"C / O", "close / open the gripper"},
+      {"right button (held)", "grasp gesture, as Space"},
       {"right-drag, Alt + left-drag", "orbit the camera"},
       {"middle-drag", "pan the camera"},
       {"Ctrl + wheel", "zoom"},
-      {"1 2 3 4", "front, side, top, iso view"},
-      {"H", "show or hide the operator's hand"},
+      {"Ctrl+Z / Ctrl+Y", "undo / redo the last edit or taught segment"},
       {"Esc", "close the window"},
+  };
+  const auto row = [](const char* input, const char* effect) {
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextUnformatted(input);
+    ImGui::TableNextColumn();
+    ImGui::TextWrapped("%s", effect);
   };
   if (ImGui::CollapsingHeader("Controls", ImGuiTreeNodeFlags_DefaultOpen) &&
       ImGui::BeginTable("controls", 2, ImGuiTableFlags_RowBg)) {
     ImGui::TableSetupColumn("input", ImGuiTableColumnFlags_WidthFixed,
-                            ImGui::CalcTextSize("Space / right button (held)").x);
+                            ImGui::CalcTextSize("right-drag, Alt + left-drag").x);
     ImGui::TableSetupColumn("effect", ImGuiTableColumnFlags_WidthStretch);
-    for (const auto& row : kControls) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(row[0]);
-      ImGui::TableNextColumn();
-      ImGui::TextWrapped("%s", row[1]);
-    }
+    for (const auto& r : kMouse)
+      row(r[0], r[1]);
+    for (const KeySpec& k : kKeys)
+      row(k.name, k.help);
+    ImGui::EndTable();
+  }
+  if (ImGui::CollapsingHeader("Script commands") &&
+      ImGui::BeginTable("commands", 2, ImGuiTableFlags_RowBg)) {
+    for (const CommandSpec& c : kCommands)
+      row(c.name, c.help);
     ImGui::EndTable();
   }
   if (ImGui::CollapsingHeader("Teaching a pick-and-place", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -375,8 +412,10 @@ void help_tab() {
         "Program tab: Stop freezes the program; Refine removes redundant points; Verify "
         "replays it and lists problems (click one to jump to it); Export writes the "
         "MOVEMASTER program.",
-        "Undo segment takes back the last bound segment; a red label beside the hand says why "
-        "a move was refused.",
+        "Undo (Ctrl+Z) takes back the last edit or taught segment; a red label beside the hand "
+        "says why a move was refused.",
+        "Program tab: click a waypoint to see the robot there, edit its pose by numbers, "
+        "delete or insert; scrub the timeline to see any time and every problem.",
     };
     for (size_t i = 0; i < sizeof kSteps / sizeof kSteps[0]; ++i)
       ImGui::TextWrapped("%zu. %s", i + 1, kSteps[i]);
@@ -391,6 +430,20 @@ void status_footer(const UiState& ui) {
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextColored(ui.status_error ? kRejected : kFree, "%s", ui.status.c_str());
   ImGui::PopTextWrapPos();
+}
+
+// One tab: brought forward when a command asked for it; its content fills
+// what the header and the footer leave.
+template <typename Content>
+void tab_item(GuiApp& app, Tab tab, const char* name, float footer, Content&& content) {
+  const ImGuiTabItemFlags flags =
+      app.ui().select_tab == tab ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
+  if (!ImGui::BeginTabItem(name, nullptr, flags))
+    return;
+  ImGui::BeginChild(name, ImVec2(0, -footer));
+  content();
+  ImGui::EndChild();
+  ImGui::EndTabItem();
 }
 
 }  // namespace
@@ -418,26 +471,12 @@ void draw_panels(GuiApp& app) {
   const float footer =
       app.ui().status.empty() ? 0.0f : 3.0f * ImGui::GetTextLineHeightWithSpacing();
   if (ImGui::BeginTabBar("tabs")) {
-    if (ImGui::BeginTabItem("Robot")) {
-      ImGui::BeginChild("robot", ImVec2(0, -footer));
-      robot_tab(app);
-      ImGui::EndChild();
-      ImGui::EndTabItem();
-    }
-    if (ImGui::BeginTabItem("Program")) {
-      ImGui::BeginChild("program", ImVec2(0, -footer));
-      program_tab(app);
-      ImGui::EndChild();
-      ImGui::EndTabItem();
-    }
-    if (ImGui::BeginTabItem("Help")) {
-      ImGui::BeginChild("help", ImVec2(0, -footer));
-      help_tab();
-      ImGui::EndChild();
-      ImGui::EndTabItem();
-    }
+    tab_item(app, Tab::Robot, "Robot", footer, [&] { robot_tab(app); });
+    tab_item(app, Tab::Program, "Program", footer, [&] { program_tab(app); });
+    tab_item(app, Tab::Help, "Help", footer, [] { help_tab(); });
     ImGui::EndTabBar();
   }
+  app.ui().select_tab.reset();
   status_footer(app.ui());
   ImGui::End();
 }

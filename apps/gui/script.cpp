@@ -42,6 +42,75 @@ Modifiers parse_mods(const JsonReader& r) {
   return m;
 }
 
+std::vector<std::string> key_names() {
+  std::vector<std::string> names;
+  for (const KeySpec& k : kKeys)
+    names.push_back(k.name);
+  return names;
+}
+
+std::vector<std::string> command_names() {
+  std::vector<std::string> names;
+  for (const CommandSpec& c : kCommands)
+    names.push_back(c.name);
+  return names;
+}
+
+// A waypoint index field: an integer >= 0.
+int parse_index(const JsonReader& r, const std::string& key) {
+  const int index = r.integer(key);
+  if (index < 0)
+    r.fail(key, std::to_string(index) + " is negative");
+  return index;
+}
+
+// The arguments of a command, as its kCommands entry says.
+void parse_command(const JsonReader& r, ScriptEvent& e) {
+  e.command = r.choice("name", command_names());
+  const CommandSpec& spec = *find_command(e.command);
+  e.path = r.string_or("path", "");
+  e.format = r.has("format") ? r.choice("format", {"movemaster", "csv", "json"}) : "movemaster";
+  if (r.has("tolerance_mm"))
+    e.tolerance_mm = r.positive("tolerance_mm");
+  if (r.has("tolerance_deg"))
+    e.tolerance_deg = r.positive("tolerance_deg");
+  switch (spec.args) {
+    case CommandArgs::Path:
+      if (e.path.empty())
+        r.fail("path", "command \"" + e.command + "\" needs a path");
+      break;
+    case CommandArgs::Pose: {
+      const JsonReader pose = r.object("pose");
+      e.p_WT = pose.vec3("position") / kMmPerM;
+      e.pitch = deg_to_rad(pose.number("pitch"));
+      e.roll = deg_to_rad(pose.number("roll"));
+      pose.finish();
+      e.index = parse_index(r, "index");
+      break;
+    }
+    case CommandArgs::Index:
+      e.index = parse_index(r, "index");
+      break;
+    case CommandArgs::Time:
+      e.time = r.number("time");
+      break;
+    case CommandArgs::Tab:
+      e.tab = r.choice("tab", {"robot", "program", "help"});
+      break;
+    case CommandArgs::Motion:
+      e.index = parse_index(r, "index");
+      e.motion = r.choice("motion", {"joint", "straight"});
+      break;
+    case CommandArgs::Event:
+      e.event_index = parse_index(r, "event_index");
+      e.index = parse_index(r, "index");
+      break;
+    case CommandArgs::None:
+    case CommandArgs::Optional:
+      break;
+  }
+}
+
 ScriptEvent parse_event(const JsonReader& r) {
   ScriptEvent e;
   e.frame = r.integer("frame");
@@ -71,7 +140,7 @@ ScriptEvent parse_event(const JsonReader& r) {
     e.button = parse_button(r);
   } else if (name == "key_down" || name == "key_up") {
     e.kind = name == "key_down" ? ScriptEventKind::KeyDown : ScriptEventKind::KeyUp;
-    e.key = r.choice("key", kKeyNames);
+    e.key = r.choice("key", key_names());
   } else if (name == "palm_move") {
     e.kind = ScriptEventKind::PalmMove;
     e.move_W = Vector3d(r.number_or("dx_mm", 0), r.number_or("dy_mm", 0), r.number_or("dz_mm", 0)) /
@@ -87,19 +156,7 @@ ScriptEvent parse_event(const JsonReader& r) {
     frames = spread();
   } else if (name == "command") {
     e.kind = ScriptEventKind::Command;
-    e.command = r.choice("name", kCommandNames);
-    e.path = r.string_or("path", "");
-    e.format = r.has("format") ? r.choice("format", {"movemaster", "csv", "json"}) : "movemaster";
-    if (r.has("tolerance_mm"))
-      e.tolerance_mm = r.positive("tolerance_mm");
-    if (r.has("tolerance_deg"))
-      e.tolerance_deg = r.positive("tolerance_deg");
-    const bool needs_path = e.command == "save_program" || e.command == "load_program" ||
-                            e.command == "export" || e.command == "trace_start" ||
-                            e.command == "play_trace" || e.command == "screenshot" ||
-                            e.command == "open_scene" || e.command == "save_scene";
-    if (needs_path && e.path.empty())
-      r.fail("path", "command \"" + e.command + "\" needs a path");
+    parse_command(r, e);
   } else {
     e.kind = ScriptEventKind::Quit;
   }
@@ -116,6 +173,20 @@ ScriptEvent parse_event(const JsonReader& r) {
 }
 
 }  // namespace
+
+const CommandSpec* find_command(const std::string& name) {
+  for (const CommandSpec& c : kCommands)
+    if (name == c.name)
+      return &c;
+  return nullptr;
+}
+
+const KeySpec* find_key(int code) {
+  for (const KeySpec& k : kKeys)
+    if (code == k.code)
+      return &k;
+  return nullptr;
+}
 
 std::vector<ScriptEvent> parse_script(const std::string& text, const std::string& name) {
   std::vector<ScriptEvent> events;

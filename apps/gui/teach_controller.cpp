@@ -4,6 +4,7 @@
 #include "vdt/core/error.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/workflow/pipeline.hpp"
+#include "vdt/workflow/session_file.hpp"
 
 namespace vdt::gui {
 
@@ -14,27 +15,19 @@ TeachOptions TeachController::default_options() {
 }
 
 TeachController::TeachController(const std::string& scene_path, TeachOptions options)
-    : scene_path_(scene_path),
-      scene_(load_scene(scene_path)),
-      robot_(load_scene_robot(scene_)),
-      options_(options) {
-  restart();
+    : scene_path_(scene_path), options_(options) {
+  Scene scene = load_scene(scene_path);
+  RobotModel robot = load_scene_robot(scene);
+  workspace_ =
+      std::make_unique<workflow::TeachWorkspace>(std::move(scene), std::move(robot), options_);
 }
 
 void TeachController::restart() {
-  session_ = std::make_unique<TeachSession>(robot_, scene_, options_);
-  history_.clear();
-  binding_starts_.clear();
-  frozen_.reset();
+  workspace_->reset();
 }
 
 void TeachController::feed(const hand::HandSample& sample) {
-  // A segment starts where the robot's hand becomes bound.
-  const bool was_bound = session_->state().bound;
-  session_->step(sample);
-  history_.push_back(sample);
-  if (!was_bound && session_->state().bound)
-    binding_starts_.push_back(history_.size() - 1);
+  workspace_->step(sample);
 }
 
 void TeachController::step(const hand::HandSample& sample) {
@@ -51,18 +44,18 @@ void TeachController::step(const hand::HandSample& sample, const std::string& li
   trace_file_->flush();
 }
 
-std::optional<hand::HandSample> TeachController::undo_last_segment() {
-  if (binding_starts_.empty())
-    return std::nullopt;
-  // Replay everything before the last binding into a fresh session.
-  const size_t keep = binding_starts_.back();
-  std::vector<hand::HandSample> replay(history_.begin(), history_.begin() + keep);
-  restart();
-  for (const hand::HandSample& s : replay)
-    feed(s);
-  if (replay.empty())
-    return hand::HandSample{};
-  return replay.back();
+void TeachController::save_session(const std::string& path) const {
+  workflow::save_session(path, *workspace_, scene_path_);
+}
+
+void TeachController::open_session(const std::string& path) {
+  const workflow::SessionFile file = workflow::load_session(path);
+  std::unique_ptr<workflow::TeachWorkspace> opened = workflow::open_session(file, options_, path);
+  stop_trace();
+  trace_.clear();
+  trace_next_ = 0;
+  workspace_ = std::move(opened);
+  scene_path_ = file.scene_path;
 }
 
 void TeachController::start_trace(const std::string& path, const std::string& source) {
@@ -105,14 +98,14 @@ std::optional<hand::HandSample> TeachController::advance_trace(double t) {
 Scene TeachController::program_scene() const {
   const Program& p = program();
   if (p.scene.is_null() || p.scene.empty())
-    return scene_;
+    return scene();
   return parse_scene(p.scene, "program (embedded scene)");
 }
 
 RobotModel TeachController::program_robot() const {
   const Program& p = program();
-  if (p.robot_name == robot_.name && p.tool_length == robot_.dims.tool_length)
-    return robot_;
+  if (p.robot_name == robot().name && p.tool_length == robot().dims.tool_length)
+    return robot();
   return load_program_robot(p);
 }
 
@@ -122,7 +115,7 @@ RefineResult TeachController::refine(const RefineOptions& options) {
   const RobotModel robot = program_robot();
   RefineResult result =
       refine_program(p, options, workflow::shortcut_check_for(p, &scene, robot, nullptr));
-  frozen_ = result.program;
+  workspace_->freeze(result.program);
   return result;
 }
 
@@ -147,10 +140,10 @@ void TeachController::save_program(const std::string& path) const {
 
 void TeachController::load_program(const std::string& path) {
   Program p = vdt::load_program(path);
-  if (p.robot_name != robot_.name)
+  if (p.robot_name != robot().name)
     throw InputError({path, 0, "robot"}, "program is for robot \"" + p.robot_name +
-                                             "\", the scene's is \"" + robot_.name + "\"");
-  frozen_ = std::move(p);
+                                             "\", the scene's is \"" + robot().name + "\"");
+  workspace_->freeze(std::move(p));
 }
 
 void TeachController::open_scene(const std::string& path) {
@@ -160,13 +153,12 @@ void TeachController::open_scene(const std::string& path) {
   trace_.clear();
   trace_next_ = 0;
   scene_path_ = path;
-  scene_ = std::move(scene);
-  robot_ = std::move(robot);
-  restart();
+  workspace_ =
+      std::make_unique<workflow::TeachWorkspace>(std::move(scene), std::move(robot), options_);
 }
 
 void TeachController::save_scene(const std::string& path) const {
-  write_file_atomically(path, scene_.json.dump(2) + "\n");
+  write_file_atomically(path, scene().json.dump(2) + "\n");
 }
 
 }  // namespace vdt::gui

@@ -1,9 +1,9 @@
 #pragma once
-/// What the GUI's panels command, on top of the libraries: a teaching session
-/// fed with the operator's samples (kept, so the last recorded segment can be
-/// undone by replaying the history up to it), live trace recording, trace
-/// playback, and the program operations (refine, verify, export, open and
-/// save). No teaching logic lives here: TeachSession, refine_program,
+/// What the GUI's panels command, on top of the libraries: the teaching
+/// workspace (workflow::TeachWorkspace: the session, its history, the edits
+/// and one undo/redo history), live trace recording, trace playback, and the
+/// program operations (refine, verify, export, open and save, sessions). No
+/// teaching or editing logic lives here: the workspace, refine_program,
 /// verify_program and export_program do the work. Lengths [m], time [s].
 
 #include <fstream>
@@ -18,6 +18,7 @@
 #include "vdt/teach/live.hpp"
 #include "vdt/teach/session.hpp"
 #include "vdt/verify/verify.hpp"
+#include "vdt/workflow/workspace.hpp"
 
 namespace vdt::gui {
 
@@ -40,28 +41,39 @@ class TeachController {
   /// line as received) verbatim, so the recording teaches again bit for bit.
   void step(const hand::HandSample& sample, const std::string& line);
 
-  const TeachSession& session() const { return *session_; }
-  const Scene& scene() const { return scene_; }
+  const TeachSession& session() const { return workspace_->session(); }
+  const Scene& scene() const { return workspace_->scene(); }
   const std::string& scene_path() const { return scene_path_; }
-  const RobotModel& robot() const { return robot_; }
+  const RobotModel& robot() const { return workspace_->robot(); }
   /// Samples fed to the present session, from its start.
-  const std::vector<hand::HandSample>& history() const { return history_; }
+  const std::vector<hand::HandSample>& history() const { return workspace_->history(); }
+  /// The workspace: its edits and undo history (workflow/workspace.hpp).
+  workflow::TeachWorkspace& workspace() { return *workspace_; }
+  const workflow::TeachWorkspace& workspace() const { return *workspace_; }
 
   /// Recording: while recording, program() is the session's (it records while
   /// bound); stop() freezes a copy, record() goes back to the live one.
-  bool recording() const { return !frozen_; }
-  void record() { frozen_.reset(); }
-  void stop() { frozen_ = session_->program(); }
+  bool recording() const { return workspace_->recording(); }
+  void record() { workspace_->record(); }
+  void stop() { workspace_->stop(); }
   /// The program the panels show and the operations use.
-  const Program& program() const { return frozen_ ? *frozen_ : session_->program(); }
+  const Program& program() const { return workspace_->program(); }
 
-  /// Recorded segments (bindings) that undo_last_segment can take back.
-  int segments() const { return static_cast<int>(binding_starts_.size()); }
-  /// Starts a fresh session and re-feeds the history up to the sample where
-  /// the last binding began, dropping the rest; recording resumes. Returns the
-  /// last re-fed sample (the palm's pose then), or nothing when there is no
-  /// segment to undo.
-  std::optional<hand::HandSample> undo_last_segment();
+  /// Takes back the last step (an edit, or a taught segment) / does it again.
+  /// Returns the step, or null when there is none. After a taught segment is
+  /// undone or redone, last_sample() is where the palm was then.
+  const workflow::EditStep* undo() { return workspace_->undo(); }
+  const workflow::EditStep* redo() { return workspace_->redo(); }
+  /// The last sample fed (an empty one before any).
+  hand::HandSample last_sample() const {
+    return history().empty() ? hand::HandSample{} : history().back();
+  }
+
+  /// Saves the session (scene, samples, program, undo history) to `path`.
+  void save_session(const std::string& path) const;
+  /// Opens a saved session: its scene, history, program (frozen) and undo
+  /// history; trace playback and recording stop. Throws InputError.
+  void open_session(const std::string& path);
 
   /// Writes every later sample to a trace file (vdt-hand-trace, flushed per
   /// line). Throws InputError when the file cannot be opened.
@@ -105,17 +117,12 @@ class TeachController {
   void save_scene(const std::string& path) const;
 
  private:
-  void restart();
   void feed(const hand::HandSample& sample);
+  void restart();
 
   std::string scene_path_;
-  Scene scene_;
-  RobotModel robot_;
   TeachOptions options_;
-  std::unique_ptr<TeachSession> session_;
-  std::vector<hand::HandSample> history_;
-  std::vector<size_t> binding_starts_;  // history index of each binding's first sample
-  std::optional<Program> frozen_;
+  std::unique_ptr<workflow::TeachWorkspace> workspace_;
   std::unique_ptr<std::ofstream> trace_file_;
   std::unique_ptr<hand::TraceWriter> trace_writer_;
   std::string trace_path_;

@@ -286,16 +286,91 @@ TEST_F(GuiCli, PanelCommandsRunFromAScript) {
   EXPECT_EQ(taught["waypoints"].size(), cli["waypoints"].size());
   EXPECT_EQ(taught["waypoints"], cli["waypoints"]);
 
-  // Undo after the play: the trace's one binding goes, the program is empty.
-  const std::string undo =
-      cmd(0, "play_trace", ", \"path\": \"" + trace + "\"") + cmd(460, "undo") + cmd(461, "undo") +
-      cmd(462, "save_program", path("undone.json")) + "{\"frame\": 463, \"event\": \"quit\"}\n";
+  // Undo after the play: each taught segment of the trace's one binding goes
+  // (to the close, to the open, to the release), then the program is empty.
+  std::string undo = cmd(0, "play_trace", ", \"path\": \"" + trace + "\"");
+  for (int f = 460; f < 466; ++f)
+    undo += cmd(f, "undo");
+  undo += cmd(466, "save_program", path("undone.json")) + "{\"frame\": 467, \"event\": \"quit\"}\n";
   const CliRun u = run("gui --scene " + scene_ + " --script " + write("undo.jsonl", undo) +
                        " --size 320x180 --hide-panels --shadow-map 0");
   ASSERT_EQ(u.code, 0) << u.err;
   EXPECT_NE(u.err.find("undone"), std::string::npos) << u.err;
   EXPECT_NE(u.err.find("undo: nothing to undo"), std::string::npos) << u.err;
   EXPECT_TRUE(nlohmann::json::parse(slurp(d / "undone.json"))["waypoints"].empty());
+}
+
+// A script command as a line; `extra` holds its fields (", \"index\": 1").
+std::string command_line(int frame, const std::string& name, const std::string& extra = "") {
+  return "{\"frame\": " + std::to_string(frame) + ", \"event\": \"command\", \"name\": \"" + name +
+         "\"" + extra + "}\n";
+}
+
+std::string pose_json(int index, const nlohmann::json& position, double pitch, double roll) {
+  return ", \"index\": " + std::to_string(index) + ", \"pose\": {\"position\": " + position.dump() +
+         ", \"pitch\": " + std::to_string(pitch) + ", \"roll\": " + std::to_string(roll) + "}";
+}
+
+TEST_F(GuiCli, EditTheTaughtProgramUndoRedoAndSessions) {
+  // Teach by the bundled trace, stop, save the program and the session.
+  const std::string trace = std::string(VDT_SOURCE_DIR) + "/scenes/pick_and_place.trace.jsonl";
+  const std::string s1 = (dir_ / "s1.json").string(), s2 = (dir_ / "s2.json").string();
+  const std::string taught_path = (dir_ / "taught.json").string();
+  const std::string teach =
+      command_line(0, "play_trace", ", \"path\": \"" + trace + "\"") + command_line(460, "stop") +
+      command_line(461, "save_program", ", \"path\": \"" + taught_path + "\"") +
+      command_line(462, "save_session", ", \"path\": \"" + s1 + "\"") +
+      "{\"frame\": 463, \"event\": \"quit\"}\n";
+  const std::string opts = " --size 480x270 --shadow-map 0";
+  CliRun r = run("gui --scene " + scene_ + " --script " + write("teach.jsonl", teach) + opts);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json taught = nlohmann::json::parse(slurp(taught_path));
+  const size_t n = taught["waypoints"].size();
+  ASSERT_GE(n, 4u);
+  // The waypoint to move (index 2 after the delete: the taught 3), 10 mm up.
+  const nlohmann::json tcp = taught["waypoints"][3]["tcp"];
+  nlohmann::json up = tcp["position"];
+  up[2] = up[2].get<double>() + 10.0;
+  const double pitch = tcp["pitch"], roll = tcp["roll"];
+
+  // Open the session; delete, move, an unreachable move, undo, redo, save.
+  const std::string edited_path = (dir_ / "edited.json").string();
+  const std::string edit =
+      command_line(0, "open_session", ", \"path\": \"" + s1 + "\"") +
+      command_line(1, "tab", ", \"tab\": \"program\"") +
+      command_line(2, "delete_waypoint", ", \"index\": 1") +
+      command_line(3, "set_waypoint", pose_json(2, up, pitch, roll)) +
+      command_line(4, "set_waypoint", pose_json(2, {2000, 0, 0}, pitch, roll)) +
+      command_line(5, "undo") + command_line(6, "undo") + command_line(7, "redo") +
+      command_line(8, "redo") +
+      command_line(9, "save_program", ", \"path\": \"" + edited_path + "\"") +
+      command_line(10, "save_session", ", \"path\": \"" + s2 + "\"") +
+      "{\"frame\": 11, \"event\": \"quit\"}\n";
+  r = run("gui --scene " + scene_ + " --script " + write("edit.jsonl", edit) + opts);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("set_waypoint: refused: unreachable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undone: move waypoint 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undone: delete waypoint 1"), std::string::npos) << r.err;
+  const nlohmann::json edited = nlohmann::json::parse(slurp(edited_path));
+  ASSERT_EQ(edited["waypoints"].size(), n - 1);
+  EXPECT_NEAR(edited["waypoints"][2]["tcp"]["position"][2].get<double>(), up[2].get<double>(),
+              1e-6);
+  EXPECT_EQ(edited["waypoints"][3], taught["waypoints"][4]);
+  const CliRun v = run("verify " + edited_path);
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+
+  // The saved session opens with the same program and undo history.
+  const std::string again = (dir_ / "again.json").string();
+  const std::string reopen = command_line(0, "open_session", ", \"path\": \"" + s2 + "\"") +
+                             command_line(1, "save_program", ", \"path\": \"" + again + "\"") +
+                             command_line(2, "undo") + command_line(3, "undo") +
+                             command_line(4, "undo") + "{\"frame\": 5, \"event\": \"quit\"}\n";
+  r = run("gui --scene " + scene_ + " --script " + write("reopen.jsonl", reopen) + opts);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(again), slurp(edited_path));
+  EXPECT_NE(r.err.find("undone: move waypoint 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undone: delete waypoint 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undone: teach"), std::string::npos) << r.err;
 }
 
 TEST_F(GuiCli, BadInputsExitWithTwoAndSayWhere) {

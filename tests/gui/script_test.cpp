@@ -3,6 +3,8 @@
 
 #include "script.hpp"
 
+#include "gui_app.hpp"
+
 #include <gtest/gtest.h>
 
 #include "vdt/core/error.hpp"
@@ -78,6 +80,38 @@ TEST(Script, SpreadsAMotionEvenlyOverItsFrames) {
     EXPECT_LE(e[i - 1].frame, e[i].frame);
 }
 
+TEST(Script, ReadsTheEditingCommandsInMillimetresAndDegrees) {
+  const std::vector<ScriptEvent> e = parse_script(
+      "{\"frame\": 0, \"event\": \"command\", \"name\": \"tab\", \"tab\": \"program\"}\n"
+      "{\"frame\": 1, \"event\": \"command\", \"name\": \"set_waypoint\", \"index\": 3, "
+      "\"pose\": {\"position\": [100, 200, 300], \"pitch\": -90, \"roll\": 45}}\n"
+      "{\"frame\": 2, \"event\": \"command\", \"name\": \"scrub\", \"time\": 1.5}\n"
+      "{\"frame\": 3, \"event\": \"command\", \"name\": \"move_event\", \"event_index\": 1, "
+      "\"index\": 4}\n",
+      "s.jsonl");
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_EQ(e[0].tab, "program");
+  EXPECT_EQ(e[1].index, 3);
+  EXPECT_TRUE(e[1].p_WT.isApprox(Vector3d(0.1, 0.2, 0.3)));
+  EXPECT_DOUBLE_EQ(e[1].pitch, -kPi / 2);
+  EXPECT_DOUBLE_EQ(e[1].roll, kPi / 4);
+  EXPECT_DOUBLE_EQ(e[2].time, 1.5);
+  EXPECT_EQ(e[3].event_index, 1);
+  EXPECT_EQ(e[3].index, 4);
+}
+
+TEST(Script, TheCommandAndKeyTablesAreComplete) {
+  // Every command of the table runs (the window has its handler), every key
+  // reads back from its code.
+  for (const CommandSpec& c : kCommands) {
+    EXPECT_TRUE(has_command_handler(c.name)) << c.name;
+    EXPECT_EQ(find_command(c.name), &c);
+  }
+  for (const KeySpec& k : kKeys)
+    EXPECT_EQ(find_key(k.code), &k);
+  EXPECT_EQ(find_command("fly"), nullptr);
+}
+
 TEST(Script, RefusesMalformedLinesNamingLineAndField) {
   struct Bad {
     std::string line, expect;
@@ -97,6 +131,13 @@ TEST(Script, RefusesMalformedLinesNamingLineAndField) {
       {"{\"frame\": 1, \"event\": \"palm_turn\", \"axis\": [0, 0, 0], \"deg\": 5}", "axis"},
       {"{\"frame\": 1, \"event\": \"command\", \"name\": \"fly\"}", "name"},
       {"{\"frame\": 1, \"event\": \"command\", \"name\": \"save_program\"}", "path"},
+      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"tab\", \"tab\": \"files\"}", "tab"},
+      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"delete_waypoint\", \"index\": -1}",
+       "index"},
+      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"set_waypoint\", \"index\": 0, "
+       "\"pose\": {\"position\": [1, 2], \"pitch\": 0, \"roll\": 0}}",
+       "position"},
+      {"{\"frame\": 1, \"event\": \"command\", \"name\": \"scrub\"}", "time"},
       {"{\"frame\": 1, \"event\": \"command\", \"name\": \"refine\", \"tolerance_mm\": 0}",
        "tolerance_mm"},
   };

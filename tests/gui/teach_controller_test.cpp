@@ -52,7 +52,8 @@ TEST_F(Controller, PickAndPlaceVerifiesAndMeetsTheGoal) {
   EXPECT_TRUE(report.ok()) << report_to_json(report, controller.scene()).dump();
   ASSERT_EQ(report.goals.size(), 1u);
   EXPECT_TRUE(report.goals[0].met) << report.goals[0].detail;
-  EXPECT_EQ(controller.segments(), 1);
+  // Taught segments: to the close, to the open (and on to the release).
+  EXPECT_GE(controller.workspace().edits().undo_steps().size(), 2u);
 }
 
 TEST_F(Controller, UndoTakesBackTheLastSegmentExactly) {
@@ -70,26 +71,32 @@ TEST_F(Controller, UndoTakesBackTheLastSegmentExactly) {
     input.move(Vector3d(0, 0, 0.0005));
     controller.step(input.next_sample());
   }
-  ASSERT_EQ(controller.segments(), 2);
+  const size_t steps = controller.workspace().edits().undo_steps().size();
   ASSERT_GT(controller.program().waypoints.size(), after_first);
 
   // Undo: back to the program just before the second binding.
-  const auto last = controller.undo_last_segment();
-  ASSERT_TRUE(last);
-  EXPECT_EQ(controller.segments(), 1);
+  const workflow::EditStep* step = controller.undo();
+  ASSERT_NE(step, nullptr);
+  EXPECT_EQ(step->kind, workflow::EditKind::Teach);
+  // (the open segment was closed by the undo, then taken back)
+  EXPECT_EQ(controller.workspace().edits().undo_steps().size(), steps);
   EXPECT_EQ(controller.program().waypoints.size(), after_first);
   EXPECT_EQ(controller.history().size(),
             samples_first);  // the second grasp bound on its first sample
   EXPECT_FALSE(controller.session().state().bound);
   EXPECT_TRUE(controller.session().object_pose(1).isApprox(X_WO_placed, 1e-12));
-  EXPECT_EQ(last->t, controller.history().back().t);
 
-  // Undo the first too: the scene's start, no program.
-  ASSERT_TRUE(controller.undo_last_segment());
+  // Redo: the segment again, the same program.
+  ASSERT_NE(controller.redo(), nullptr);
+  EXPECT_GT(controller.program().waypoints.size(), after_first);
+  ASSERT_NE(controller.undo(), nullptr);
+
+  // Undo every segment: the scene's start, no program.
+  while (controller.undo() != nullptr) {
+  }
   EXPECT_TRUE(controller.program().waypoints.empty());
   EXPECT_TRUE(
       controller.session().object_pose(1).isApprox(controller.scene().objects[1].X_WO, 1e-12));
-  EXPECT_FALSE(controller.undo_last_segment());
 }
 
 TEST_F(Controller, ALiveTraceReplaysToTheSameProgram) {
