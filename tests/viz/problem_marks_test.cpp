@@ -55,8 +55,8 @@ TEST(ProblemMarks, TheRingIsDrawnAroundTheProjectedPoint) {
   EXPECT_EQ(other.rgba, image.rgba);
 }
 
-TEST(ProblemMarks, OverlayColoursStandApartFromEveryBundledObjectColour) {
-  // Each scene of scenes/: the mark and the outlines against every object,
+TEST(ProblemMarks, TheMarkStandsApartFromEveryBundledObjectColour) {
+  // Each scene of scenes/: the mark against every object,
   // far enough in RGB that neither is mistaken for the other.
   constexpr double kMinDistance = 0.45;
   const std::filesystem::path scenes = std::filesystem::path(VDT_SOURCE_DATA_DIR) / ".." / "scenes";
@@ -68,8 +68,8 @@ TEST(ProblemMarks, OverlayColoursStandApartFromEveryBundledObjectColour) {
     for (const SceneObject& o : scene.objects) {
       const render::Rgba c{static_cast<float>(o.color.x()), static_cast<float>(o.color.y()),
                            static_cast<float>(o.color.z()), 1.0f};
-      for (const render::Rgba& overlay : {kContactMarkColor, kBoundOutlineColor})
-        EXPECT_GT(colour_distance(overlay, c), kMinDistance) << entry.path() << " " << o.name;
+      EXPECT_GT(colour_distance(kContactMarkColor, c), kMinDistance)
+          << entry.path() << " " << o.name;
       ++checked;
     }
   }

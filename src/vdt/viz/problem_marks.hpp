@@ -1,8 +1,7 @@
 #pragma once
 /// Problems made visible: the parts that penetrate each other at a state of
 /// the cell (both outlined through StaticState::contacts) and a mark at the
-/// contact region, and the colours of state overlays, chosen apart from every
-/// object colour a scene may use (docs/viz.md "Overlay colours").
+/// contact region, in a colour set apart from every bundled object colour.
 
 #include <string>
 #include <vector>
@@ -18,11 +17,6 @@ namespace vdt::viz {
 /// The contact region mark: hot pink, far from the bundled object colours,
 /// the robot's orange and the table's grey (checked by a test).
 inline constexpr render::Rgba kContactMarkColor{1.0f, 0.08f, 0.58f, 1.0f};
-/// Outline of the robot bound to the operator's hand (cyan) and of a robot
-/// whose last goal was rejected (hot pink, as a contact): overlays drawn
-/// around the parts, not tints of their own colours.
-inline constexpr render::Rgba kBoundOutlineColor{0.0f, 0.9f, 1.0f, 1.0f};
-inline constexpr render::Rgba kRejectedOutlineColor = kContactMarkColor;
 /// Radius and width of the mark's ring on the picture [pixels].
 inline constexpr int kContactMarkRadiusPx = 14;
 inline constexpr int kContactMarkWidthPx = 4;
