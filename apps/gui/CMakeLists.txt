@@ -28,6 +28,8 @@ add_library(vdt_gui
   gui_app.cpp
   panels.cpp
   emulator_view.cpp
+  program_panel.cpp
+  commands.cpp
   ${imgui_backends})
 add_library(vdt::gui ALIAS vdt_gui)
 target_include_directories(vdt_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
