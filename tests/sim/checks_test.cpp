@@ -13,7 +13,8 @@ namespace {
 TEST(Checks, ProblemKindsRoundTripThroughTheirNames) {
   for (ProblemKind k :
        {ProblemKind::JointLimit, ProblemKind::Unreachable, ProblemKind::Collision,
-        ProblemKind::Dropped, ProblemKind::Floating, ProblemKind::Grasp, ProblemKind::GoalUnmet}) {
+        ProblemKind::Dropped, ProblemKind::Floating, ProblemKind::Grasp, ProblemKind::GoalUnmet,
+        ProblemKind::Slipped, ProblemKind::Tipped, ProblemKind::Unstable, ProblemKind::Jammed}) {
     ProblemKind back = ProblemKind::Collision;
     ASSERT_TRUE(problem_kind_from_string(to_string(k), &back)) << to_string(k);
     EXPECT_EQ(back, k);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "support/cli_runner.hpp"
+#include "support/program_builder.hpp"
 #include "support/scene_builder.hpp"
 #include "support/temp_dir.hpp"
 
@@ -84,6 +85,40 @@ Json open_box_json(const Vector3d& c, double inner, double wall, double height) 
 
 Scene build_scene(const Json& json, const std::string& name) {
   return parse_scene(json, name);
+}
+
+ProgramBuilder::ProgramBuilder(const RobotModel& robot, const Json& scene_json) : robot_(robot) {
+  program_.robot_name = robot.name;
+  program_.robot_hash = robot.content_hash;
+  program_.tool_length = robot.dims.tool_length;
+  program_.scene = scene_json;
+  program_.source = "tests/support ProgramBuilder";
+}
+
+ProgramBuilder& ProgramBuilder::to(const Vector3d& p_WT, double pitch, double roll, Motion motion) {
+  const Joints from = program_.waypoints.empty() ? Joints{} : program_.waypoints.back().q;
+  const IkResult ik = solve_ik(robot_, Pose5{p_WT, pitch, roll}, from);
+  EXPECT_TRUE(ik.ok()) << ik.message(robot_);
+  Waypoint w;
+  w.t = program_.waypoints.empty() ? 1.0 : program_.waypoints.back().t + 1.0;
+  w.q = ik.q;
+  w.pose = tool_pose5(robot_, w.q);
+  w.opening = robot_.max_opening;
+  w.motion = motion;
+  program_.waypoints.push_back(w);
+  return *this;
+}
+
+ProgramBuilder& ProgramBuilder::close(const std::string& object) {
+  const int i = static_cast<int>(program_.waypoints.size()) - 1;
+  program_.events.push_back({program_.waypoints[i].t, i, GripperAction::Close, object});
+  return *this;
+}
+
+ProgramBuilder& ProgramBuilder::open(const std::string& object) {
+  const int i = static_cast<int>(program_.waypoints.size()) - 1;
+  program_.events.push_back({program_.waypoints[i].t, i, GripperAction::Open, object});
+  return *this;
 }
 
 }  // namespace vdt::test

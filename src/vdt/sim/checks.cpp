@@ -13,7 +13,7 @@ namespace vdt {
 namespace {
 
 // The one table of problem kinds and their names, used both ways.
-constexpr std::array<std::pair<ProblemKind, std::string_view>, 7> kProblemKinds{{
+constexpr std::array<std::pair<ProblemKind, std::string_view>, 11> kProblemKinds{{
     {ProblemKind::JointLimit, "joint_limit"},
     {ProblemKind::Unreachable, "unreachable"},
     {ProblemKind::Collision, "collision"},
@@ -21,6 +21,10 @@ constexpr std::array<std::pair<ProblemKind, std::string_view>, 7> kProblemKinds{
     {ProblemKind::Floating, "floating"},
     {ProblemKind::Grasp, "grasp"},
     {ProblemKind::GoalUnmet, "goal_unmet"},
+    {ProblemKind::Slipped, "slipped"},
+    {ProblemKind::Tipped, "tipped"},
+    {ProblemKind::Unstable, "unstable"},
+    {ProblemKind::Jammed, "jammed"},
 }};
 
 // The goal types' names, in GoalType's order (scene.cpp reads the same names).
@@ -163,6 +167,10 @@ nlohmann::ordered_json problem_to_json(const Problem& p) {
     jp["penetration_mm"] = round6(m_to_mm(p.value));
   else if (p.kind == ProblemKind::GoalUnmet)
     jp["error_mm"] = round6(m_to_mm(p.value));
+  else if (p.kind == ProblemKind::Tipped)
+    jp["angle_deg"] = round6(rad_to_deg(p.value));
+  else if (p.kind == ProblemKind::Unstable)
+    jp["speed_mm_s"] = round6(m_to_mm(p.value));
   else
     jp["distance_mm"] = round6(m_to_mm(p.value));
   jp["message"] = p.message;

@@ -21,7 +21,22 @@ inline constexpr double kDropTolerance = 0.005;
 inline constexpr double kRestingTolerance = 1e-4;
 
 /// What a problem is about.
-enum class ProblemKind { JointLimit, Unreachable, Collision, Dropped, Floating, Grasp, GoalUnmet };
+enum class ProblemKind {
+  JointLimit,
+  Unreachable,
+  Collision,
+  Dropped,
+  Floating,
+  Grasp,
+  GoalUnmet,
+  // Found by physical verification (physics/): a held part moved in the jaws,
+  // a released part turned or left its support, a part still moves after the
+  // program, an insertion stopped short of the hole's bottom.
+  Slipped,
+  Tipped,
+  Unstable,
+  Jammed,
+};
 
 /// The kind's name in reports ("joint_limit", "collision", ...).
 std::string_view to_string(ProblemKind kind);
@@ -34,8 +49,9 @@ struct Problem {
   double t = 0;                    ///< program time [s]
   int waypoint = -1;               ///< waypoint index reached or moved towards
   std::vector<std::string> parts;  ///< parts involved (components, objects, "table")
-  double value = 0;                ///< penetration, fall or distance [m]; joint excess [rad]
-  std::string message;             ///< one line in mm and degrees
+  double value = 0;     ///< penetration, fall, distance or slip [m]; joint excess or tip [rad];
+                        ///< unstable: speed [m/s]
+  std::string message;  ///< one line in mm and degrees
 };
 
 /// One goal's verdict.

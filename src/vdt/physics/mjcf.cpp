@@ -1,0 +1,241 @@
+#include "vdt/physics/mjcf.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "vdt/world/collision.hpp"
+
+namespace vdt::physics::internal {
+
+namespace {
+
+// Contact groups: parts (and the table) collide with parts and the table;
+// robot geoms collide with parts only (not with the table or each other,
+// as in world's rules: the joint ranges keep the links apart).
+constexpr int kPartType = 1, kPartAffinity = 3, kTableAffinity = 1;
+constexpr int kRobotType = 2, kRobotAffinity = 0;
+// Contact softness: a time constant of two steps at 2 ms and a hard
+// impedance, so a 20 g part squeezed with 10 N sinks by a fraction of a
+// millimetre (MuJoCo's default 20 ms lets the jaws pass through it).
+constexpr const char* kContactSolref = "0.004 1";
+constexpr const char* kContactSolimp = "0.99 0.999 0.0005";
+// MuJoCo's default torsional and rolling friction, kept with the Coulomb value.
+constexpr const char* kSpinRollFriction = " 0.005 0.0001";
+// Friction's impedance over the normal's: MuJoCo's recipe for grasping
+// (elliptic cones, impratio 10), so a held part does not creep in the jaws.
+constexpr double kImpedanceRatio = 10.0;
+// Iterations of MuJoCo's no-slip pass, which removes the creep that soft
+// friction leaves under a sustained load (a part held for seconds).
+constexpr int kNoSlipIterations = 10;
+// Half size of the table plane [m]: 2 m square, beyond the arm's reach.
+constexpr double kTableHalfSize = 2.0;
+// Gravity [m/s^2].
+constexpr double kGravity = 9.80665;
+// Contact and constraint buffers (MuJoCo 2.2 allocates them once; its dense
+// constraint matrix takes rows^2 doubles, 18 MB here).
+constexpr int kMaxContacts = 500, kMaxConstraintRows = 1500;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string vec(const Vector3d& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
+
+// pos="..." quat="w x y z" of a pose.
+std::string pose_attributes(const Isometry3d& X) {
+  const Quaterniond q(X.linear());
+  return "pos=\"" + vec(X.translation()) + "\" quat=\"" + num(q.w()) + " " + num(q.x()) + " " +
+         num(q.y()) + " " + num(q.z()) + "\"";
+}
+
+std::string friction_attribute(double mu) {
+  return "friction=\"" + num(mu) + kSpinRollFriction + "\"";
+}
+
+// One geom of a robot component, in the component frame.
+void write_component_geom(std::ostringstream& out, const Geometry& g, const std::string& name,
+                          double friction) {
+  out << "      <geom name=\"" << escape_xml(name) << "\" " << pose_attributes(g.X_LG);
+  if (g.shape == Geometry::Shape::Cylinder)
+    out << " type=\"cylinder\" size=\"" << num(g.radius) << " " << num(0.5 * g.length) << "\"";
+  else
+    out << " type=\"box\" size=\"" << vec(0.5 * g.size) << "\"";
+  out << " contype=\"" << kRobotType << "\" conaffinity=\"" << kRobotAffinity << "\" "
+      << friction_attribute(friction) << "/>\n";
+}
+
+void write_component_geoms(std::ostringstream& out, const Component& c, double friction) {
+  for (size_t k = 0; k < c.geometry.size(); ++k)
+    write_component_geom(out, c.geometry[k], robot_body_name(c.name) + "/" + std::to_string(k),
+                         friction);
+}
+
+// The mesh assets of the objects' convex pieces (a block's wedges).
+void write_assets(std::ostringstream& out, const Scene& scene) {
+  out << "  <asset>\n";
+  for (const SceneObject& o : scene.objects) {
+    const std::vector<CollisionShape> shapes = object_shapes(o);
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      if (shapes[k].kind != CollisionShape::Kind::Convex)
+        continue;
+      out << "    <mesh name=\"" << escape_xml(object_body_name(o.name) + "/" + std::to_string(k))
+          << "\" vertex=\"";
+      for (const Vector3d& v : shapes[k].vertices_G)
+        out << vec(v) << " ";
+      out << "\"/>\n";
+    }
+  }
+  out << "  </asset>\n";
+}
+
+// An object's geoms: its convex shapes in O, with its density and friction.
+void write_object_geoms(std::ostringstream& out, const SceneObject& o,
+                        const PhysicsOptions& options) {
+  const std::vector<CollisionShape> shapes = object_shapes(o);
+  for (size_t k = 0; k < shapes.size(); ++k) {
+    const CollisionShape& s = shapes[k];
+    const std::string name = escape_xml(object_body_name(o.name) + "/" + std::to_string(k));
+    out << "      <geom name=\"" << name << "\" " << pose_attributes(s.X_BG);
+    if (s.kind == CollisionShape::Kind::Box)
+      out << " type=\"box\" size=\"" << vec(s.half_G) << "\"";
+    else if (s.kind == CollisionShape::Kind::Cylinder)
+      out << " type=\"cylinder\" size=\"" << num(s.half_G.x()) << " " << num(s.half_G.z()) << "\"";
+    else
+      out << " type=\"mesh\" mesh=\"" << name << "\"";
+    out << " density=\"" << num(options.default_density) << "\" contype=\"" << kPartType
+        << "\" conaffinity=\"" << kPartAffinity << "\" "
+        << friction_attribute(options.default_friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
+  }
+}
+
+void write_objects(std::ostringstream& out, const Scene& scene, const PhysicsOptions& options) {
+  for (const SceneObject& o : scene.objects) {
+    out << "    <body name=\"" << escape_xml(object_body_name(o.name)) << "\" "
+        << pose_attributes(o.X_WO) << ">\n";
+    if (o.movable)
+      out << "      <freejoint name=\"" << escape_xml(object_body_name(o.name)) << "\"/>\n";
+    write_object_geoms(out, o, options);
+    out << "    </body>\n";
+  }
+}
+
+// A jaw: a body on a slide joint along the finger's axis, open at the start.
+void write_jaw(std::ostringstream& out, const RobotModel& robot, const RobotFrames& frames,
+               int side, double friction) {
+  const int fi = robot.finger_index[side];
+  const Component& c = robot.components[fi];
+  const Isometry3d X_HJ = frames.X_WL[robot.hand_index].inverse() * frames.X_WL[fi];
+  out << "      <body name=\"" << escape_xml(robot_body_name(c.name)) << "\" "
+      << pose_attributes(X_HJ) << ">\n"
+      << "        <joint name=\"" << kJawJoint[side] << "\" type=\"slide\" axis=\"" << vec(c.axis)
+      << "\" limited=\"true\" range=\"" << num(-0.5 * robot.max_opening) << " 0\" damping=\""
+      << num(kJawDamping) << "\" armature=\"" << num(kJawArmature) << "\"/>\n";
+  write_component_geoms(out, c, friction);
+  out << "      </body>\n";
+}
+
+// The arm: every component a mocap body at the scene's initial joints, but
+// the hand, a free body (driven along the path) carrying the jaws.
+void write_robot(std::ostringstream& out, const Scene& scene, const RobotModel& robot,
+                 const PhysicsOptions& options) {
+  RobotFrames frames;
+  frames.resize(robot);
+  forward_kinematics(robot, scene.initial_joints, robot.max_opening, frames);
+  for (size_t i = 0; i < robot.components.size(); ++i) {
+    const Component& c = robot.components[i];
+    const int index = static_cast<int>(i);
+    if (index == robot.finger_index[0] || index == robot.finger_index[1])
+      continue;
+    out << "    <body name=\"" << escape_xml(robot_body_name(c.name)) << "\" "
+        << pose_attributes(frames.X_WL[i]);
+    if (index != robot.hand_index) {
+      out << " mocap=\"true\">\n";
+      write_component_geoms(out, c, options.default_friction);
+      out << "    </body>\n";
+      continue;
+    }
+    out << ">\n      <freejoint name=\"" << kHandJoint << "\"/>\n"
+        << "      <inertial pos=\"0 0 0\" mass=\"" << num(kHandMass) << "\" diaginertia=\""
+        << vec(Vector3d::Constant(kHandInertia)) << "\"/>\n";
+    write_component_geoms(out, c, options.default_friction);
+    write_jaw(out, robot, frames, 0, options.default_friction);
+    write_jaw(out, robot, frames, 1, options.default_friction);
+    out << "    </body>\n";
+  }
+}
+
+// The coupling of the jaws and their force-limited position actuator.
+void write_jaw_drive(std::ostringstream& out, const PhysicsOptions& options) {
+  const double force = options.grip_start_level * kGripForcePerLevel;
+  out << "  <equality>\n    <joint name=\"robot:coupled_jaws\" joint1=\"" << kJawJoint[1]
+      << "\" joint2=\"" << kJawJoint[0] << "\" polycoef=\"0 1 0 0 0\" solref=\"" << kContactSolref
+      << "\"/>\n  </equality>\n"
+      << "  <actuator>\n    <position name=\"" << kJawActuator << "\" joint=\"" << kJawJoint[0]
+      << "\" kp=\"" << num(kJawGain) << "\" forcelimited=\"true\" forcerange=\"" << num(-force)
+      << " " << num(force) << "\"/>\n  </actuator>\n";
+}
+
+}  // namespace
+
+std::string escape_xml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string object_body_name(const std::string& name) {
+  return "object:" + name;
+}
+
+std::string robot_body_name(const std::string& name) {
+  return "robot:" + name;
+}
+
+std::string write_mjcf(const Scene& scene, const RobotModel& robot, const PhysicsOptions& options) {
+  std::ostringstream out;
+  out << "<mujoco model=\"vdt cell: " << escape_xml(scene.source) << "\">\n"
+      << "  <compiler angle=\"radian\"/>\n"
+      << "  <option timestep=\"" << num(options.timestep) << "\" gravity=\"0 0 " << num(-kGravity)
+      << "\" cone=\"elliptic\" impratio=\"" << num(kImpedanceRatio) << "\" noslip_iterations=\""
+      << kNoSlipIterations << "\"/>\n"
+      << "  <size nconmax=\"" << kMaxContacts << "\" njmax=\"" << kMaxConstraintRows << "\"/>\n"
+      << "  <default>\n    <geom solref=\"" << kContactSolref << "\" solimp=\"" << kContactSolimp
+      << "\"/>\n  </default>\n";
+  write_assets(out, scene);
+  out << "  <worldbody>\n    <geom name=\"table\" type=\"plane\" size=\"" << num(kTableHalfSize)
+      << " " << num(kTableHalfSize) << " 0.01\" contype=\"" << kPartType << "\" conaffinity=\""
+      << kTableAffinity << "\" " << friction_attribute(options.table_friction) << "/>\n";
+  write_robot(out, scene, robot, options);
+  write_objects(out, scene, options);
+  out << "  </worldbody>\n";
+  write_jaw_drive(out, options);
+  out << "</mujoco>\n";
+  return out.str();
+}
+
+}  // namespace vdt::physics::internal

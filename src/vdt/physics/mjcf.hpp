@@ -1,0 +1,47 @@
+#pragma once
+/// The MJCF model of a cell (internal to physics): names of its bodies,
+/// joints and actuator, and the writer. Names from scene files are escaped
+/// for XML.
+
+#include <string>
+#include <string_view>
+
+#include "vdt/physics/physics.hpp"
+
+namespace vdt::physics::internal {
+
+/// `text` with XML's five special characters escaped (&amp; &lt; &gt; &quot; &apos;).
+std::string escape_xml(std::string_view text);
+
+/// The body of scene object `name`.
+std::string object_body_name(const std::string& name);
+/// The body of robot component `name`.
+std::string robot_body_name(const std::string& name);
+/// The slide joints of the left and right jaws.
+inline constexpr const char* kJawJoint[2] = {"robot:jaw_left", "robot:jaw_right"};
+/// The hand's free joint (driven kinematically along the trajectory).
+inline constexpr const char* kHandJoint = "robot:hand_free";
+/// The jaws' position actuator (on the left jaw; the right is coupled to it).
+inline constexpr const char* kJawActuator = "robot:jaws";
+
+/// Jaw speed of the RV-M1's hand, each jaw [m/s]: 20 mm/s, half of the
+/// 40 mm/s of both together (sim/gripper.hpp's kFingerStep).
+inline constexpr double kJawSpeed = 0.020;
+/// Position gain of the jaws' actuator [N/m]: the force saturates at GP's
+/// limit once the jaw lags its target by a millimetre or two.
+inline constexpr double kJawGain = 5000.0;
+/// Reflected inertia of a jaw's drive [kg] and its damping [N s/m], near
+/// critical for kJawGain: not published, chosen for a stable 2 ms step.
+inline constexpr double kJawArmature = 0.05;
+inline constexpr double kJawDamping = 30.0;
+/// Mass [kg] and inertia [kg m^2] of the driven hand body: large, so contact
+/// forces within one step barely move it before it is put back on its path.
+inline constexpr double kHandMass = 100.0;
+inline constexpr double kHandInertia = 1.0;
+
+/// The MJCF text of the cell: the table, the arm's components (mocap bodies,
+/// the hand a driven free body carrying the two coupled jaws), the objects
+/// (free bodies when movable), at the scene's initial state.
+std::string write_mjcf(const Scene& scene, const RobotModel& robot, const PhysicsOptions& options);
+
+}  // namespace vdt::physics::internal

@@ -1,0 +1,506 @@
+// The physical run: the MJCF model loaded from memory, the arm driven along
+// the schedule step by step, the jaws' force, and the physical checks.
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "vdt/core/error.hpp"
+#include "vdt/core/units.hpp"
+#include "vdt/physics/mjcf.hpp"
+#include "vdt/physics/physics.hpp"
+#include "vdt/physics/schedule.hpp"
+#include "vdt/sim/cell.hpp"
+
+namespace vdt::physics {
+
+using namespace internal;
+
+namespace {
+
+// How long GO takes on the unit [s]: 0.4 s (docs/movemaster.md).
+constexpr double kOpenTime = 0.4;
+// A jaw slower than this while its target runs ahead has stalled on a part [m/s].
+constexpr double kStallSpeed = 0.001;
+// ... when its target is this far ahead of it [m].
+constexpr double kStallLag = 0.001;
+// ... for this long [s].
+constexpr double kStallTime = 0.05;
+// A jaw this close to its closed end closed on nothing [m].
+constexpr double kClosedSlack = 1e-4;
+// Size of MuJoCo's error message buffer.
+constexpr int kErrorSize = 1024;
+// The name of the model file in the virtual file system.
+constexpr const char* kModelFile = "vdt-cell.xml";
+
+std::string mm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f mm", m_to_mm(m));
+  return buf;
+}
+
+// A part let go, watched until the end.
+struct Released {
+  int object = -1;
+  int waypoint = -1;
+  double t = 0;
+  Matrix3d R_WO = Matrix3d::Identity();  // at the release
+  std::vector<int> support;              // bodies it rests on after GO
+};
+
+class Simulation {
+ public:
+  Simulation(const Program& program, const Scene& scene, const RobotModel& robot,
+             const PhysicsOptions& options)
+      : program_(program), scene_(scene), robot_(robot), options_(options) {
+    load(write_mjcf(scene, robot, options));
+    find_ids();
+    compensate_gravity();
+    frames_now_.resize(robot);
+    frames_next_.resize(robot);
+  }
+  ~Simulation() {
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+  }
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  PhysicsResult run();
+
+ private:
+  void load(const std::string& xml);
+  void find_ids();
+  void compensate_gravity();
+  void set_force(int level);
+  void step(const Joints& q, const Joints& q_next, int waypoint);
+  void drive_arm(const Joints& q, const Joints& q_next);
+  void run_move(const ScheduleItem& item);
+  void run_close(const ScheduleItem& item);
+  void run_open(const ScheduleItem& item);
+  int grasped_object() const;
+  std::vector<int> contacts_of(int body) const;
+  Isometry3d body_pose(int body) const;
+  void watch_hold(int waypoint);
+  void check_releases();
+  void check_motion();
+  void check_jams(const CollisionWorld& world);
+  void finish(const Cell& cell);
+
+  const Program& program_;
+  const Scene& scene_;
+  const RobotModel& robot_;
+  const PhysicsOptions& options_;
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  int hand_body_ = -1, hand_qpos_ = -1, hand_dof_ = -1, actuator_ = -1;
+  int jaw_qpos_ = -1, jaw_dof_ = -1;
+  std::array<int, 2> jaw_body_{-1, -1};
+  std::vector<int> object_body_;            // per scene object
+  std::vector<std::pair<int, int>> mocap_;  // (component, mocap index)
+  RobotFrames frames_now_, frames_next_;
+  Joints q_{};
+  double jaw_target_ = 0, jaw_goal_ = 0;      // slide positions [m]; 0 = open
+  int held_ = -1;                             // object held, -1 = none
+  Isometry3d X_HO_ = Isometry3d::Identity();  // held part in the hand at the grasp
+  Vector3d p_HC_ = Vector3d::Zero();          // its centre of mass in the hand
+  int slip_problem_ = -1;                     // index of this hold's slip problem
+  std::vector<Released> released_;
+  PhysicsResult result_;
+};
+
+void Simulation::load(const std::string& xml) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), kModelFile, static_cast<int>(xml.size())) != 0)
+    throw std::runtime_error("MuJoCo: cannot hold the model in its virtual file system");
+  const int file = mj_findFileVFS(vfs.get(), kModelFile);
+  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[file]));
+  char error[kErrorSize] = "";
+  m_ = mj_loadXML(kModelFile, vfs.get(), error, kErrorSize);
+  mj_deleteVFS(vfs.get());
+  if (!m_)
+    throw std::runtime_error(std::string("MuJoCo refused the cell's model: ") + error);
+  d_ = mj_makeData(m_);
+}
+
+// The driven hand and its jaws carry their own weight (as the arm's motors
+// do): without this, each step the contact solver would see them fall by
+// g * dt before the hand is put back on its path, and a held part would lag.
+void Simulation::compensate_gravity() {
+  for (int b : {hand_body_, jaw_body_[0], jaw_body_[1]})
+    for (int i = 0; i < 3; ++i)
+      d_->xfrc_applied[6 * b + i] = -m_->body_mass[b] * m_->opt.gravity[i];
+}
+
+void Simulation::find_ids() {
+  const auto id = [&](int type, const std::string& name) {
+    const int i = mj_name2id(m_, type, name.c_str());
+    if (i < 0)
+      throw std::logic_error("MJCF model lacks " + name);
+    return i;
+  };
+  hand_body_ = id(mjOBJ_BODY, robot_body_name(robot_.components[robot_.hand_index].name));
+  const int hand_joint = id(mjOBJ_JOINT, kHandJoint);
+  hand_qpos_ = m_->jnt_qposadr[hand_joint];
+  hand_dof_ = m_->jnt_dofadr[hand_joint];
+  const int jaw = id(mjOBJ_JOINT, kJawJoint[0]);
+  jaw_qpos_ = m_->jnt_qposadr[jaw];
+  jaw_dof_ = m_->jnt_dofadr[jaw];
+  actuator_ = id(mjOBJ_ACTUATOR, kJawActuator);
+  for (int side = 0; side < 2; ++side)
+    jaw_body_[side] =
+        id(mjOBJ_BODY, robot_body_name(robot_.components[robot_.finger_index[side]].name));
+  for (const SceneObject& o : scene_.objects)
+    object_body_.push_back(id(mjOBJ_BODY, object_body_name(o.name)));
+  for (size_t c = 0; c < robot_.components.size(); ++c) {
+    const int b = mj_name2id(m_, mjOBJ_BODY, robot_body_name(robot_.components[c].name).c_str());
+    if (b >= 0 && m_->body_mocapid[b] >= 0)
+      mocap_.emplace_back(static_cast<int>(c), m_->body_mocapid[b]);
+  }
+}
+
+void Simulation::set_force(int level) {
+  const double force = std::clamp(level, 0, 15) * kGripForcePerLevel;
+  m_->actuator_forcerange[2 * actuator_] = -force;
+  m_->actuator_forcerange[2 * actuator_ + 1] = force;
+}
+
+// Puts the arm at q, moving towards q_next in one step: mocap poses for the
+// links, position and velocity of the driven hand.
+void Simulation::drive_arm(const Joints& q, const Joints& q_next) {
+  const double open = robot_.max_opening;
+  forward_kinematics(robot_, q, open, frames_now_);
+  forward_kinematics(robot_, q_next, open, frames_next_);
+  for (const auto& [c, k] : mocap_) {
+    const Isometry3d& X = frames_now_.X_WL[c];
+    const Quaterniond r(X.linear());
+    for (int i = 0; i < 3; ++i)
+      d_->mocap_pos[3 * k + i] = X.translation()[i];
+    d_->mocap_quat[4 * k] = r.w();
+    d_->mocap_quat[4 * k + 1] = r.x();
+    d_->mocap_quat[4 * k + 2] = r.y();
+    d_->mocap_quat[4 * k + 3] = r.z();
+  }
+  const Isometry3d& X0 = frames_now_.X_WL[robot_.hand_index];
+  const Isometry3d& X1 = frames_next_.X_WL[robot_.hand_index];
+  const Quaterniond r0(X0.linear());
+  const Eigen::AngleAxisd turn(X0.linear().transpose() * X1.linear());
+  const Vector3d w_H = turn.angle() * turn.axis() / m_->opt.timestep;  // in the hand frame
+  const Vector3d v_W = (X1.translation() - X0.translation()) / m_->opt.timestep;
+  mjtNum* qpos = d_->qpos + hand_qpos_;
+  mjtNum* qvel = d_->qvel + hand_dof_;
+  for (int i = 0; i < 3; ++i) {
+    qpos[i] = X0.translation()[i];
+    qvel[i] = v_W[i];
+    qvel[3 + i] = w_H[i];
+  }
+  qpos[3] = r0.w();
+  qpos[4] = r0.x();
+  qpos[5] = r0.y();
+  qpos[6] = r0.z();
+}
+
+// One step: the arm along its path, the jaws towards their goal at their speed.
+void Simulation::step(const Joints& q, const Joints& q_next, int waypoint) {
+  drive_arm(q, q_next);
+  const double dj = kJawSpeed * m_->opt.timestep;
+  jaw_target_ = jaw_goal_ < jaw_target_ ? std::max(jaw_goal_, jaw_target_ - dj)
+                                        : std::min(jaw_goal_, jaw_target_ + dj);
+  d_->ctrl[actuator_] = jaw_target_;
+  mj_step(m_, d_);
+  ++result_.steps;
+  q_ = q_next;
+  if (held_ >= 0)
+    watch_hold(waypoint);
+}
+
+void Simulation::run_move(const ScheduleItem& item) {
+  const double dt = m_->opt.timestep;
+  const int n = std::max(1, static_cast<int>(std::ceil(item.duration / dt)));
+  const Isometry3d X0 = tool_pose(robot_, item.q0), X1 = tool_pose(robot_, item.q1);
+  // The configuration at fraction s: joint interpolation, or the straight line's IK.
+  const auto at = [&](double s, const Joints& q_prev) {
+    if (item.motion == Motion::Straight) {
+      const IkResult ik = straight_motion_at(robot_, X0, X1, s, q_prev);
+      return ik.ok() ? ik.q : q_prev;
+    }
+    Joints q;
+    for (int j = 0; j < kNumJoints; ++j)
+      q[j] = item.q0[j] + s * (item.q1[j] - item.q0[j]);
+    return q;
+  };
+  Joints q = q_;
+  for (int k = 1; k <= n; ++k) {
+    const Joints q_next = at(move_fraction(static_cast<double>(k) / n), q);
+    step(q, q_next, item.waypoint);
+    q = q_next;
+  }
+}
+
+// GC: the jaws close at their speed with GP's starting force, then its
+// holding force, until they stall on a part or close fully; what both touch
+// is then held.
+void Simulation::run_close(const ScheduleItem& item) {
+  const double dt = m_->opt.timestep;
+  const double closed = -0.5 * robot_.max_opening;
+  const double longest = 0.5 * robot_.max_opening / kJawSpeed + options_.grip_start_time;
+  jaw_goal_ = closed;
+  jaw_target_ = d_->qpos[jaw_qpos_];
+  set_force(options_.grip_start_level);
+  double t = 0, stalled = 0;
+  while (t < longest) {
+    if (t >= options_.grip_start_time)
+      set_force(options_.grip_hold_level);
+    step(q_, q_, item.waypoint);
+    t += dt;
+    const double jaw = d_->qpos[jaw_qpos_], speed = std::abs(d_->qvel[jaw_dof_]);
+    stalled = speed < kStallSpeed && jaw - jaw_target_ > kStallLag ? stalled + dt : 0;
+    const bool done = stalled >= kStallTime || jaw <= closed + kClosedSlack;
+    if (done && t >= options_.grip_start_time)
+      break;
+  }
+  set_force(options_.grip_hold_level);
+  held_ = grasped_object();
+  slip_problem_ = -1;
+  if (held_ < 0)
+    return;
+  // Grasped again: an earlier release of it is no longer watched.
+  std::erase_if(released_, [&](const Released& r) { return r.object == held_; });
+  const Isometry3d X_WH = body_pose(hand_body_);
+  const int b = object_body_[held_];
+  X_HO_ = X_WH.inverse() * body_pose(b);
+  p_HC_ = X_WH.inverse() * Vector3d(d_->xipos[3 * b], d_->xipos[3 * b + 1], d_->xipos[3 * b + 2]);
+}
+
+// GO: the jaws open (fully, at their speed) and the held part is let go;
+// the unit takes kOpenTime before it moves on.
+void Simulation::run_open(const ScheduleItem& item) {
+  jaw_goal_ = 0;
+  jaw_target_ = d_->qpos[jaw_qpos_];  // the jaws start opening from where they stopped
+  set_force(options_.grip_start_level);
+  const int part = held_;
+  held_ = -1;
+  Released r;
+  if (part >= 0) {
+    r.object = part;
+    r.waypoint = item.waypoint;
+    r.t = d_->time;
+    r.R_WO = body_pose(object_body_[part]).linear();
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil(kOpenTime / m_->opt.timestep)));
+  for (int k = 0; k < n; ++k)
+    step(q_, q_, item.waypoint);
+  if (part < 0)
+    return;
+  r.support = contacts_of(object_body_[part]);
+  released_.push_back(r);
+}
+
+// The object whose geoms touch both jaws, or -1.
+int Simulation::grasped_object() const {
+  for (size_t o = 0; o < object_body_.size(); ++o) {
+    if (!scene_.objects[o].movable)
+      continue;
+    const std::vector<int> touching = contacts_of(object_body_[o]);
+    const auto has = [&](int b) {
+      return std::find(touching.begin(), touching.end(), b) != touching.end();
+    };
+    if (has(jaw_body_[0]) && has(jaw_body_[1]))
+      return static_cast<int>(o);
+  }
+  return -1;
+}
+
+// The bodies (0 = the world: table and fixtures) in contact with `body`.
+std::vector<int> Simulation::contacts_of(int body) const {
+  std::vector<int> out;
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    const int b1 = m_->geom_bodyid[c.geom1], b2 = m_->geom_bodyid[c.geom2];
+    const int other = b1 == body ? b2 : b2 == body ? b1 : -1;
+    if (other >= 0 && std::find(out.begin(), out.end(), other) == out.end())
+      out.push_back(other);
+  }
+  return out;
+}
+
+Isometry3d Simulation::body_pose(int body) const {
+  Isometry3d X = Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    X.translation()[r] = d_->xpos[3 * body + r];
+    for (int c = 0; c < 3; ++c)
+      X.linear()(r, c) = d_->xmat[9 * body + 3 * r + c];
+  }
+  return X;
+}
+
+// Slipping: the held part's frame origin or centre of mass moved in the hand.
+void Simulation::watch_hold(int waypoint) {
+  const int b = object_body_[held_];
+  const Isometry3d X_WH = body_pose(hand_body_);
+  const Isometry3d X_HO = X_WH.inverse() * body_pose(b);
+  const Vector3d p_HC =
+      X_WH.inverse() * Vector3d(d_->xipos[3 * b], d_->xipos[3 * b + 1], d_->xipos[3 * b + 2]);
+  const double moved =
+      std::max((X_HO.translation() - X_HO_.translation()).norm(), (p_HC - p_HC_).norm());
+  if (moved <= options_.slip_tolerance)
+    return;
+  const std::string& name = scene_.objects[held_].name;
+  if (slip_problem_ < 0) {
+    slip_problem_ = static_cast<int>(result_.problems.size());
+    result_.problems.push_back({ProblemKind::Slipped, d_->time, waypoint, {name}, moved, ""});
+  }
+  Problem& p = result_.problems[slip_problem_];
+  p.value = std::max(p.value, moved);
+  p.message = name + " slipped in the jaws by up to " + mm(p.value);
+}
+
+// Tipped: a released part turned more than the limit, or left what it rested on.
+void Simulation::check_releases() {
+  for (const Released& r : released_) {
+    const int b = object_body_[r.object];
+    const double turned = rotation_angle_between(r.R_WO, body_pose(b).linear());
+    const std::vector<int> now = contacts_of(b);
+    bool left = false;
+    for (int s : r.support)
+      if (std::find(now.begin(), now.end(), s) == now.end() && s != jaw_body_[0] &&
+          s != jaw_body_[1] && s != hand_body_)
+        left = true;
+    if (turned <= options_.tip_angle && !left)
+      continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s tipped after its release: turned %.2f deg%s",
+                  scene_.objects[r.object].name.c_str(), rad_to_deg(turned),
+                  left ? ", left its support" : "");
+    result_.problems.push_back(
+        {ProblemKind::Tipped, r.t, r.waypoint, {scene_.objects[r.object].name}, turned, buf});
+  }
+}
+
+// Unstable: a part still moving at the end.
+void Simulation::check_motion() {
+  const int last = static_cast<int>(program_.waypoints.size()) - 1;
+  for (size_t o = 0; o < scene_.objects.size(); ++o) {
+    ObjectEnd& e = result_.objects[o];
+    if (!scene_.objects[o].movable || static_cast<int>(o) == held_)
+      continue;
+    if (e.speed <= options_.unstable_speed && e.angular_speed <= options_.unstable_angular_speed)
+      continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s still moves %.1f s after the program: %.2f mm/s, %.2f deg/s",
+                  e.name.c_str(), options_.settle_time, m_to_mm(e.speed),
+                  rad_to_deg(e.angular_speed));
+    result_.problems.push_back({ProblemKind::Unstable, d_->time, last, {e.name}, e.speed, buf});
+  }
+}
+
+// Jammed: a part in a hole (within its radius of the axis) resting more than
+// the tolerance above the hole's bottom.
+void Simulation::check_jams(const CollisionWorld& world) {
+  const int last = static_cast<int>(program_.waypoints.size()) - 1;
+  for (const Goal& g : scene_.goals) {
+    if (g.type != GoalType::Inside)
+      continue;
+    const int oi = scene_.find(g.object), hi = scene_.find(g.hole);
+    const SceneObject& h = scene_.objects[hi];
+    const Isometry3d& X_WH = world.pose(world.object_body(hi));
+    const Vector3d axis = X_WH.linear().col(2);
+    const Vector3d floor = X_WH * Vector3d(0, 0, h.size.z() - h.hole_depth);
+    const Vector3d r = world.pose(world.object_body(oi)).translation() - floor;
+    const double above = r.dot(axis), off_axis = (r - above * axis).norm();
+    if (off_axis > h.hole_radius || above <= options_.jam_tolerance || above > h.hole_depth)
+      continue;
+    result_.problems.push_back(
+        {ProblemKind::Jammed,
+         d_->time,
+         last,
+         {g.object, g.hole},
+         above,
+         g.object + " jammed in " + g.hole + " " + mm(above) + " above the hole's bottom"});
+  }
+}
+
+// The end state: poses, heights, speeds; the checks on it; the goals.
+void Simulation::finish(const Cell& start) {
+  Cell cell = start;
+  for (size_t o = 0; o < scene_.objects.size(); ++o) {
+    const int b = object_body_[o];
+    ObjectEnd e;
+    e.name = scene_.objects[o].name;
+    e.X_WO = body_pose(b);
+    mjtNum v[6];
+    mj_objectVelocity(m_, d_, mjOBJ_BODY, b, v, 0);
+    e.angular_speed = Vector3d(v[0], v[1], v[2]).norm();
+    e.speed = Vector3d(v[3], v[4], v[5]).norm();
+    cell.world.set_pose(cell.world.object_body(static_cast<int>(o)), e.X_WO);
+    e.bottom_height = cell.world.table_clearance(cell.world.object_body(static_cast<int>(o)));
+    result_.objects.push_back(e);
+  }
+  check_releases();
+  check_motion();
+  check_jams(cell.world);
+  result_.goals = check_goals(scene_, cell.world, options_.resting_tolerance);
+}
+
+PhysicsResult Simulation::run() {
+  const auto wall0 = std::chrono::steady_clock::now();
+  q_ = scene_.initial_joints;
+  mj_forward(m_, d_);
+  const double dt = m_->opt.timestep;
+  for (const ScheduleItem& item : build_schedule(program_, robot_, q_, options_.unit_speed, dt)) {
+    if (item.kind == ScheduleItem::Kind::Move)
+      run_move(item);
+    else if (item.kind == ScheduleItem::Kind::Close)
+      run_close(item);
+    else
+      run_open(item);
+  }
+  result_.program_end = d_->time;
+  const int last = static_cast<int>(program_.waypoints.size()) - 1;
+  const int settle = static_cast<int>(std::ceil(options_.settle_time / dt));
+  for (int k = 0; k < settle; ++k)
+    step(q_, q_, last);
+  finish(Cell(robot_, scene_));
+  result_.engine_version = mj_version();
+  result_.timestep = dt;
+  result_.simulated = d_->time;
+  result_.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result_;
+}
+
+}  // namespace
+
+bool PhysicsResult::ok() const {
+  if (!problems.empty())
+    return false;
+  return std::all_of(goals.begin(), goals.end(), [](const GoalResult& g) { return g.met; });
+}
+
+const ObjectEnd& PhysicsResult::object(const std::string& name) const {
+  for (const ObjectEnd& e : objects)
+    if (e.name == name)
+      return e;
+  throw InputError(InputLocation("physics result", 0, "object"),
+                   "no object called \"" + name + "\"");
+}
+
+PhysicsResult simulate(const Program& program, const Scene& scene, const RobotModel& robot,
+                       const PhysicsOptions& options) {
+  Simulation sim(program, scene, robot, options);
+  return sim.run();
+}
+
+PhysicsResult simulate(const Task& task, const PhysicsOptions& options) {
+  return simulate(task.program, task_scene(task, task.program.source), task.robot, options);
+}
+
+std::string build_mjcf(const Scene& scene, const RobotModel& robot, const PhysicsOptions& options) {
+  return write_mjcf(scene, robot, options);
+}
+
+}  // namespace vdt::physics
