@@ -10,6 +10,7 @@ packages=(
   libglfw3-dev libimgui-dev libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   libgbm-dev libstb-dev
   libspnav-dev python3
+  libassimp-dev liburdfdom-dev
   xvfb xauth
   clang-14 libclang-rt-14-dev
 )

@@ -2,6 +2,7 @@
 // Scenes for tests, built as the JSON of a scene file (mm, deg): boxes on the
 // table, the robot at given joints, goals.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,21 @@ Json on_top_of_json(const std::string& object, const std::string& support, doubl
 /// `height_mm` high on a 4 mm floor, centred at `centre_mm` (x, y): objects
 /// box_floor, box_wall_w/e/s/n.
 Json open_box_json(const Vector3d& centre_mm, double inner_mm, double wall_mm, double height_mm);
+
+/// A triangle's three corners [mm], counter-clockwise seen from outside.
+using Triangle_mm = std::array<Vector3d, 3>;
+
+/// The 12 triangles of a cube of side `side_mm`, its bottom face centred on
+/// the origin (as a box object's frame), facing outwards.
+std::vector<Triangle_mm> cube_triangles(double side_mm);
+
+/// Writes `triangles` as an ASCII STL file (the test fails if it cannot).
+void write_stl(const std::string& path, const std::vector<Triangle_mm>& triangles);
+
+/// A mesh object reading `file` (relative to the scene file), at its origin's
+/// position [mm].
+Json mesh_json(const std::string& name, const std::string& file, const Vector3d& position_mm,
+               bool movable);
 
 /// The scene parsed from its JSON.
 Scene build_scene(const Json& json, const std::string& name = "test-scene");

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "support/cli_runner.hpp"
@@ -80,6 +81,46 @@ Json open_box_json(const Vector3d& c, double inner, double wall, double height) 
   objects.push_back(
       box_json("box_wall_n", {inner, wall, height}, {c.x(), c.y() + off, kFloorMm}, false));
   return objects;
+}
+
+std::vector<Triangle_mm> cube_triangles(double side) {
+  const double h = 0.5 * side;
+  std::array<Vector3d, 8> v;
+  for (int i = 0; i < 8; ++i)
+    v[i] = Vector3d((i & 1) ? h : -h, (i & 2) ? h : -h, (i & 4) ? side : 0.0);
+  // Each face's corners counter-clockwise seen from outside.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::vector<Triangle_mm> out;
+  for (const auto& q : quads) {
+    out.push_back({v[q[0]], v[q[1]], v[q[2]]});
+    out.push_back({v[q[0]], v[q[2]], v[q[3]]});
+  }
+  return out;
+}
+
+void write_stl(const std::string& path, const std::vector<Triangle_mm>& triangles) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr) << path;
+  std::fprintf(f, "solid test\n");
+  for (const Triangle_mm& t : triangles) {
+    const Vector3d n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+    std::fprintf(f, " facet normal %.9g %.9g %.9g\n  outer loop\n", n.x(), n.y(), n.z());
+    for (const Vector3d& p : t)
+      std::fprintf(f, "   vertex %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
+    std::fprintf(f, "  endloop\n endfacet\n");
+  }
+  std::fprintf(f, "endsolid test\n");
+  std::fclose(f);
+}
+
+Json mesh_json(const std::string& name, const std::string& file, const Vector3d& p,
+               bool movable) {
+  return {{"name", name},
+          {"shape", "mesh"},
+          {"file", file},
+          {"position", {p.x(), p.y(), p.z()}},
+          {"movable", movable}};
 }
 
 Scene build_scene(const Json& json, const std::string& name) {

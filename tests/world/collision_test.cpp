@@ -40,6 +40,36 @@ SceneObject block(Vector3d pos_mm) {
   return o;
 }
 
+SceneObject sphere(const std::string& name, double r_mm, Vector3d pos_mm) {
+  SceneObject o;
+  o.name = name;
+  o.shape = ObjectShape::Sphere;
+  o.radius = r_mm / 1000.0;
+  o.X_WO = make_pose(pos_mm / 1000.0);
+  return o;
+}
+
+// A cube of side `side_mm` as a closed mesh, its frame at the bottom centre.
+SceneObject mesh_cube(const std::string& name, double side_mm, Vector3d pos_mm) {
+  auto mesh = std::make_shared<TriangleMesh>();
+  const double h = 0.5 * side_mm / 1000.0, s = side_mm / 1000.0;
+  for (int i = 0; i < 8; ++i)
+    mesh->vertices_O.emplace_back((i & 1) ? h : -h, (i & 2) ? h : -h, (i & 4) ? s : 0.0);
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    mesh->triangles.emplace_back(q[0], q[1], q[2]);
+    mesh->triangles.emplace_back(q[0], q[2], q[3]);
+  }
+  mesh->volume = s * s * s;
+  SceneObject o;
+  o.name = name;
+  o.shape = ObjectShape::Mesh;
+  o.mesh = mesh;
+  o.X_WO = make_pose(pos_mm / 1000.0);
+  return o;
+}
+
 class Collision : public ::testing::Test {
  protected:
   RobotModel robot = load_robot_model("rv-m1");
@@ -57,6 +87,81 @@ TEST_F(Collision, BoxesCollideSymmetricallyAndMeasureDistance) {
   EXPECT_TRUE(w.collide(b, a));
   EXPECT_NEAR(w.penetration(a, b), 0.005, 1e-6);
   EXPECT_EQ(w.distance(a, b), 0.0);
+}
+
+// A sphere's frame is its bottom point: it stands on the table; its distance
+// to a box is the centre's distance less the radius.
+TEST_F(Collision, SphereStandsOnItsBottomPointAndMeasuresToABox) {
+  CollisionWorld w(robot, {sphere("ball", 10, {300, 0, 0}), box("b", {20, 20, 20}, {330, 0, 0})});
+  const int ball = w.object_body(0), b = w.object_body(1);
+  EXPECT_NEAR(w.table_clearance(ball), 0.0, 1e-12);
+  EXPECT_NEAR(w.distance(ball, b), 0.010, 1e-6);  // centre 300 -> face 320, less 10
+  EXPECT_NEAR(w.distance(b, ball), 0.010, 1e-6);
+  EXPECT_FALSE(w.collide(ball, b));
+  // Over the box's top edge: centre (308, 0, 32), nearest point (320, 0, 20).
+  w.set_pose(ball, make_pose(Vector3d(0.308, 0, 0.022)));
+  EXPECT_NEAR(w.distance(ball, b), std::hypot(0.012, 0.012) - 0.010, 1e-6);
+  EXPECT_FALSE(w.collide(ball, b));
+  // Centre (315, 0, 25): 7.07 mm from that edge, inside the radius.
+  w.set_pose(ball, make_pose(Vector3d(0.315, 0, 0.015)));
+  EXPECT_TRUE(w.collide(ball, b));
+  EXPECT_EQ(w.distance(ball, b), 0.0);
+  w.set_pose(ball, make_pose(Vector3d(0.305, 0, -0.005)));
+  EXPECT_NEAR(w.table_clearance(ball), -0.005, 1e-12);
+  EXPECT_TRUE(w.collide(ball, kTable));
+}
+
+// A compound's parts are one body: each part collides, the gap between them does not.
+TEST_F(Collision, CompoundCollidesThroughEachPartOnly) {
+  SceneObject tray;
+  tray.name = "tray";
+  tray.shape = ObjectShape::Compound;
+  const auto part = [](Vector3d size_mm, Vector3d pos_mm) {
+    ObjectPart p;
+    p.size = size_mm / 1000.0;
+    p.X_OP = make_pose(pos_mm / 1000.0);
+    return p;
+  };
+  // A floor 60 x 60 x 4 and two walls 4 mm thick and 30 mm high at x = +-28.
+  tray.parts = {part({60, 60, 4}, {0, 0, 0}), part({4, 60, 30}, {-28, 0, 4}),
+                part({4, 60, 30}, {28, 0, 4})};
+  tray.X_WO = make_pose(Vector3d(0.3, 0, 0));
+  CollisionWorld w(robot, {tray, box("cube", {20, 20, 20}, {300, 0, 4})});
+  const int t = w.object_body(0), c = w.object_body(1);
+  ASSERT_EQ(object_shapes(tray).size(), 3u);
+  // Standing on the floor between the walls: touching, 16 mm from each wall.
+  EXPECT_NEAR(w.distance(c, t), 0.0, 1e-9);
+  EXPECT_FALSE(w.collide(c, t) && w.penetration(c, t) > 1e-7);
+  w.set_pose(c, make_pose(Vector3d(0.3, 0, 0.005)));
+  EXPECT_NEAR(w.distance(c, t), 0.001, 1e-7);  // above the floor
+  // Into the east wall by 2 mm.
+  w.set_pose(c, make_pose(Vector3d(0.3 + 0.018, 0, 0.005)));
+  EXPECT_TRUE(w.collide(c, t));
+  EXPECT_NEAR(w.penetration(c, t), 0.002, 1e-6);
+  EXPECT_NEAR(tray.height(), 0.034, 1e-12);
+}
+
+// A mesh cube answers every query as the box cube of the same size does.
+TEST_F(Collision, MeshCubeAnswersAsTheBoxCube) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 50; ++k) {
+    const Vector3d p(0.3 + 0.03 * u(rng), 0.03 * u(rng), 0.01 + 0.02 * u(rng));
+    const Vector3d rpy(0.5 * u(rng), 0.5 * u(rng), kPi * u(rng));
+    const Isometry3d X = make_pose(p, rpy_to_matrix(rpy));
+    CollisionWorld wb(robot, {box("a", {30, 30, 30}, {300, 0, 0}), box("b", {20, 20, 20}, {0, 0, 0})});
+    CollisionWorld wm(robot, {mesh_cube("a", 30, {300, 0, 0}), box("b", {20, 20, 20}, {0, 0, 0})});
+    wb.set_pose(wb.object_body(1), X);
+    wm.set_pose(wm.object_body(1), X);
+    const int a = wb.object_body(0), b = wb.object_body(1);
+    EXPECT_EQ(wb.collide(a, b), wm.collide(a, b)) << k;
+    EXPECT_NEAR(wb.distance(a, b), wm.distance(a, b), 1e-6) << k;
+    EXPECT_NEAR(wb.table_clearance(b), wm.table_clearance(b), 1e-12) << k;
+    wb.set_pose(a, X);
+    wm.set_pose(a, X);
+    EXPECT_NEAR(wb.table_clearance(a), wm.table_clearance(a), 1e-12) << k;
+    EXPECT_EQ(wb.collide(a, kTable), wm.collide(a, kTable)) << k;
+  }
 }
 
 TEST_F(Collision, TableClearanceOfTiltedShapes) {

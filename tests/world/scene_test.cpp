@@ -43,10 +43,12 @@ TEST(Scene, Version1StartingJointsAreConverted) {
 
 // The bundled scenes are version 2 and load.
 TEST(Scene, BundledScenesLoad) {
-  for (const char* name : {"experiment1", "experiment2", "experiment3", "pick_and_place"}) {
+  for (const char* name : {"experiment1", "experiment2", "experiment3", "pick_and_place",
+                           "tray_and_ball", "mesh_parts"}) {
     const std::string path = std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/" + name + ".json";
     const Scene s = load_scene(path);
     EXPECT_EQ(s.json["version"], kSceneFormatVersion) << name;
+    EXPECT_NO_THROW(load_scene_robot(s)) << name;  // no overlap at the start
   }
   // pick_and_place starts with J1 = +45 (it was -45 in version 1): the same pose.
   const Scene pp = load_scene(std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/pick_and_place.json");
@@ -87,17 +89,17 @@ TEST(Scene, MalformedScenesNameFileFieldAndValue) {
             "s.json: objects[0].size: sizes must be positive, got -1");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][1]["name"] = "object1"; }),
             "s.json: objects[1].name: duplicate object name \"object1\"");
-  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["mass"] = 1; }),
-            "s.json: objects[0].mass: unknown field");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["weight"] = 1; }),
+            "s.json: objects[0].weight: unknown field");
   EXPECT_EQ(error_after([](Json& j) {
               j["objects"][0]["position"] = {1, "x", 2};
             }),
             "s.json: objects[0].position[1]: expected a number, got \"x\"");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["radius"] = "wide"; }),
             "s.json: objects[2].radius: expected a number, got \"wide\"");
-  EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["shape"] = "sphere"; }),
-            "s.json: objects[2].shape: unknown value \"sphere\", expected one of \"box\", "
-            "\"cylinder\", \"block_with_hole\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["shape"] = "cone"; }),
+            "s.json: objects[2].shape: unknown value \"cone\", expected one of \"box\", "
+            "\"cylinder\", \"block_with_hole\", \"sphere\", \"compound\", \"mesh\"");
   EXPECT_EQ(error_after([](Json& j) { j["goals"][0]["support"] = "table"; }),
             "s.json: goals[0].support: unknown object \"table\"");
   EXPECT_EQ(error_after([](Json& j) { j["units"]["length"] = "m"; }),
@@ -168,6 +170,94 @@ TEST(Scene, NonFiniteNumbersAreRefused) {
   Json j = Json::parse(kScene);
   j["objects"][0]["position"][0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(parse_scene(j, "s.json"), InputError);
+}
+
+// The shapes of issue 15: a sphere (frame at its bottom point), a compound
+// (parts posed in O) and their sizes, volumes and heights.
+TEST(Scene, SphereAndCompoundAreRead) {
+  Json j = Json::parse(kScene);
+  j["objects"].push_back({{"name", "ball"}, {"shape", "sphere"}, {"radius", 10},
+                          {"position", {200, -100, 0}}});
+  j["objects"].push_back(
+      {{"name", "tray"},
+       {"shape", "compound"},
+       {"position", {200, 100, 0}},
+       {"parts",
+        {{{"shape", "box"}, {"size", {60, 40, 4}}, {"position", {0, 0, 0}}},
+         {{"shape", "box"}, {"size", {4, 40, 20}}, {"position", {-28, 0, 4}}},
+         {{"shape", "cylinder"}, {"radius", 3}, {"length", 10}, {"position", {28, 0, 4}},
+          {"rpy", {0, 90, 0}}}}}});
+  const Scene s = parse_scene(j, "s.json");
+  const SceneObject& ball = s.objects[4];
+  EXPECT_EQ(ball.shape, ObjectShape::Sphere);
+  EXPECT_DOUBLE_EQ(ball.radius, 0.010);
+  EXPECT_DOUBLE_EQ(ball.height(), 0.020);
+  EXPECT_NEAR(ball.volume(), 4.0 / 3.0 * kPi * 1e-6, 1e-15);
+  const SceneObject& tray = s.objects[5];
+  ASSERT_EQ(tray.parts.size(), 3u);
+  EXPECT_EQ(tray.parts[2].shape, ObjectShape::Cylinder);
+  EXPECT_TRUE(tray.parts[1].X_OP.translation().isApprox(Vector3d(-0.028, 0, 0.004)));
+  EXPECT_NEAR(tray.height(), 0.024, 1e-12);
+  EXPECT_NEAR(tray.volume(), 60 * 40 * 4e-9 + 4 * 40 * 20e-9 + kPi * 9 * 10e-9, 1e-15);
+  EXPECT_STREQ(to_string(ObjectShape::Compound), "compound");
+}
+
+// Mass [g] or density [kg/m^3] and friction, with their defaults; the table's friction.
+TEST(Scene, MassDensityAndFrictionWithDefaults) {
+  Json j = Json::parse(kScene);
+  j["objects"][0]["mass"] = 54;         // 30 mm cube of 2000 kg/m^3
+  j["objects"][1]["density"] = 2700;    // aluminium, 20 mm cube
+  j["objects"][1]["friction"] = 0.8;
+  j["table"] = {{"friction", 0.3}};
+  const Scene s = parse_scene(j, "s.json");
+  EXPECT_DOUBLE_EQ(s.objects[0].mass, 0.054);
+  EXPECT_TRUE(s.objects[0].mass_given);
+  EXPECT_DOUBLE_EQ(s.objects[0].friction, 0.5);
+  EXPECT_NEAR(s.objects[1].mass, 2700 * 8e-6, 1e-12);
+  EXPECT_FALSE(s.objects[1].mass_given);
+  EXPECT_DOUBLE_EQ(s.objects[1].friction, 0.8);
+  EXPECT_NEAR(s.objects[2].mass, 700 * kPi * 0.014 * 0.014 * 0.03, 1e-12);  // wood by default
+  EXPECT_DOUBLE_EQ(s.table_friction, 0.3);
+  EXPECT_DOUBLE_EQ(parse_scene(Json::parse(kScene), "s.json").table_friction, 0.5);
+}
+
+TEST(Scene, BadMassDensityFrictionAndPartsAreRefused) {
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["mass"] = 0; }),
+            "s.json: objects[0].mass: expected a positive number, got 0");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["mass"] = 200000; }),
+            "s.json: objects[0].mass: mass 200000 g out of range (0, 100000]");
+  EXPECT_EQ(error_after([](Json& j) {
+              j["objects"][0]["mass"] = 10;
+              j["objects"][0]["density"] = 10;
+            }),
+            "s.json: objects[0].density: give either \"mass\" or \"density\", not both");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["density"] = -1; }),
+            "s.json: objects[0].density: expected a positive number, got -1");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["density"] = 100000; }),
+            "s.json: objects[0].density: density 100000 kg/m^3 out of range (0, 25000]");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["friction"] = -0.1; })
+                .rfind("s.json: objects[0].friction: ", 0),
+            0u);
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][0]["friction"] = "high"; }),
+            "s.json: objects[0].friction: expected a number, got \"high\"");
+  EXPECT_EQ(error_after([](Json& j) { j["table"] = {{"friction", 11}}; }).rfind(
+                "s.json: table.friction: ", 0),
+            0u);
+  EXPECT_EQ(error_after([](Json& j) { j["table"] = {{"color", 1}}; }),
+            "s.json: table.color: unknown field");
+  EXPECT_EQ(error_after([](Json& j) {
+              j["objects"][0] = {{"name", "c"}, {"shape", "compound"}, {"position", {0, 0, 0}},
+                                 {"parts", Json::array()}};
+            }),
+            "s.json: objects[0].parts: expected a non-empty array of parts");
+  EXPECT_EQ(error_after([](Json& j) {
+              j["objects"][0] = {{"name", "c"}, {"shape", "compound"}, {"position", {0, 0, 0}},
+                                 {"parts", {{{"shape", "mesh"}, {"position", {0, 0, 0}}}}}};
+            }),
+            "s.json: objects[0].parts[0].shape: unknown value \"mesh\", expected one of "
+            "\"box\", \"cylinder\", \"sphere\"");
+  EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["shape"] = "sphere"; }),
+            "s.json: objects[2].length: unknown field");
 }
 
 }  // namespace

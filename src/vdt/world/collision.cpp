@@ -2,7 +2,10 @@
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -38,6 +41,51 @@ CollisionShape make_cylinder(double radius, double length, const Isometry3d& X_B
   s.X_BG = X_BG;
   s.half_G = Vector3d(radius, radius, 0.5 * length);
   return s;
+}
+
+CollisionShape make_sphere(double radius, const Isometry3d& X_BG) {
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Sphere;
+  s.geometry = std::make_shared<fcl::Sphered>(radius);
+  s.X_BG = X_BG;
+  s.half_G = Vector3d::Constant(radius);
+  return s;
+}
+
+// The mesh's exact triangles in a bounding-volume hierarchy (OBB + RSS).
+CollisionShape make_mesh(const TriangleMesh& mesh) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    triangles.emplace_back(t[0], t[1], t[2]);
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices_O.size()));
+  model->addSubModel(mesh.vertices_O, triangles);
+  model->endModel();
+  model->computeLocalAABB();
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Mesh;
+  s.geometry = model;
+  Eigen::AlignedBox3d box;
+  for (const Vector3d& v : mesh.vertices_O)
+    box.extend(v);
+  s.center_G = box.center();
+  s.half_G = 0.5 * box.sizes();
+  s.vertices_G = mesh.vertices_O;
+  return s;
+}
+
+// A box, cylinder or sphere whose frame F (bottom centre) is at X_BF.
+CollisionShape make_primitive(ObjectShape shape, const Vector3d& size, double radius,
+                              double length, const Isometry3d& X_BF) {
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      return make_cylinder(radius, length, X_BF * make_pose(Vector3d(0, 0, 0.5 * length)));
+    case ObjectShape::Sphere:
+      return make_sphere(radius, X_BF * make_pose(Vector3d(0, 0, radius)));
+    default:
+      return make_box(size, X_BF * make_pose(Vector3d(0, 0, 0.5 * size.z())));
+  }
 }
 
 // A prism over the convex polygon `xy` (counter-clockwise) from z0 to z1.
@@ -129,7 +177,10 @@ double lowest_z(const CollisionShape& s, const Isometry3d& X_WG) {
       const double az = std::abs(R(2, 2));
       return cz - (az * s.half_G.z() + s.half_G.x() * std::sqrt(std::max(0.0, 1 - az * az)));
     }
-    case CollisionShape::Kind::Convex: {
+    case CollisionShape::Kind::Sphere:
+      return cz - s.half_G.x();
+    case CollisionShape::Kind::Convex:
+    case CollisionShape::Kind::Mesh: {
       double z = 1e300;
       for (const auto& v : s.vertices_G)
         z = std::min(z, (X_WG * v).z());
@@ -144,11 +195,21 @@ double lowest_z(const CollisionShape& s, const Isometry3d& X_WG) {
 std::vector<CollisionShape> object_shapes(const SceneObject& o) {
   switch (o.shape) {
     case ObjectShape::Box:
-      return {make_box(o.size, make_pose(Vector3d(0, 0, 0.5 * o.size.z())))};
     case ObjectShape::Cylinder:
-      return {make_cylinder(o.radius, o.length, make_pose(Vector3d(0, 0, 0.5 * o.length)))};
+    case ObjectShape::Sphere:
+      return {make_primitive(o.shape, o.size, o.radius, o.length, Isometry3d::Identity())};
     case ObjectShape::BlockWithHole:
       return block_with_hole_shapes(o);
+    case ObjectShape::Compound: {
+      std::vector<CollisionShape> shapes;
+      for (const ObjectPart& p : o.parts)
+        shapes.push_back(make_primitive(p.shape, p.size, p.radius, p.length, p.X_OP));
+      return shapes;
+    }
+    case ObjectShape::Mesh:
+      if (o.mesh)
+        return {make_mesh(*o.mesh)};
+      return {};
   }
   return {};
 }

@@ -26,18 +26,21 @@ using Eigen::AlignedBox3d;
 /// Index meaning "the table" where a body index is expected.
 inline constexpr int kTable = -1;
 
-/// A convex shape of a body.
+/// A shape of a body: a convex primitive, or a triangle mesh (exact
+/// triangles in a bounding-volume hierarchy; a surface, so a body wholly
+/// inside a mesh does not collide with it).
 struct CollisionShape {
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
   Isometry3d X_BG = Isometry3d::Identity();  ///< pose in the body frame
   Vector3d center_G = Vector3d::Zero();      ///< centre of its local bounding box, in G [m]
   Vector3d half_G = Vector3d::Zero();        ///< half extents of its local bounding box [m]
-  std::vector<Vector3d> vertices_G;          ///< convex pieces: their vertices (for the table)
-  enum class Kind { Box, Cylinder, Convex } kind = Kind::Box;
+  std::vector<Vector3d> vertices_G;          ///< convex pieces and meshes: their vertices (for the table)
+  enum class Kind { Box, Cylinder, Convex, Sphere, Mesh } kind = Kind::Box;
 };
 
-/// Convex shapes of a scene object in its frame O (a block with a hole becomes
-/// wedge prisms around a polygon circumscribing the hole, plus a floor).
+/// Shapes of a scene object in its frame O (a block with a hole becomes
+/// wedge prisms around a polygon circumscribing the hole, plus a floor; a
+/// compound one shape per part; a mesh its triangles).
 std::vector<CollisionShape> object_shapes(const SceneObject& object);
 
 /// Shapes of a robot component in its frame L.

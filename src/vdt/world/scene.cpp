@@ -1,15 +1,130 @@
 #include "vdt/world/scene.hpp"
 
+#include <filesystem>
 #include <set>
 
 #include "vdt/core/data_path.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/world/collision.hpp"
+#include "vdt/world/mesh.hpp"
 
 namespace vdt {
 
+namespace {
+// The shapes by their names in the file: the one table used both ways.
+struct ShapeName {
+  ObjectShape shape;
+  const char* name;
+};
+constexpr ShapeName kShapeNames[] = {
+    {ObjectShape::Box, "box"},         {ObjectShape::Cylinder, "cylinder"},
+    {ObjectShape::BlockWithHole, "block_with_hole"}, {ObjectShape::Sphere, "sphere"},
+    {ObjectShape::Compound, "compound"}, {ObjectShape::Mesh, "mesh"},
+};
+
+// Grams in a kilogram: the scene's "mass" is in grams.
+constexpr double kGramsPerKg = 1000.0;
+
+// Volume of a sphere, 4/3 pi r^3, and of a cylinder, pi r^2 l [m^3].
+double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+double cylinder_volume(double r, double l) { return kPi * r * r * l; }
+
+// Local box of a shape whose frame is at its bottom centre [m].
+Eigen::AlignedBox3d primitive_box(ObjectShape shape, const Vector3d& size, double radius,
+                                  double length) {
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      return {Vector3d(-radius, -radius, 0), Vector3d(radius, radius, length)};
+    case ObjectShape::Sphere:
+      return {Vector3d(-radius, -radius, 0), Vector3d(radius, radius, 2 * radius)};
+    default:
+      return {Vector3d(-0.5 * size.x(), -0.5 * size.y(), 0),
+              Vector3d(0.5 * size.x(), 0.5 * size.y(), size.z())};
+  }
+}
+
+// The 8 corners of `box` moved by X, bounded.
+Eigen::AlignedBox3d moved_box(const Eigen::AlignedBox3d& box, const Isometry3d& X) {
+  Eigen::AlignedBox3d out;
+  for (int c = 0; c < 8; ++c)
+    out.extend(X * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  return out;
+}
+}  // namespace
+
+const char* to_string(ObjectShape shape) {
+  for (const auto& entry : kShapeNames)
+    if (entry.shape == shape)
+      return entry.name;
+  return "?";
+}
+
+double ObjectPart::volume() const {
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      return cylinder_volume(radius, length);
+    case ObjectShape::Sphere:
+      return sphere_volume(radius);
+    default:
+      return size.prod();
+  }
+}
+
+Eigen::AlignedBox3d ObjectPart::bounds_O() const {
+  return moved_box(primitive_box(shape, size, radius, length), X_OP);
+}
+
+Eigen::AlignedBox3d SceneObject::bounds_O() const {
+  Eigen::AlignedBox3d box;
+  switch (shape) {
+    case ObjectShape::Compound:
+      for (const ObjectPart& p : parts)
+        box.extend(p.bounds_O());
+      return box;
+    case ObjectShape::Mesh:
+      if (mesh)
+        for (const Vector3d& v : mesh->vertices_O)
+          box.extend(v);
+      return box;
+    default:
+      return primitive_box(shape, size, radius, length);
+  }
+}
+
 double SceneObject::height() const {
-  return shape == ObjectShape::Cylinder ? length : size.z();
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      return length;
+    case ObjectShape::Sphere:
+      return 2 * radius;
+    case ObjectShape::Compound:
+    case ObjectShape::Mesh:
+      return bounds_O().max().z();
+    default:
+      return size.z();
+  }
+}
+
+double SceneObject::volume() const {
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      return cylinder_volume(radius, length);
+    case ObjectShape::Sphere:
+      return sphere_volume(radius);
+    case ObjectShape::BlockWithHole:
+      return size.prod() - cylinder_volume(hole_radius, hole_depth);
+    case ObjectShape::Compound: {
+      double v = 0;
+      for (const ObjectPart& p : parts)
+        v += p.volume();
+      return v;
+    }
+    case ObjectShape::Mesh:
+      return mesh ? mesh->volume : 0.0;
+    case ObjectShape::Box:
+      break;
+  }
+  return size.prod();
 }
 
 int Scene::find(const std::string& object_name) const {
@@ -43,57 +158,165 @@ Vector3d read_color(const JsonReader& r) {
   return {rgb[0], rgb[1], rgb[2]};
 }
 
-SceneObject read_object(const JsonReader& r) {
+// Reads `shape` among `allowed` (a subset of kShapeNames, in its order).
+ObjectShape read_shape_name(const JsonReader& r, const std::vector<ObjectShape>& allowed) {
+  std::vector<std::string> names;
+  for (ObjectShape a : allowed)
+    names.push_back(to_string(a));
+  const std::string name = r.choice("shape", names);
+  for (ObjectShape a : allowed)
+    if (name == to_string(a))
+      return a;
+  return allowed.front();
+}
+
+// Largest mass accepted [g]: 100 kg, beyond anything a 1.2 kg-payload arm's cell holds.
+constexpr double kMaxMassG = 1e5;
+// Densities accepted [kg/m^3]: from aerogel-light foam to above osmium (22 590).
+constexpr double kMaxDensity = 25000;
+// Largest Coulomb friction coefficient accepted (rubber on rubber is about 1.2).
+constexpr double kMaxFriction = 10;
+// Largest mesh scale accepted: the file's unit may be metres (1000) at most.
+constexpr double kMaxMeshScale = 1000;
+
+Isometry3d read_pose(const JsonReader& r) {
+  const Vector3d p = r.vec3("position") / kMmPerM;
+  const Vector3d rpy = r.has("rpy") ? Vector3d(r.vec3("rpy") * (kPi / 180.0)) : Vector3d::Zero();
+  return make_pose(p, rpy_to_matrix(rpy));
+}
+
+// One part of a compound: a box, a cylinder or a sphere, posed in O.
+ObjectPart read_part(const JsonReader& r) {
+  ObjectPart part;
+  part.shape = read_shape_name(r, {ObjectShape::Box, ObjectShape::Cylinder, ObjectShape::Sphere});
+  if (part.shape == ObjectShape::Box) {
+    part.size = positive_size(r, "size");
+  } else {
+    part.radius = r.positive("radius") / kMmPerM;
+    if (part.shape == ObjectShape::Cylinder)
+      part.length = r.positive("length") / kMmPerM;
+  }
+  part.X_OP = read_pose(r);
+  r.finish();
+  return part;
+}
+
+void read_parts(const JsonReader& r, SceneObject& o) {
+  const Json& parts = r.raw("parts");
+  if (!parts.is_array() || parts.empty())
+    r.fail("parts", "expected a non-empty array of parts");
+  for (size_t i = 0; i < parts.size(); ++i)
+    o.parts.push_back(read_part(JsonReader(parts[i], element_location(r.where(), "parts", i))));
+}
+
+void read_mesh(const JsonReader& r, const std::string& base_dir, SceneObject& o) {
+  o.mesh_file = r.string("file");
+  if (o.mesh_file.empty())
+    r.fail("file", "must not be empty");
+  if (r.has("scale")) {
+    o.mesh_scale = r.positive("scale");
+    if (o.mesh_scale > kMaxMeshScale)
+      r.fail("scale", "scale " + describe_json(r.raw("scale")) + " out of range (0, 1000]");
+  }
+  const std::filesystem::path file(o.mesh_file);
+  o.mesh_path = file.is_absolute() || base_dir.empty() ? file.string()
+                                                       : (std::filesystem::path(base_dir) / file).string();
+  o.mesh = std::make_shared<const TriangleMesh>(
+      load_triangle_mesh(o.mesh_path, o.mesh_scale, r.at("file"), o.name));
+}
+
+// The shape's own fields.
+void read_shape(const JsonReader& r, const std::string& base_dir, SceneObject& o) {
+  o.shape = read_shape_name(r, {ObjectShape::Box, ObjectShape::Cylinder, ObjectShape::BlockWithHole,
+                                ObjectShape::Sphere, ObjectShape::Compound, ObjectShape::Mesh});
+  switch (o.shape) {
+    case ObjectShape::Box:
+      o.size = positive_size(r, "size");
+      return;
+    case ObjectShape::Cylinder:
+      o.radius = r.positive("radius") / kMmPerM;
+      o.length = r.positive("length") / kMmPerM;
+      return;
+    case ObjectShape::Sphere:
+      o.radius = r.positive("radius") / kMmPerM;
+      return;
+    case ObjectShape::Compound:
+      read_parts(r, o);
+      return;
+    case ObjectShape::Mesh:
+      read_mesh(r, base_dir, o);
+      return;
+    case ObjectShape::BlockWithHole:
+      break;
+  }
+  o.size = positive_size(r, "size");
+  o.hole_radius = r.positive("hole_radius") / kMmPerM;
+  o.hole_depth = r.positive("hole_depth") / kMmPerM;
+  if (2 * o.hole_radius >= std::min(o.size.x(), o.size.y()))
+    r.fail("hole_radius", "the hole must fit inside the block's top face");
+  if (o.hole_depth >= o.size.z())
+    r.fail("hole_depth",
+           "the hole must be shallower than the block (a through hole is not supported)");
+}
+
+// Mass [g] or density [kg/m^3] (not both), and friction.
+void read_physical(const JsonReader& r, SceneObject& o) {
+  if (r.has("mass") && r.has("density"))
+    r.fail("density", "give either \"mass\" or \"density\", not both");
+  if (r.has("density")) {
+    o.density = r.positive("density");
+    if (o.density > kMaxDensity)
+      r.fail("density", "density " + describe_json(r.raw("density")) +
+                            " kg/m^3 out of range (0, 25000]");
+  }
+  if (r.has("mass")) {
+    const double grams = r.positive("mass");
+    if (grams > kMaxMassG)
+      r.fail("mass", "mass " + describe_json(r.raw("mass")) + " g out of range (0, 100000]");
+    o.mass = grams / kGramsPerKg;
+    o.mass_given = true;
+  } else {
+    o.mass = o.density * o.volume();
+  }
+  if (r.has("friction"))
+    o.friction = r.number_in("friction", 0, kMaxFriction);
+}
+
+void read_aux_lines(const JsonReader& r, SceneObject& o) {
+  const Json& a = r.raw("aux_lines");
+  if (a.is_string()) {
+    const std::string mode = r.choice("aux_lines", {"auto", "none"});
+    o.aux_mode = mode == "auto" ? AuxLinesMode::Auto : AuxLinesMode::None;
+  } else if (a.is_array()) {
+    o.aux_mode = AuxLinesMode::Explicit;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const JsonReader s(a[i], element_location(r.where(), "aux_lines", i));
+      Segment seg{s.vec3("from") / kMmPerM, s.vec3("to") / kMmPerM};
+      if ((seg.b - seg.a).norm() < 1e-6)
+        s.fail("to", "segment has zero length");
+      s.finish();
+      o.aux_lines.push_back(seg);
+    }
+  } else {
+    r.fail("aux_lines",
+           "expected \"auto\", \"none\" or an array of {\"from\", \"to\"} segments, got " +
+               describe_json(a));
+  }
+}
+
+SceneObject read_object(const JsonReader& r, const std::string& base_dir) {
   SceneObject o;
   o.name = r.string("name");
   if (o.name.empty())
     r.fail("name", "must not be empty");
-  const std::string shape = r.choice("shape", {"box", "cylinder", "block_with_hole"});
-  if (shape == "box") {
-    o.shape = ObjectShape::Box;
-    o.size = positive_size(r, "size");
-  } else if (shape == "cylinder") {
-    o.shape = ObjectShape::Cylinder;
-    o.radius = r.positive("radius") / kMmPerM;
-    o.length = r.positive("length") / kMmPerM;
-  } else {
-    o.shape = ObjectShape::BlockWithHole;
-    o.size = positive_size(r, "size");
-    o.hole_radius = r.positive("hole_radius") / kMmPerM;
-    o.hole_depth = r.positive("hole_depth") / kMmPerM;
-    if (2 * o.hole_radius >= std::min(o.size.x(), o.size.y()))
-      r.fail("hole_radius", "the hole must fit inside the block's top face");
-    if (o.hole_depth >= o.size.z())
-      r.fail("hole_depth",
-             "the hole must be shallower than the block (a through hole is not supported)");
-  }
-  const Vector3d p = r.vec3("position") / kMmPerM;
-  const Vector3d rpy = r.has("rpy") ? Vector3d(r.vec3("rpy") * (kPi / 180.0)) : Vector3d::Zero();
-  o.X_WO = make_pose(p, rpy_to_matrix(rpy));
+  read_shape(r, base_dir, o);
+  o.X_WO = read_pose(r);
   o.movable = r.boolean_or("movable", true);
   if (r.has("color"))
     o.color = read_color(r);
-  if (r.has("aux_lines")) {
-    const Json& a = r.raw("aux_lines");
-    if (a.is_string()) {
-      const std::string mode = r.choice("aux_lines", {"auto", "none"});
-      o.aux_mode = mode == "auto" ? AuxLinesMode::Auto : AuxLinesMode::None;
-    } else if (a.is_array()) {
-      o.aux_mode = AuxLinesMode::Explicit;
-      for (size_t i = 0; i < a.size(); ++i) {
-        const JsonReader s(a[i], element_location(r.where(), "aux_lines", i));
-        Segment seg{s.vec3("from") / kMmPerM, s.vec3("to") / kMmPerM};
-        if ((seg.b - seg.a).norm() < 1e-6)
-          s.fail("to", "segment has zero length");
-        s.finish();
-        o.aux_lines.push_back(seg);
-      }
-    } else {
-      r.fail("aux_lines",
-             "expected \"auto\", \"none\" or an array of {\"from\", \"to\"} segments, got " +
-                 describe_json(a));
-    }
-  }
+  if (r.has("aux_lines"))
+    read_aux_lines(r, o);
+  read_physical(r, o);
   r.finish();
   return o;
 }
@@ -132,9 +355,7 @@ Goal read_goal(const JsonReader& r, const Scene& scene) {
     }
   } else {
     g.type = GoalType::At;
-    const Vector3d p = r.vec3("position") / kMmPerM;
-    const Vector3d rpy = r.has("rpy") ? Vector3d(r.vec3("rpy") * (kPi / 180.0)) : Vector3d::Zero();
-    g.X_WO = make_pose(p, rpy_to_matrix(rpy));
+    g.X_WO = read_pose(r);
     g.tolerance_angle = deg_to_rad(r.has("tolerance_deg") ? r.positive("tolerance_deg") : 1.0);
   }
   r.finish();
@@ -185,14 +406,23 @@ Scene parse_scene(const Json& json, const std::string& source) {
     rr.finish();
   }
 
-  // Objects, with unique names.
+  // The table top.
+  if (r.has("table")) {
+    const JsonReader tr = r.object("table");
+    if (tr.has("friction"))
+      scene.table_friction = tr.number_in("friction", 0, kMaxFriction);
+    tr.finish();
+  }
+
+  // Objects, with unique names; mesh files relative to the scene file.
+  const std::string base_dir = std::filesystem::path(source).parent_path().string();
   const Json& objs = r.raw("objects");
   if (!objs.is_array())
     r.fail("objects", "expected an array of objects");
   std::set<std::string> names;
   for (size_t i = 0; i < objs.size(); ++i) {
     const InputLocation at = element_location(where, "objects", i);
-    SceneObject o = read_object(JsonReader(objs[i], at));
+    SceneObject o = read_object(JsonReader(objs[i], at), base_dir);
     if (!names.insert(o.name).second) {
       InputLocation f = at;
       f.field += ".name";

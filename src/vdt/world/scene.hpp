@@ -3,9 +3,12 @@
 /// with its starting J1 negated, since J1 now turns as on the drive unit):
 /// the robot's set-up, the objects on the table (plane z = 0) and the task's goals.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "vdt/core/json_reader.hpp"
 #include "vdt/robot/robot_model.hpp"
@@ -13,7 +16,9 @@
 namespace vdt {
 
 /// Version of the "vdt-scene" format: 2 since J1 is positive clockwise seen
-/// from above (the starting `joints`).
+/// from above (the starting `joints`). The shapes sphere, compound and mesh,
+/// an object's mass, density and friction and the table's friction are
+/// optional fields read in either version.
 inline constexpr int kSceneFormatVersion = 2;
 
 /// Shapes a scene object can have.
@@ -21,6 +26,35 @@ enum class ObjectShape {
   Box,            ///< `size`: full extents along the object's x, y, z
   Cylinder,       ///< `radius`, `length`; axis along the object's z
   BlockWithHole,  ///< `size` and a round hole (`hole_radius`, `hole_depth`) centred in its top face
+  Sphere,         ///< `radius`; the frame O at its bottom point
+  Compound,       ///< `parts`: boxes, cylinders and spheres posed in O, one rigid body
+  Mesh,           ///< `mesh`: a closed triangle mesh read from an STL or OBJ file, in O
+};
+
+/// The shape's name in the scene file ("box", "sphere", ...).
+const char* to_string(ObjectShape shape);
+
+/// One part of a compound object: a box, a cylinder or a sphere with its own
+/// frame P (the centre of its bottom face; a sphere's bottom point) posed in O.
+struct ObjectPart {
+  ObjectShape shape = ObjectShape::Box;      ///< Box, Cylinder or Sphere
+  Vector3d size = Vector3d::Zero();          ///< box: full extents [m]
+  double radius = 0;                         ///< cylinder and sphere [m]
+  double length = 0;                         ///< cylinder [m]
+  Isometry3d X_OP = Isometry3d::Identity();  ///< the part's frame in O [m]
+
+  /// Volume of the part [m^3].
+  double volume() const;
+  /// Bounding box of the part in O [m].
+  Eigen::AlignedBox3d bounds_O() const;
+};
+
+/// A closed, consistently oriented triangle mesh in the object frame O [m]
+/// (every edge shared by exactly two triangles, in opposite directions).
+struct TriangleMesh {
+  std::vector<Vector3d> vertices_O;         ///< vertex positions p_OV [m]
+  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices, counter-clockwise seen from outside
+  double volume = 0;                        ///< enclosed volume [m^3], > 0
 };
 
 /// How an object's auxiliary lines (paper section 3.5) are chosen.
@@ -46,9 +80,22 @@ struct SceneObject {
   Vector3d color{0.6, 0.6, 0.6};  ///< RGB in [0, 1]
   AuxLinesMode aux_mode = AuxLinesMode::Auto;
   std::vector<Segment> aux_lines;  ///< Explicit mode: segments in O [m]
+  std::vector<ObjectPart> parts;   ///< compound: its parts, at least one
+  std::string mesh_file;           ///< mesh: the file as the scene names it
+  std::string mesh_path;           ///< mesh: the file found (relative to the scene file)
+  double mesh_scale = 1;           ///< mesh: factor applied to the file's coordinates [mm]
+  std::shared_ptr<const TriangleMesh> mesh;  ///< mesh: its triangles in O (shared by copies)
+  double density = 700;   ///< [kg/m^3]; "density", default 700 (wood)
+  double mass = 0;        ///< [kg]: "mass" [g] when given, else density × volume()
+  bool mass_given = false;  ///< whether the scene gave "mass" (else it came from density)
+  double friction = 0.5;  ///< Coulomb friction coefficient, "friction", default 0.5
 
-  /// Height of the object along its z [m].
+  /// Height of the object's top above its frame O, along its z [m].
   double height() const;
+  /// Bounding box of the object's body in O [m].
+  Eigen::AlignedBox3d bounds_O() const;
+  /// Volume of the body [m^3] (a compound's parts summed; overlaps counted twice).
+  double volume() const;
   /// Whether the object has a hole.
   bool has_hole() const { return shape == ObjectShape::BlockWithHole; }
 };
@@ -81,12 +128,15 @@ struct Scene {
   Joints initial_joints{};  ///< [rad]
   std::vector<SceneObject> objects;
   std::vector<Goal> goals;
+  double table_friction = 0.5;  ///< Coulomb friction of the table top, "table.friction"
 
   /// Index of the object called `name`, or -1.
   int find(const std::string& name) const;
 };
 
-/// Parses a scene from its JSON; `source` names it in messages. Refuses
+/// Parses a scene from its JSON; `source` names it in messages, and a mesh
+/// object's `file` is found relative to the directory of `source` (for an
+/// embedded scene "DIR/prog.json (embedded scene)", DIR). Refuses
 /// unknown fields, wrong types, non-finite numbers, negative sizes, duplicate
 /// names, goals naming unknown objects and a robot.model that is not a bundled
 /// description with file, field and value. (Overlaps
