@@ -8,7 +8,7 @@ target_link_libraries(vdt PRIVATE vdt::program vdt::workflow)
 target_sources(vdt PRIVATE cmd_experiment.cpp)
 # Verification: vdt verify.
 target_sources(vdt PRIVATE cmd_verify.cpp)
-target_link_libraries(vdt PRIVATE vdt::verify)
+target_link_libraries(vdt PRIVATE vdt::verify vdt::physics)
 # Teaching: vdt teach.
 target_sources(vdt PRIVATE cmd_teach.cpp)
 target_link_libraries(vdt PRIVATE vdt::workflow)

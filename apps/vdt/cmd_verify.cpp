@@ -1,5 +1,6 @@
 // vdt verify: replay a taught program as the real robot would move and check
-// it (joint ranges, collisions, dropped or floating parts, the scene's goals).
+// it (joint ranges, collisions, dropped or floating parts, the scene's goals);
+// with --physics also simulate it with weight and friction (physics/).
 
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "commands.hpp"
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/physics/report.hpp"
 #include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/sim/task.hpp"
@@ -19,7 +21,8 @@ namespace vdt::cli {
 namespace {
 
 struct VerifyCliOptions {
-  std::string program, scene, report;
+  std::string program, scene, report, mjcf;
+  bool physics = false;
   double max_step_mm = 1.0, max_joint_step_deg = 0.5, tolerance_mm = 0.01;
   int speed = 5;
 };
@@ -35,14 +38,28 @@ int run_verify(const VerifyCliOptions& o) {
   options.max_joint_step = deg_to_rad(o.max_joint_step_deg);
   options.penetration_tolerance = mm_to_m(o.tolerance_mm);
   const VerifyReport report = verify_program(task.program, scene, task.robot, options);
-  nlohmann::ordered_json json = report_to_json(report, scene);
+  bool ok = report.ok();
+  nlohmann::ordered_json json;
+  if (o.physics) {
+    // The same program simulated with weight and friction at SP --speed.
+    physics::PhysicsOptions physical;
+    physical.unit_speed = o.speed;
+    if (!o.mjcf.empty())
+      write_file_atomically(o.mjcf, physics::build_mjcf(scene, task.robot, physical));
+    const physics::PhysicsResult result =
+        physics::simulate(task.program, scene, task.robot, physical);
+    json = physics::report_to_json(report, result, scene);
+    ok = physics::physically_ok(report, result);
+  } else {
+    json = report_to_json(report, scene);
+  }
   // How long the drive unit takes for it at SP --speed (docs/movemaster.md).
   json["unit_speed"] = o.speed;
   json["unit_duration_s"] = tidy(unit_program_duration(task.program, o.speed));
   print_json(json);
   if (!o.report.empty())
     write_file_atomically(o.report, json.dump(2) + "\n");
-  return report.ok() ? kExitOk : kExitFailed;
+  return ok ? kExitOk : kExitFailed;
 }
 
 }  // namespace
@@ -57,7 +74,10 @@ void add_verify_commands(CLI::App& app) {
       "teaching rules. Checks joint ranges, collisions of links, fingers and held parts,\n"
       "parts dropped or left floating, and the scene's goals. Prints a JSON report (mm, deg)\n"
       "with unit_duration_s, the time the drive unit takes at SP --speed;\n"
-      "exits 0 when everything passes, 1 when anything fails, 2 on bad input.");
+      "--physics also simulates the program on MuJoCo with weight and friction (the arm\n"
+      "at SP --speed, the coupled jaws at GP's force) and adds the problems slipped,\n"
+      "tipped, unstable and jammed, goals judged on the physical end state and \"physics\".\n"
+      "Exits 0 when everything passes, 1 when anything fails, 2 on bad input.");
   cmd->add_option("program", o->program, "Program file (vdt-program)")->required();
   cmd->add_option("--scene", o->scene,
                   "Scene to verify in (default: the one embedded in the program)");
@@ -73,7 +93,13 @@ void add_verify_commands(CLI::App& app) {
                   "Overlaps deeper than this are collisions; shallower ones are contact [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--speed", o->speed, "SP level 0..9 for unit_duration_s (as vdt export --speed)")
+  CLI::Option* physics_flag = cmd->add_flag(
+      "--physics", o->physics,
+      "Also simulate with weight and friction (MuJoCo; docs/physics.md); slower than the replay");
+  cmd->add_option("--write-mjcf", o->mjcf, "With --physics: write the MuJoCo model built (MJCF)")
+      ->needs(physics_flag);
+  cmd->add_option("--speed", o->speed,
+                  "SP level 0..9 for unit_duration_s (as vdt export --speed) and --physics' arm")
       ->capture_default_str()
       ->check(CLI::Range(0, 9));
   set_action(cmd, [o]() { return run_verify(*o); });

@@ -74,27 +74,43 @@ void write_component_geoms(std::ostringstream& out, const Component& c, double f
                          friction);
 }
 
-// The mesh assets of the objects' convex pieces (a block's wedges).
+// The mesh assets: the objects' convex pieces (a block's wedges) by their
+// vertices, a mesh object by its triangles (MuJoCo collides with its convex
+// hull and takes its volume and inertia from the triangles).
 void write_assets(std::ostringstream& out, const Scene& scene) {
   out << "  <asset>\n";
   for (const SceneObject& o : scene.objects) {
     const std::vector<CollisionShape> shapes = object_shapes(o);
     for (size_t k = 0; k < shapes.size(); ++k) {
-      if (shapes[k].kind != CollisionShape::Kind::Convex)
+      const CollisionShape& s = shapes[k];
+      if (s.kind != CollisionShape::Kind::Convex && s.kind != CollisionShape::Kind::Mesh)
         continue;
       out << "    <mesh name=\"" << escape_xml(object_body_name(o.name) + "/" + std::to_string(k))
           << "\" vertex=\"";
-      for (const Vector3d& v : shapes[k].vertices_G)
+      for (const Vector3d& v : s.vertices_G)
         out << vec(v) << " ";
-      out << "\"/>\n";
+      out << "\"";
+      if (s.kind == CollisionShape::Kind::Mesh && o.mesh) {
+        out << " face=\"";
+        for (const Eigen::Vector3i& t : o.mesh->triangles)
+          out << t[0] << " " << t[1] << " " << t[2] << " ";
+        out << "\"";
+      }
+      out << "/>\n";
     }
   }
   out << "  </asset>\n";
 }
 
+// An object's density for MuJoCo [kg/m^3]: its mass (given, or density times
+// volume) over its volume, so the body weighs what the scene says.
+double object_density(const SceneObject& o) {
+  const double volume = o.volume();
+  return volume > 0 && o.mass > 0 ? o.mass / volume : o.density;
+}
+
 // An object's geoms: its convex shapes in O, with its density and friction.
-void write_object_geoms(std::ostringstream& out, const SceneObject& o,
-                        const PhysicsOptions& options) {
+void write_object_geoms(std::ostringstream& out, const SceneObject& o) {
   const std::vector<CollisionShape> shapes = object_shapes(o);
   for (size_t k = 0; k < shapes.size(); ++k) {
     const CollisionShape& s = shapes[k];
@@ -104,21 +120,23 @@ void write_object_geoms(std::ostringstream& out, const SceneObject& o,
       out << " type=\"box\" size=\"" << vec(s.half_G) << "\"";
     else if (s.kind == CollisionShape::Kind::Cylinder)
       out << " type=\"cylinder\" size=\"" << num(s.half_G.x()) << " " << num(s.half_G.z()) << "\"";
+    else if (s.kind == CollisionShape::Kind::Sphere)
+      out << " type=\"sphere\" size=\"" << num(s.half_G.x()) << "\"";
     else
       out << " type=\"mesh\" mesh=\"" << name << "\"";
-    out << " density=\"" << num(options.default_density) << "\" contype=\"" << kPartType
-        << "\" conaffinity=\"" << kPartAffinity << "\" "
-        << friction_attribute(options.default_friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
+    out << " density=\"" << num(object_density(o)) << "\" contype=\"" << kPartType
+        << "\" conaffinity=\"" << kPartAffinity << "\" " << friction_attribute(o.friction)
+        << " rgba=\"" << vec(o.color) << " 1\"/>\n";
   }
 }
 
-void write_objects(std::ostringstream& out, const Scene& scene, const PhysicsOptions& options) {
+void write_objects(std::ostringstream& out, const Scene& scene) {
   for (const SceneObject& o : scene.objects) {
     out << "    <body name=\"" << escape_xml(object_body_name(o.name)) << "\" "
         << pose_attributes(o.X_WO) << ">\n";
     if (o.movable)
       out << "      <freejoint name=\"" << escape_xml(object_body_name(o.name)) << "\"/>\n";
-    write_object_geoms(out, o, options);
+    write_object_geoms(out, o);
     out << "    </body>\n";
   }
 }
@@ -140,8 +158,7 @@ void write_jaw(std::ostringstream& out, const RobotModel& robot, const RobotFram
 
 // The arm: every component a mocap body at the scene's initial joints, but
 // the hand, a free body (driven along the path) carrying the jaws.
-void write_robot(std::ostringstream& out, const Scene& scene, const RobotModel& robot,
-                 const PhysicsOptions& options) {
+void write_robot(std::ostringstream& out, const Scene& scene, const RobotModel& robot) {
   RobotFrames frames;
   frames.resize(robot);
   forward_kinematics(robot, scene.initial_joints, robot.max_opening, frames);
@@ -154,16 +171,16 @@ void write_robot(std::ostringstream& out, const Scene& scene, const RobotModel& 
         << pose_attributes(frames.X_WL[i]);
     if (index != robot.hand_index) {
       out << " mocap=\"true\">\n";
-      write_component_geoms(out, c, options.default_friction);
+      write_component_geoms(out, c, kRobotFriction);
       out << "    </body>\n";
       continue;
     }
     out << ">\n      <freejoint name=\"" << kHandJoint << "\"/>\n"
         << "      <inertial pos=\"0 0 0\" mass=\"" << num(kHandMass) << "\" diaginertia=\""
         << vec(Vector3d::Constant(kHandInertia)) << "\"/>\n";
-    write_component_geoms(out, c, options.default_friction);
-    write_jaw(out, robot, frames, 0, options.default_friction);
-    write_jaw(out, robot, frames, 1, options.default_friction);
+    write_component_geoms(out, c, kRobotFriction);
+    write_jaw(out, robot, frames, 0, kRobotFriction);
+    write_jaw(out, robot, frames, 1, kRobotFriction);
     out << "    </body>\n";
   }
 }
@@ -229,9 +246,9 @@ std::string write_mjcf(const Scene& scene, const RobotModel& robot, const Physic
   write_assets(out, scene);
   out << "  <worldbody>\n    <geom name=\"table\" type=\"plane\" size=\"" << num(kTableHalfSize)
       << " " << num(kTableHalfSize) << " 0.01\" contype=\"" << kPartType << "\" conaffinity=\""
-      << kTableAffinity << "\" " << friction_attribute(options.table_friction) << "/>\n";
-  write_robot(out, scene, robot, options);
-  write_objects(out, scene, options);
+      << kTableAffinity << "\" " << friction_attribute(scene.table_friction) << "/>\n";
+  write_robot(out, scene, robot);
+  write_objects(out, scene);
   out << "  </worldbody>\n";
   write_jaw_drive(out, options);
   out << "</mujoco>\n";

@@ -3,8 +3,11 @@
 /// friction and the RV-M1's coupled parallel jaws. The arm follows the
 /// program's replayed joint trajectory (sim/motion.hpp) at the drive unit's
 /// speeds, kinematically; the jaws close with the force GP sets; movable parts
-/// are free bodies under gravity. Time is the simulation's own (the unit's
-/// timing of the program), never the wall clock, so a run repeats bit for bit.
+/// are free bodies under gravity, with the scene's masses and friction (an
+/// object's `mass` or `density`, `friction`, the table's friction). A mesh
+/// object collides by its convex hull in MuJoCo (its exact triangles in the
+/// replay's checks); its mass and inertia come from its triangles. Time is the simulation's own
+/// (the unit's timing of the program), never the wall clock, so a run repeats bit for bit.
 ///
 /// Problems found (sim's vocabulary): `slipped` (a held part moves more than
 /// 1 mm relative to the jaws), `tipped` (a released part turns more than 5 deg
@@ -20,10 +23,9 @@
 
 namespace vdt::physics {
 
-/// Density of an object without its own [kg/m^3]: 700, wood (issue 15).
-inline constexpr double kDefaultDensity = 700.0;
-/// Coulomb friction of an object (and the table) without its own: 0.5 (issue 15).
-inline constexpr double kDefaultFriction = 0.5;
+/// Coulomb friction of the jaws' pads and the arm's links: 0.5, as a scene
+/// object's default (issue 15); a contact takes the larger of its two bodies'.
+inline constexpr double kRobotFriction = 0.5;
 /// Simulation step [s]: 2 ms (the step of the reference drop test in
 /// shared/reference/devices-and-engines.md).
 inline constexpr double kTimestep = 0.002;
@@ -60,13 +62,10 @@ struct PhysicsOptions {
   int grip_start_level = 10;
   int grip_hold_level = 6;
   double grip_start_time = 0.3;
-  double default_density = kDefaultDensity;    ///< [kg/m^3] for objects without their own
-  double default_friction = kDefaultFriction;  ///< for objects without their own
-  double table_friction = kDefaultFriction;    ///< the table's Coulomb friction
-  double settle_time = kSettleTime;            ///< after the program [s]
-  double slip_tolerance = kSlipTolerance;      ///< [m]
-  double tip_angle = kTipAngle;                ///< [rad]
-  double unstable_speed = kUnstableSpeed;      ///< [m/s]
+  double settle_time = kSettleTime;                       ///< after the program [s]
+  double slip_tolerance = kSlipTolerance;                 ///< [m]
+  double tip_angle = kTipAngle;                           ///< [rad]
+  double unstable_speed = kUnstableSpeed;                 ///< [m/s]
   double unstable_angular_speed = kUnstableAngularSpeed;  ///< [rad/s]
   double jam_tolerance = kJamTolerance;                   ///< [m]
   double resting_tolerance = kPhysicsRestingTolerance;    ///< for goals [m]
