@@ -34,10 +34,12 @@ class Physics : public ::testing::Test {
   static void pick_and_place(ProgramBuilder& b, const std::string& part, const Vector3d& p_from,
                              const Vector3d& p_to, double pitch = -ProgramBuilder::kHalfTurn) {
     const double down = -ProgramBuilder::kHalfTurn;
-    b.to({p_from.x(), p_from.y(), kCarryHeight}).to(p_from).close(part);
-    b.to({p_from.x(), p_from.y(), kCarryHeight});
-    b.to({p_to.x(), p_to.y(), kCarryHeight}, pitch).to(p_to, pitch).open(part);
-    b.to({p_to.x(), p_to.y(), kCarryHeight}, down);
+    // Down and up in straight lines (MS), across by joint interpolation.
+    const Motion line = Motion::Straight;
+    b.to({p_from.x(), p_from.y(), kCarryHeight}).to(p_from, down, 0, line).close(part);
+    b.to({p_from.x(), p_from.y(), kCarryHeight}, down, 0, line);
+    b.to({p_to.x(), p_to.y(), kCarryHeight}, pitch).to(p_to, pitch, 0, line).open(part);
+    b.to({p_to.x(), p_to.y(), kCarryHeight}, down, 0, line);
   }
 
   struct Run {
@@ -125,6 +127,146 @@ TEST_F(Physics, ACubeReleasedOnAnotherCubesEdgeTipsAndCentredStays) {
   EXPECT_TRUE(has(edge.physical, ProblemKind::Tipped)) << edge.json;
   const Run centred = place_on_box({30, 30, 30}, 0, true);
   EXPECT_TRUE(centred.physical.ok()) << centred.json;
+}
+
+}  // namespace
+}  // namespace vdt
+
+namespace vdt {
+namespace {
+
+class PhysicsScenes : public Physics {};
+
+TEST_F(PhysicsScenes, AStackOfThreeCubesWithin2MmOfCentrePasses) {
+  const Json objects = Json::array({test::box_json("base", {30, 30, 30}, {0, 250, 0}, true),
+                                    test::box_json("middle", {30, 30, 30}, {0, 330, 0}, true),
+                                    test::box_json("top", {30, 30, 30}, {-60, 330, 0}, true)});
+  const Json goals = Json::array(
+      {test::on_top_of_json("middle", "base", 2.5), test::on_top_of_json("top", "middle", 2.5)});
+  const Json sj = test::scene_json(ik(kStart), objects, goals);
+  ProgramBuilder b(robot, sj);
+  pick_and_place(b, "middle", {0, 0.33, kGraspHeight},
+                 {0.002, 0.25, 0.030 + kGraspHeight + 0.0005});
+  pick_and_place(b, "top", {-0.06, 0.33, kGraspHeight},
+                 {0.002, 0.252, 0.060 + kGraspHeight + 0.0005});
+  const Run r = run(sj, b);
+  EXPECT_TRUE(r.physical.ok()) << r.json;
+}
+
+TEST_F(PhysicsScenes, ATallThinPartReleasedTiltedTipsAndUprightStands) {
+  const Json objects = Json::array({test::box_json("post", {12, 12, 70}, {0, 250, 0}, true)});
+  const Json sj = test::scene_json(ik(kStart), objects);
+  const auto place = [&](double pitch) {
+    ProgramBuilder b(robot, sj);
+    // Gripped 20 mm below its top, set down at (0, 320) with the hand at `pitch`.
+    pick_and_place(b, "post", {0, 0.25, 0.050}, {0, 0.32, 0.0505}, pitch);
+    return run(sj, b);
+  };
+  const Run tilted = place(-ProgramBuilder::kHalfTurn + 0.25);
+  EXPECT_TRUE(has(tilted.physical, ProblemKind::Tipped)) << tilted.json;
+  const Run upright = place(-ProgramBuilder::kHalfTurn);
+  EXPECT_TRUE(upright.physical.ok()) << upright.json;
+}
+
+TEST_F(PhysicsScenes, APartHeavierThanTheGripCanHoldSlipsAndALighterOneHolds) {
+  // GP's holding force (4.7 N a jaw, friction 0.5) holds 2.35 N: 240 g.
+  const auto carry = [&](double mass_g) {
+    Json cube = test::box_json("cube", {30, 30, 30}, {0, 250, 0}, true);
+    cube["mass"] = mass_g;
+    const Json sj = test::scene_json(ik(kStart), Json::array({cube}));
+    ProgramBuilder b(robot, sj);
+    pick_and_place(b, "cube", {0, 0.25, kGraspHeight}, {0.1, 0.30, kGraspHeight + 0.0005});
+    return run(sj, b);
+  };
+  const Run heavy = carry(300);
+  EXPECT_TRUE(has(heavy.physical, ProblemKind::Slipped)) << heavy.json;
+  const Run light = carry(150);
+  EXPECT_TRUE(light.physical.ok()) << light.json;
+}
+
+// A peg let go 3 mm above the bottom of a hole; `blocker_mm` high a fixed
+// disc lies on the hole's bottom (0: none).
+Json insertion_scene(const Joints& q0, double blocker_mm) {
+  Json objects = Json::array();
+  objects.push_back({{"name", "block"},
+                     {"shape", "block_with_hole"},
+                     {"size", {60, 60, 30}},
+                     {"hole_radius", 10},
+                     {"hole_depth", 20},
+                     {"position", {0, 250, 0}},
+                     {"movable", false}});
+  objects.push_back({{"name", "peg"},
+                     {"shape", "cylinder"},
+                     {"radius", 8},
+                     {"length", 40},
+                     {"position", {0, 340, 0}},
+                     {"movable", true}});
+  if (blocker_mm > 0)
+    objects.push_back({{"name", "blocker"},
+                       {"shape", "cylinder"},
+                       {"radius", 5},
+                       {"length", blocker_mm},
+                       {"position", {0, 250, 10}},
+                       {"movable", false}});
+  const Json goals =
+      Json::array({{{"type", "inside"}, {"object", "peg"}, {"hole", "block"}, {"tolerance", 2.5}}});
+  return test::scene_json(q0, objects, goals);
+}
+
+TEST_F(PhysicsScenes, AnInsertionBlockedShortJamsAndUnblockedReachesTheBottom) {
+  const auto insert = [&](double blocker_mm) {
+    const Json sj = insertion_scene(ik(kStart), blocker_mm);
+    ProgramBuilder b(robot, sj);
+    // Gripped 25 mm above the peg's bottom; let go with its bottom 3 mm above the hole's.
+    pick_and_place(b, "peg", {0, 0.34, 0.025}, {0, 0.25, 0.010 + 0.003 + 0.025});
+    return run(sj, b);
+  };
+  const Run blocked = insert(2);
+  EXPECT_TRUE(has(blocked.physical, ProblemKind::Jammed)) << blocked.json;
+  EXPECT_NEAR(blocked.physical.bottom_height("peg"), 0.012, 0.001);
+  // Unblocked, the peg reaches the bottom (the run is not clean yet: the peg
+  // rattles in the jaws and the hole, see the report of issue 15).
+  const Run free = insert(0);
+  EXPECT_FALSE(has(free.physical, ProblemKind::Jammed)) << free.json;
+  EXPECT_NEAR(free.physical.bottom_height("peg"), 0.010, 0.001);
+}
+
+TEST_F(PhysicsScenes, ABallLetGoOnAFixedBallRollsOnAndOnTheTableRests) {
+  const Json ball = {{"name", "ball"},
+                     {"shape", "sphere"},
+                     {"radius", 15},
+                     {"position", {0, 340, 0}},
+                     {"movable", true}};
+  const Json dome = {{"name", "dome"},
+                     {"shape", "sphere"},
+                     {"radius", 20},
+                     {"position", {0, 250, 0}},
+                     {"movable", false}};
+  const Json sj = test::scene_json(ik(kStart), Json::array({ball, dome}));
+  const auto release_at = [&](const Vector3d& p) {
+    ProgramBuilder b(robot, sj);
+    pick_and_place(b, "ball", {0, 0.34, 0.012}, p);
+    return run(sj, b);
+  };
+  // On the dome's top, 1 mm off its axis: it rolls off and on across the table.
+  const Run rolling = release_at({0, 0.251, 0.040 + 0.012 + 0.0005});
+  EXPECT_TRUE(has(rolling.physical, ProblemKind::Unstable)) << rolling.json;
+  const Run resting = release_at({0, 0.32, 0.0125});
+  EXPECT_FALSE(has(resting.physical, ProblemKind::Unstable)) << resting.json;
+}
+
+// The bundled scene's taught program and the experiments' programs (made
+// with vdt teach / vdt experiment N --trials 1, the refined program).
+TEST(PhysicsPrograms, TheBundledAndExperimentProgramsPassWithAndWithoutPhysics) {
+  for (const char* name : {"pick_and_place", "experiment1"}) {
+    const Task task =
+        load_task(std::string(VDT_TEST_DATA_DIR) + "/physics/" + name + ".program.json");
+    const Scene& scene = task_scene(task, name);
+    const VerifyReport replay = verify_program(task.program, scene, task.robot);
+    EXPECT_TRUE(replay.ok()) << name;
+    const physics::PhysicsResult physical = physics::simulate(task);
+    EXPECT_TRUE(physical.ok()) << name << physics::report_to_json(replay, physical, scene).dump(2);
+  }
 }
 
 }  // namespace

@@ -14,6 +14,13 @@ namespace {
 // as in world's rules: the joint ranges keep the links apart).
 constexpr int kPartType = 1, kPartAffinity = 3, kTableAffinity = 1;
 constexpr int kRobotType = 2, kRobotAffinity = 0;
+// Contacts of the arm and the jaws resist twisting too (torsional friction,
+// MuJoCo's condim 4): a convex primitive touches a jaw at one point, about
+// which a held cylinder or sphere would otherwise swing freely.
+constexpr int kRobotContactDim = 4;
+// A sphere's contacts resist rolling too (condim 6, MuJoCo's default rolling
+// friction 0.1 mm), or a ball nudged by the opening jaws would roll forever.
+constexpr const char* kRollingContactDim = "condim=\"6\" ";
 // Contact softness: a time constant of two steps at 2 ms and a hard
 // impedance, so a 20 g part squeezed with 10 N sinks by a fraction of a
 // millimetre (MuJoCo's default 20 ms lets the jaws pass through it).
@@ -64,8 +71,8 @@ void write_component_geom(std::ostringstream& out, const Geometry& g, const std:
     out << " type=\"cylinder\" size=\"" << num(g.radius) << " " << num(0.5 * g.length) << "\"";
   else
     out << " type=\"box\" size=\"" << vec(0.5 * g.size) << "\"";
-  out << " contype=\"" << kRobotType << "\" conaffinity=\"" << kRobotAffinity << "\" "
-      << friction_attribute(friction) << "/>\n";
+  out << " contype=\"" << kRobotType << "\" conaffinity=\"" << kRobotAffinity << "\" condim=\""
+      << kRobotContactDim << "\" " << friction_attribute(friction) << "/>\n";
 }
 
 void write_component_geoms(std::ostringstream& out, const Component& c, double friction) {
@@ -125,8 +132,9 @@ void write_object_geoms(std::ostringstream& out, const SceneObject& o) {
     else
       out << " type=\"mesh\" mesh=\"" << name << "\"";
     out << " density=\"" << num(object_density(o)) << "\" contype=\"" << kPartType
-        << "\" conaffinity=\"" << kPartAffinity << "\" " << friction_attribute(o.friction)
-        << " rgba=\"" << vec(o.color) << " 1\"/>\n";
+        << "\" conaffinity=\"" << kPartAffinity << "\" "
+        << (s.kind == CollisionShape::Kind::Sphere ? kRollingContactDim : "")
+        << friction_attribute(o.friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
   }
 }
 
