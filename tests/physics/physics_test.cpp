@@ -4,8 +4,11 @@
 
 #include <algorithm>
 
+#include "support/cli_runner.hpp"
 #include "support/program_builder.hpp"
 #include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+#include "vdt/core/json_reader.hpp"
 #include "vdt/physics/report.hpp"
 
 namespace vdt {
@@ -267,6 +270,41 @@ TEST(PhysicsPrograms, TheBundledAndExperimentProgramsPassWithAndWithoutPhysics) 
     const physics::PhysicsResult physical = physics::simulate(task);
     EXPECT_TRUE(physical.ok()) << name << physics::report_to_json(replay, physical, scene).dump(2);
   }
+}
+
+}  // namespace
+}  // namespace vdt
+
+namespace vdt {
+namespace {
+
+TEST(PhysicsCli, VerifyWithPhysicsAddsItsReportAndWritesTheModel) {
+  test::TempDir dir("physics_cli");
+  const std::string program = std::string(VDT_TEST_DATA_DIR) + "/physics/experiment1.program.json";
+  const std::string mjcf = (dir.path() / "cell.xml").string();
+  const test::CliRun plain = test::run_vdt("verify " + program, dir.path());
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("physics"));
+  const test::CliRun run =
+      test::run_vdt("verify " + program + " --physics --write-mjcf " + mjcf, dir.path());
+  ASSERT_EQ(run.code, 0) << run.err << run.out;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  EXPECT_EQ(report["physics"]["engine"], "mujoco");
+  EXPECT_EQ(report["physics"]["version"], "2.2.2");
+  EXPECT_GT(report["physics"]["simulated_s"].get<double>(), 2.0);
+  EXPECT_EQ(report["goals"].size(), 2u);
+  EXPECT_EQ(read_text_file(mjcf).rfind("<mujoco model=", 0), 0u);
+  // --write-mjcf alone is refused: it needs --physics.
+  EXPECT_EQ(test::run_vdt("verify " + program + " --write-mjcf " + mjcf, dir.path()).code, 2);
+}
+
+TEST(PhysicsModel, NamesFromTheSceneAreEscapedForXml) {
+  const RobotModel robot = load_robot_model("rv-m1");
+  const Json sj = test::scene_json(
+      Joints{}, Json::array({test::box_json("a&b<\"c\">'", {30, 30, 30}, {0, 300, 0}, true)}));
+  const std::string xml = physics::build_mjcf(test::build_scene(sj), robot);
+  EXPECT_NE(xml.find("object:a&amp;b&lt;&quot;c&quot;&gt;&apos;"), std::string::npos);
+  EXPECT_EQ(xml.find("a&b"), std::string::npos);
 }
 
 }  // namespace
