@@ -258,9 +258,9 @@ TEST_F(PhysicsScenes, ABallLetGoOnAFixedBallRollsOnAndOnTheTableRests) {
   EXPECT_FALSE(has(resting.physical, ProblemKind::Unstable)) << resting.json;
 }
 
-// The bundled scene's taught program and the experiments' programs (made
+// The bundled scene's taught program and experiment 1's refined program (made
 // with vdt teach / vdt experiment N --trials 1, the refined program).
-TEST(PhysicsPrograms, TheBundledAndExperimentProgramsPassWithAndWithoutPhysics) {
+TEST(PhysicsPrograms, TheBundledProgramAndExperiment1sPassWithAndWithoutPhysics) {
   for (const char* name : {"pick_and_place", "experiment1"}) {
     const Task task =
         load_task(std::string(VDT_TEST_DATA_DIR) + "/physics/" + name + ".program.json");
