@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <regex>
 #include <thread>
 
 #include "support/cli_runner.hpp"
+#include "support/program_builder.hpp"
 #include "support/scene_builder.hpp"
 #include "support/temp_dir.hpp"
 #include "support/vdt_process.hpp"
@@ -175,8 +177,82 @@ Json open_box_json(const Vector3d& c, double inner, double wall, double height) 
   return objects;
 }
 
+std::vector<Triangle_mm> cube_triangles(double side) {
+  const double h = 0.5 * side;
+  std::array<Vector3d, 8> v;
+  for (int i = 0; i < 8; ++i)
+    v[i] = Vector3d((i & 1) ? h : -h, (i & 2) ? h : -h, (i & 4) ? side : 0.0);
+  // Each face's corners counter-clockwise seen from outside.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::vector<Triangle_mm> out;
+  for (const auto& q : quads) {
+    out.push_back({v[q[0]], v[q[1]], v[q[2]]});
+    out.push_back({v[q[0]], v[q[2]], v[q[3]]});
+  }
+  return out;
+}
+
+void write_stl(const std::string& path, const std::vector<Triangle_mm>& triangles) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr) << path;
+  std::fprintf(f, "solid test\n");
+  for (const Triangle_mm& t : triangles) {
+    const Vector3d n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
+    std::fprintf(f, " facet normal %.9g %.9g %.9g\n  outer loop\n", n.x(), n.y(), n.z());
+    for (const Vector3d& p : t)
+      std::fprintf(f, "   vertex %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
+    std::fprintf(f, "  endloop\n endfacet\n");
+  }
+  std::fprintf(f, "endsolid test\n");
+  std::fclose(f);
+}
+
+Json mesh_json(const std::string& name, const std::string& file, const Vector3d& p,
+               bool movable) {
+  return {{"name", name},
+          {"shape", "mesh"},
+          {"file", file},
+          {"position", {p.x(), p.y(), p.z()}},
+          {"movable", movable}};
+}
+
 Scene build_scene(const Json& json, const std::string& name) {
   return parse_scene(json, name);
+}
+
+ProgramBuilder::ProgramBuilder(const RobotModel& robot, const Json& scene_json) : robot_(robot) {
+  program_.robot_name = robot.name;
+  program_.robot_hash = robot.content_hash;
+  program_.tool_length = robot.dims.tool_length;
+  program_.scene = scene_json;
+  program_.source = "tests/support ProgramBuilder";
+}
+
+ProgramBuilder& ProgramBuilder::to(const Vector3d& p_WT, double pitch, double roll, Motion motion) {
+  const Joints from = program_.waypoints.empty() ? Joints{} : program_.waypoints.back().q;
+  const IkResult ik = solve_ik(robot_, Pose5{p_WT, pitch, roll}, from);
+  EXPECT_TRUE(ik.ok()) << ik.message(robot_);
+  Waypoint w;
+  w.t = program_.waypoints.empty() ? 1.0 : program_.waypoints.back().t + 1.0;
+  w.q = ik.q;
+  w.pose = tool_pose5(robot_, w.q);
+  w.opening = robot_.max_opening;
+  w.motion = motion;
+  program_.waypoints.push_back(w);
+  return *this;
+}
+
+ProgramBuilder& ProgramBuilder::close(const std::string& object) {
+  const int i = static_cast<int>(program_.waypoints.size()) - 1;
+  program_.events.push_back({program_.waypoints[i].t, i, GripperAction::Close, object});
+  return *this;
+}
+
+ProgramBuilder& ProgramBuilder::open(const std::string& object) {
+  const int i = static_cast<int>(program_.waypoints.size()) - 1;
+  program_.events.push_back({program_.waypoints[i].t, i, GripperAction::Open, object});
+  return *this;
 }
 
 }  // namespace vdt::test

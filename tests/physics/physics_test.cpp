@@ -1,0 +1,311 @@
+#include "vdt/physics/physics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "support/cli_runner.hpp"
+#include "support/program_builder.hpp"
+#include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+#include "vdt/core/json_reader.hpp"
+#include "vdt/physics/report.hpp"
+
+namespace vdt {
+namespace {
+
+using test::ProgramBuilder;
+
+// Where the arm starts, above the work area (x = 0: the jaws close along x).
+const Vector3d kStart(0.0, 0.25, 0.15);
+// The grasp height of a cube's tool centre point over its bottom [m]: the
+// fingertips 12 mm above the table, the jaws over the cube's upper part.
+constexpr double kGraspHeight = 0.012;
+// Travel height for carrying [m].
+constexpr double kCarryHeight = 0.15;
+
+class Physics : public ::testing::Test {
+ protected:
+  void SetUp() override { robot = load_robot_model("rv-m1"); }
+
+  Joints ik(const Vector3d& p) const {
+    return solve_ik(robot, Pose5{p, -ProgramBuilder::kHalfTurn, 0}, Joints{}).q;
+  }
+
+  // Picks the part at p_from (tool position at the grasp) and lets it go with
+  // the tool at p_to, then lifts the hand.
+  static void pick_and_place(ProgramBuilder& b, const std::string& part, const Vector3d& p_from,
+                             const Vector3d& p_to, double pitch = -ProgramBuilder::kHalfTurn) {
+    const double down = -ProgramBuilder::kHalfTurn;
+    // Down and up in straight lines (MS), across by joint interpolation.
+    const Motion line = Motion::Straight;
+    b.to({p_from.x(), p_from.y(), kCarryHeight}).to(p_from, down, 0, line).close(part);
+    b.to({p_from.x(), p_from.y(), kCarryHeight}, down, 0, line);
+    b.to({p_to.x(), p_to.y(), kCarryHeight}, pitch).to(p_to, pitch, 0, line).open(part);
+    b.to({p_to.x(), p_to.y(), kCarryHeight}, down, 0, line);
+  }
+
+  struct Run {
+    physics::PhysicsResult physical;
+    VerifyReport replay;
+    std::string json;
+  };
+
+  Run run(const Json& scene_json, const ProgramBuilder& b,
+          const physics::PhysicsOptions& options = {}) const {
+    const Scene scene = test::build_scene(scene_json);
+    Run r;
+    r.physical = physics::simulate(b.program(), scene, robot, options);
+    r.replay = verify_program(b.program(), scene, robot);
+    r.json = physics::report_to_json(r.replay, r.physical, scene).dump(2);
+    return r;
+  }
+
+  static bool has(const physics::PhysicsResult& r, ProblemKind kind) {
+    return std::any_of(r.problems.begin(), r.problems.end(),
+                       [&](const Problem& p) { return p.kind == kind; });
+  }
+
+  // A 30 mm cube carried from the table onto `support` (a fixed box of
+  // `support_size` [mm] at y = 250 mm) with its centre `offset_mm` along +y
+  // from the support's centre.
+  Run place_on_box(const Vector3d& support_mm, double offset_mm, bool support_movable) const {
+    const Json objects =
+        Json::array({test::box_json("support", support_mm, {0, 250, 0}, support_movable),
+                     test::box_json("cube", {30, 30, 30}, {0, 360, 0}, true)});
+    const Json sj = test::scene_json(ik(kStart), objects);
+    ProgramBuilder b(robot, sj);
+    const double top = support_mm.z() * 1e-3;
+    pick_and_place(b, "cube", {0, 0.36, kGraspHeight},
+                   {0, 0.25 + offset_mm * 1e-3, top + kGraspHeight + 0.0005});
+    return run(sj, b);
+  }
+
+  RobotModel robot;
+};
+
+TEST_F(Physics, APickAndPlaceOfACubeMeetsItsGoal) {
+  const Json objects = Json::array({test::box_json("cube", {30, 30, 30}, {0, 250, 0}, true)});
+  const Json goals = Json::array({{{"type", "at"},
+                                   {"object", "cube"},
+                                   {"position", {0, 320, 0}},
+                                   {"rpy", {0, 0, 0}},
+                                   {"tolerance", 1},
+                                   {"tolerance_deg", 1}}});
+  const Json sj = test::scene_json(ik(kStart), objects, goals);
+  ProgramBuilder b(robot, sj);
+  pick_and_place(b, "cube", {0, 0.25, kGraspHeight}, {0, 0.32, kGraspHeight + 0.0005});
+  const Run r = run(sj, b);
+  EXPECT_TRUE(r.physical.ok()) << r.json;
+  ASSERT_EQ(r.physical.goals.size(), 1u);
+  EXPECT_TRUE(r.physical.goals[0].met) << r.json;
+  EXPECT_EQ(r.physical.engine_version, 222);
+  EXPECT_DOUBLE_EQ(r.physical.timestep, physics::kTimestep);
+  EXPECT_NEAR(r.physical.simulated - r.physical.program_end, physics::kSettleTime, 0.01);
+  EXPECT_NEAR(r.physical.bottom_height("cube"), 0.0, 0.0005);
+  EXPECT_NEAR(r.physical.end_pose("cube").translation().y(), 0.32, 0.001);
+  EXPECT_THROW(r.physical.object("no such"), InputError);
+}
+
+TEST_F(Physics, TheRunIsDeterministic) {
+  const Run a = place_on_box({100, 100, 50}, 0, false);
+  const Run b = place_on_box({100, 100, 50}, 0, false);
+  ASSERT_EQ(a.physical.objects.size(), b.physical.objects.size());
+  for (size_t i = 0; i < a.physical.objects.size(); ++i)
+    EXPECT_TRUE(a.physical.objects[i].X_WO.isApprox(b.physical.objects[i].X_WO, 0.0));
+  EXPECT_EQ(a.physical.steps, b.physical.steps);
+}
+
+TEST_F(Physics, ACubeCentred12MmPastAShelfsEdgeTipsAnd12MmInsideItStays) {
+  // The shelf's edge is at y = 300 mm; the cube's centre 12 mm past it, then inside.
+  const Run past = place_on_box({100, 100, 50}, 62, false);
+  EXPECT_TRUE(has(past.physical, ProblemKind::Tipped)) << past.json;
+  EXPECT_TRUE(past.replay.ok()) << "the kinematic replay cannot see it: " << past.json;
+  const Run inside = place_on_box({100, 100, 50}, 38, false);
+  EXPECT_TRUE(inside.physical.ok()) << inside.json;
+}
+
+TEST_F(Physics, ACubeReleasedOnAnotherCubesEdgeTipsAndCentredStays) {
+  const Run edge = place_on_box({30, 30, 30}, 15, true);
+  EXPECT_TRUE(has(edge.physical, ProblemKind::Tipped)) << edge.json;
+  const Run centred = place_on_box({30, 30, 30}, 0, true);
+  EXPECT_TRUE(centred.physical.ok()) << centred.json;
+}
+
+}  // namespace
+}  // namespace vdt
+
+namespace vdt {
+namespace {
+
+class PhysicsScenes : public Physics {};
+
+TEST_F(PhysicsScenes, AStackOfThreeCubesWithin2MmOfCentrePasses) {
+  const Json objects = Json::array({test::box_json("base", {30, 30, 30}, {0, 250, 0}, true),
+                                    test::box_json("middle", {30, 30, 30}, {0, 330, 0}, true),
+                                    test::box_json("top", {30, 30, 30}, {-60, 330, 0}, true)});
+  const Json goals = Json::array(
+      {test::on_top_of_json("middle", "base", 2.5), test::on_top_of_json("top", "middle", 2.5)});
+  const Json sj = test::scene_json(ik(kStart), objects, goals);
+  ProgramBuilder b(robot, sj);
+  pick_and_place(b, "middle", {0, 0.33, kGraspHeight},
+                 {0.002, 0.25, 0.030 + kGraspHeight + 0.0005});
+  pick_and_place(b, "top", {-0.06, 0.33, kGraspHeight},
+                 {0.002, 0.252, 0.060 + kGraspHeight + 0.0005});
+  const Run r = run(sj, b);
+  EXPECT_TRUE(r.physical.ok()) << r.json;
+}
+
+TEST_F(PhysicsScenes, ATallThinPartReleasedTiltedTipsAndUprightStands) {
+  const Json objects = Json::array({test::box_json("post", {12, 12, 70}, {0, 250, 0}, true)});
+  const Json sj = test::scene_json(ik(kStart), objects);
+  const auto place = [&](double pitch) {
+    ProgramBuilder b(robot, sj);
+    // Gripped 20 mm below its top, set down at (0, 320) with the hand at `pitch`.
+    pick_and_place(b, "post", {0, 0.25, 0.050}, {0, 0.32, 0.0505}, pitch);
+    return run(sj, b);
+  };
+  const Run tilted = place(-ProgramBuilder::kHalfTurn + 0.25);
+  EXPECT_TRUE(has(tilted.physical, ProblemKind::Tipped)) << tilted.json;
+  const Run upright = place(-ProgramBuilder::kHalfTurn);
+  EXPECT_TRUE(upright.physical.ok()) << upright.json;
+}
+
+TEST_F(PhysicsScenes, APartHeavierThanTheGripCanHoldSlipsAndALighterOneHolds) {
+  // GP's holding force (4.7 N a jaw, friction 0.5) holds 2.35 N: 240 g.
+  const auto carry = [&](double mass_g) {
+    Json cube = test::box_json("cube", {30, 30, 30}, {0, 250, 0}, true);
+    cube["mass"] = mass_g;
+    const Json sj = test::scene_json(ik(kStart), Json::array({cube}));
+    ProgramBuilder b(robot, sj);
+    pick_and_place(b, "cube", {0, 0.25, kGraspHeight}, {0.1, 0.30, kGraspHeight + 0.0005});
+    return run(sj, b);
+  };
+  const Run heavy = carry(300);
+  EXPECT_TRUE(has(heavy.physical, ProblemKind::Slipped)) << heavy.json;
+  const Run light = carry(150);
+  EXPECT_TRUE(light.physical.ok()) << light.json;
+}
+
+// A peg let go 3 mm above the bottom of a hole; `blocker_mm` high a fixed
+// disc lies on the hole's bottom (0: none).
+Json insertion_scene(const Joints& q0, double blocker_mm) {
+  Json objects = Json::array();
+  objects.push_back({{"name", "block"},
+                     {"shape", "block_with_hole"},
+                     {"size", {60, 60, 30}},
+                     {"hole_radius", 10},
+                     {"hole_depth", 20},
+                     {"position", {0, 250, 0}},
+                     {"movable", false}});
+  objects.push_back({{"name", "peg"},
+                     {"shape", "cylinder"},
+                     {"radius", 8},
+                     {"length", 40},
+                     {"position", {0, 340, 0}},
+                     {"movable", true}});
+  if (blocker_mm > 0)
+    objects.push_back({{"name", "blocker"},
+                       {"shape", "cylinder"},
+                       {"radius", 5},
+                       {"length", blocker_mm},
+                       {"position", {0, 250, 10}},
+                       {"movable", false}});
+  const Json goals =
+      Json::array({{{"type", "inside"}, {"object", "peg"}, {"hole", "block"}, {"tolerance", 2.5}}});
+  return test::scene_json(q0, objects, goals);
+}
+
+TEST_F(PhysicsScenes, AnInsertionBlockedShortJamsAndUnblockedReachesTheBottom) {
+  const auto insert = [&](double blocker_mm) {
+    const Json sj = insertion_scene(ik(kStart), blocker_mm);
+    ProgramBuilder b(robot, sj);
+    // Gripped 25 mm above the peg's bottom; let go with its bottom 3 mm above the hole's.
+    pick_and_place(b, "peg", {0, 0.34, 0.025}, {0, 0.25, 0.010 + 0.003 + 0.025});
+    return run(sj, b);
+  };
+  const Run blocked = insert(2);
+  EXPECT_TRUE(has(blocked.physical, ProblemKind::Jammed)) << blocked.json;
+  EXPECT_NEAR(blocked.physical.bottom_height("peg"), 0.012, 0.001);
+  // Unblocked, the peg reaches the bottom (the run is not clean yet: the peg
+  // rattles in the jaws and the hole, see the report of issue 15).
+  const Run free = insert(0);
+  EXPECT_FALSE(has(free.physical, ProblemKind::Jammed)) << free.json;
+  EXPECT_NEAR(free.physical.bottom_height("peg"), 0.010, 0.001);
+}
+
+TEST_F(PhysicsScenes, ABallLetGoOnAFixedBallRollsOnAndOnTheTableRests) {
+  const Json ball = {{"name", "ball"},
+                     {"shape", "sphere"},
+                     {"radius", 15},
+                     {"position", {0, 340, 0}},
+                     {"movable", true}};
+  const Json dome = {{"name", "dome"},
+                     {"shape", "sphere"},
+                     {"radius", 20},
+                     {"position", {0, 250, 0}},
+                     {"movable", false}};
+  const Json sj = test::scene_json(ik(kStart), Json::array({ball, dome}));
+  const auto release_at = [&](const Vector3d& p) {
+    ProgramBuilder b(robot, sj);
+    pick_and_place(b, "ball", {0, 0.34, 0.012}, p);
+    return run(sj, b);
+  };
+  // On the dome's top, 1 mm off its axis: it rolls off and on across the table.
+  const Run rolling = release_at({0, 0.251, 0.040 + 0.012 + 0.0005});
+  EXPECT_TRUE(has(rolling.physical, ProblemKind::Unstable)) << rolling.json;
+  const Run resting = release_at({0, 0.32, 0.0125});
+  EXPECT_FALSE(has(resting.physical, ProblemKind::Unstable)) << resting.json;
+}
+
+// The bundled scene's taught program and experiment 1's refined program (made
+// with vdt teach / vdt experiment N --trials 1, the refined program).
+TEST(PhysicsPrograms, TheBundledProgramAndExperiment1sPassWithAndWithoutPhysics) {
+  for (const char* name : {"pick_and_place", "experiment1"}) {
+    const Task task =
+        load_task(std::string(VDT_TEST_DATA_DIR) + "/physics/" + name + ".program.json");
+    const Scene& scene = task_scene(task, name);
+    const VerifyReport replay = verify_program(task.program, scene, task.robot);
+    EXPECT_TRUE(replay.ok()) << name;
+    const physics::PhysicsResult physical = physics::simulate(task);
+    EXPECT_TRUE(physical.ok()) << name << physics::report_to_json(replay, physical, scene).dump(2);
+  }
+}
+
+}  // namespace
+}  // namespace vdt
+
+namespace vdt {
+namespace {
+
+TEST(PhysicsCli, VerifyWithPhysicsAddsItsReportAndWritesTheModel) {
+  test::TempDir dir("physics_cli");
+  const std::string program = std::string(VDT_TEST_DATA_DIR) + "/physics/experiment1.program.json";
+  const std::string mjcf = (dir.path() / "cell.xml").string();
+  const test::CliRun plain = test::run_vdt("verify " + program, dir.path());
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("physics"));
+  const test::CliRun run =
+      test::run_vdt("verify " + program + " --physics --write-mjcf " + mjcf, dir.path());
+  ASSERT_EQ(run.code, 0) << run.err << run.out;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  EXPECT_EQ(report["physics"]["engine"], "mujoco");
+  EXPECT_EQ(report["physics"]["version"], "2.2.2");
+  EXPECT_GT(report["physics"]["simulated_s"].get<double>(), 2.0);
+  EXPECT_EQ(report["goals"].size(), 2u);
+  EXPECT_EQ(read_text_file(mjcf).rfind("<mujoco model=", 0), 0u);
+  // --write-mjcf alone is refused: it needs --physics.
+  EXPECT_EQ(test::run_vdt("verify " + program + " --write-mjcf " + mjcf, dir.path()).code, 2);
+}
+
+TEST(PhysicsModel, NamesFromTheSceneAreEscapedForXml) {
+  const RobotModel robot = load_robot_model("rv-m1");
+  const Json sj = test::scene_json(
+      Joints{}, Json::array({test::box_json("a&b<\"c\">'", {30, 30, 30}, {0, 300, 0}, true)}));
+  const std::string xml = physics::build_mjcf(test::build_scene(sj), robot);
+  EXPECT_NE(xml.find("object:a&amp;b&lt;&quot;c&quot;&gt;&apos;"), std::string::npos);
+  EXPECT_EQ(xml.find("a&b"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vdt
