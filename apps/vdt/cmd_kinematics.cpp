@@ -1,4 +1,5 @@
-// vdt fk / vdt ik: forward and inverse kinematics from the command line.
+// vdt fk / vdt ik: forward and inverse kinematics from the command line;
+// vdt robot: the robot description for other tools (URDF).
 
 #include <iostream>
 #include <memory>
@@ -7,7 +8,9 @@
 #include "commands.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/core/atomic_file.hpp"
 #include "vdt/robot/kinematics.hpp"
+#include "vdt/robot/urdf.hpp"
 
 namespace vdt::cli {
 
@@ -86,6 +89,24 @@ void add_kinematics_commands(CLI::App& app) {
     for (double q : res.q)
       joints.push_back(tidy(rad_to_deg(q)));
     print_json({{"joints", joints}});
+    return kExitOk;
+  });
+
+  // vdt robot --urdf OUT
+  auto robot_opts = std::make_shared<KinematicsOptions>();
+  auto urdf_path = std::make_shared<std::string>();
+  CLI::App* robot = app.add_subcommand(
+      "robot",
+      "The robot description for other tools. --urdf OUT writes it as URDF (SI units):\n"
+      "one link per component with its collision and visual shapes, J1..J5 revolute with\n"
+      "their ranges, the fingers prismatic (the second mimics the first), the rest fixed;\n"
+      "for RViz, MoveIt or any URDF tool. Prints {\"urdf\": OUT, \"robot\": NAME}.");
+  robot->add_option("--urdf", *urdf_path, "Write the URDF to this file")->required();
+  add_common(robot, *robot_opts);
+  set_action(robot, [robot_opts, urdf_path]() {
+    const RobotModel model = load(*robot_opts);
+    write_file_atomically(*urdf_path, robot_to_urdf(model));
+    print_json({{"urdf", *urdf_path}, {"robot", model.name}});
     return kExitOk;
   });
 }

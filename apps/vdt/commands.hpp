@@ -6,7 +6,7 @@
 
 namespace vdt::cli {
 
-void add_kinematics_commands(CLI::App& app);  // fk, ik
+void add_kinematics_commands(CLI::App& app);  // fk, ik, robot
 void add_program_commands(CLI::App& app);     // export, import, refine
 void add_teach_commands(CLI::App& app);       // teach
 void add_operator_commands(CLI::App& app);    // operator

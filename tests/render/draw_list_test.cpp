@@ -77,6 +77,17 @@ TEST(DrawList, ClearEmptiesAndKeepsCapacity) {
   EXPECT_EQ(list.solids.capacity(), capacity);
 }
 
+TEST(DrawList, TrianglesCountInBoundsAndMustBeFinite) {
+  DrawList list;
+  list.add_triangle({0, 0, 0}, {1, 0, 0}, {0, 2, 3}, Rgba{});
+  EXPECT_EQ(list.triangles.size(), 1u);
+  EXPECT_TRUE(list.bounds().max().isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_THROW(list.add_triangle({0, 0, 0}, {NAN, 0, 0}, {0, 1, 0}, Rgba{}),
+               std::invalid_argument);
+  list.clear();
+  EXPECT_TRUE(list.triangles.empty());
+}
+
 TEST(DrawList, TranslucentMeansAlphaBelowOne) {
   EXPECT_FALSE((Rgba{1, 0, 0, 1}).translucent());
   EXPECT_TRUE((Rgba{1, 0, 0, 0.5f}).translucent());

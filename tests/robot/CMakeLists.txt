@@ -1,1 +1,2 @@
-vdt_add_test(robot vdt::robot)
+find_package(urdfdom REQUIRED)
+vdt_add_test(robot vdt::robot urdfdom::urdfdom_model)

@@ -4,6 +4,8 @@
 
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/program/export.hpp"
+#include "vdt/program/import.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
 
@@ -97,6 +99,45 @@ TEST_F(Verify, AGoodPickAndPlacePasses) {
   EXPECT_GE(r.configurations_checked, static_cast<long>(travel / 0.001));
 }
 
+// Issue 15: the RV-M1's coupled jaws centre a part grasped off-centre, so a
+// pick 4 mm beside object2 still sets it centred on object1 (the old
+// independent fingers left it 4 mm off: goal unmet); the MOVEMASTER export,
+// imported again, verifies to the same end.
+TEST_F(Verify, CoupledJawsCentreAnOffCentrePartAndTheExportAgrees) {
+  RobotFrames frames;
+  frames.resize(robot);
+  forward_kinematics(robot, ik(Vector3d(0.25, 0.25, 0.005)), robot.max_opening, frames);
+  const Vector3d jaw_W = frames.X_WT.linear().col(1);
+  const Vector3d p_mm = Vector3d(250, 250, 0) + 4 * jaw_W;
+  scene_json["objects"][1]["position"] = {p_mm.x(), p_mm.y(), 0};
+  scene_json["objects"][1]["rpy"] = {0, 0, rad_to_deg(std::atan2(jaw_W.y(), jaw_W.x()))};
+  scene = parse_scene(scene_json, "verify-scene.json");
+  Program p = program_through({{0.25, 0.25, 0.12},
+                               {0.25, 0.25, 0.005},
+                               {0.25, 0.25, 0.1},
+                               {0.30, 0.20, 0.1},
+                               {0.30, 0.20, 0.036},
+                               {0.30, 0.20, 0.12}});
+  event(p, 1, GripperAction::Close, "object2");
+  event(p, 4, GripperAction::Open, "object2");
+  const VerifyReport r = verify_program(p, scene, robot);
+  EXPECT_TRUE(r.ok()) << report_to_json(r, scene).dump(2);
+  ASSERT_EQ(r.goals.size(), 1u);
+  EXPECT_LT(r.goals[0].error, 1e-5);
+  const Vector3d end = r.final_object_poses[1].translation();
+  EXPECT_NEAR((end - Vector3d(0.30, 0.20, 0.030)).norm(), 0.0, 1e-5);
+
+  // Export, import, verify: the same end within the export's rounding (0.1 mm).
+  const ExportResult exported = export_program(p, robot);
+  ASSERT_TRUE(exported.ok()) << exported.failure;
+  ImportOptions io;
+  io.scene = scene_json;
+  const Program back = import_movemaster(exported.text, "exported.txt", io);
+  const VerifyReport rb = verify_program(back, scene, robot);
+  EXPECT_TRUE(rb.ok()) << report_to_json(rb, scene).dump(2);
+  EXPECT_LT((rb.final_object_poses[1].translation() - end).norm(), 2e-4);
+}
+
 TEST_F(Verify, ACollisionIsReportedWithPartsAndDepth) {
   // Pick object2, then carry it low through object1.
   // (3 mm above the table: joint interpolation sags a little below the chord.)
@@ -170,8 +211,10 @@ TEST_F(Verify, AReleaseHighAboveItsSupportIsADrop) {
 }
 
 TEST_F(Verify, AGraspOfNothingAndAnUnmetGoalFail) {
-  // Closes 30 mm beside object2, then never places anything.
-  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.28, 0.005}, {0.25, 0.28, 0.1}});
+  // Closes 40 mm beside object2 (out of the fingers' reach: at 30 mm a finger
+  // met its corner and the coupled jaws pushed it in and held it), then never
+  // places anything.
+  Program p = program_through({{0.25, 0.25, 0.12}, {0.25, 0.29, 0.005}, {0.25, 0.29, 0.1}});
   event(p, 1, GripperAction::Close, "object2");
   const VerifyReport r = verify_program(p, scene, robot);
   ASSERT_FALSE(r.ok());

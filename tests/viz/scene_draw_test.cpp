@@ -137,6 +137,38 @@ TEST_F(SceneDraw, CubesSitOnTheirBottomFaces) {
   }
 }
 
+// Issue 15's shapes: a sphere stands on its bottom point, a compound draws
+// each part in the object's frame, a mesh its triangles.
+TEST_F(SceneDraw, SphereCompoundAndMeshAreDrawn) {
+  const std::string dir = std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/";
+  for (const char* name : {"tray_and_ball", "mesh_parts"}) {
+    const Scene scene = load_scene(dir + name + ".json");
+    for (const SceneObject& o : scene.objects) {
+      render::DrawList list;
+      add_object(o, o.X_WO, options_, list);
+      EXPECT_EQ(static_cast<int>(list.solids.size()), object_solid_count(o, options_)) << o.name;
+      if (o.shape == ObjectShape::Sphere) {
+        ASSERT_EQ(list.solids.size(), 1u);
+        EXPECT_EQ(list.solids[0].shape, render::Shape::kSphere);
+        EXPECT_NEAR(list.solids[0].X_WG.translation().z(), o.radius, 1e-12);
+      } else if (o.shape == ObjectShape::Compound) {
+        ASSERT_EQ(list.solids.size(), o.parts.size());
+        const Vector3d p_W = o.X_WO * (o.parts[1].X_OP * Vector3d(0, 0, 0.5 * o.parts[1].size.z()));
+        EXPECT_TRUE(list.solids[1].X_WG.translation().isApprox(p_W, 1e-12)) << o.name;
+      } else if (o.shape == ObjectShape::Mesh) {
+        ASSERT_TRUE(o.mesh);
+        ASSERT_EQ(list.triangles.size(), o.mesh->triangles.size());
+        EXPECT_TRUE(list.triangles[0].p_WA.isApprox(
+            o.X_WO * o.mesh->vertices_O[o.mesh->triangles[0][0]], 1e-12));
+        // The bounds hold the mesh: the cube's top 30 mm above the table.
+        if (o.name == "cube") {
+          EXPECT_NEAR(list.bounds().max().z(), 0.030, 1e-9);
+        }
+      }
+    }
+  }
+}
+
 TEST_F(SceneDraw, CylinderBlockWithHoleAndTheirAuxLines) {
   const Scene scene = peg_scene();
   options_.show_hand = options_.show_grasp_zone = false;

@@ -42,6 +42,13 @@ Solid& DrawList::add_sphere(const Eigen::Vector3d& p_WG, double radius, Rgba col
       Solid{Shape::kSphere, X_WG, Eigen::Vector3d::Constant(2.0 * radius), color, false});
 }
 
+Triangle& DrawList::add_triangle(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
+                                 const Eigen::Vector3d& p_WC, Rgba color) {
+  if (!p_WA.allFinite() || !p_WB.allFinite() || !p_WC.allFinite())
+    throw std::invalid_argument("DrawList: triangle corners must be finite");
+  return triangles.emplace_back(Triangle{p_WA, p_WB, p_WC, color});
+}
+
 Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB, float width_px,
                          Rgba color) {
   if (!std::isfinite(width_px) || width_px <= 0.0f) {
@@ -53,6 +60,7 @@ Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_W
 
 void DrawList::clear() {
   solids.clear();
+  triangles.clear();
   lines.clear();
   table.reset();
 }
@@ -68,6 +76,12 @@ Eigen::AlignedBox3d DrawList::bounds() const {
                                  (corner & 4) ? half.z() : -half.z());
       box_W.extend(solid.X_WG * p_GQ);
     }
+  }
+  // Each triangle: its corners.
+  for (const Triangle& triangle : triangles) {
+    box_W.extend(triangle.p_WA);
+    box_W.extend(triangle.p_WB);
+    box_W.extend(triangle.p_WC);
   }
   // Each line: its two end points.
   for (const Line& line : lines) {

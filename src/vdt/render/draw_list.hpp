@@ -1,6 +1,6 @@
 #pragma once
 /// A generic list of things to draw: solids (box, cylinder, sphere) with world
-/// poses, auxiliary line segments and an optional table plane. The renderer
+/// poses, triangles, auxiliary line segments and an optional table plane. The renderer
 /// knows nothing about robots or scenes; higher layers fill a DrawList each
 /// frame. Lengths are in metres, poses in the world frame W (Z up, see
 /// docs/notation.md).
@@ -45,6 +45,16 @@ struct Solid {
   bool highlight = false;
 };
 
+/// One triangle of a triangle mesh (a CAD part), lit flat and always opaque
+/// (drawn in the opaque pass, casting shadows; never outlined).
+struct Triangle {
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< first corner in W [m]
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< second corner in W [m]
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  ///< third corner in W [m]; A, B, C
+                                                   ///< counter-clockwise seen from the front
+  Rgba color;                                      ///< its alpha is ignored
+};
+
 /// A line segment for auxiliary drawings (axes, paths, rays). Lit by nothing,
 /// depth-tested against the solids.
 struct Line {
@@ -68,6 +78,7 @@ struct TablePlane {
 /// through the add_* helpers, which check their arguments.
 struct DrawList {
   std::vector<Solid> solids;        ///< boxes, cylinders, spheres
+  std::vector<Triangle> triangles;  ///< triangles of meshes (back faces culled)
   std::vector<Line> lines;          ///< auxiliary line segments
   std::optional<TablePlane> table;  ///< the table plane, if any
 
@@ -80,6 +91,10 @@ struct DrawList {
   /// Adds a sphere of `radius` [m] centred on p_WG. Throws
   /// std::invalid_argument for a negative or non-finite radius.
   Solid& add_sphere(const Eigen::Vector3d& p_WG, double radius, Rgba color);
+  /// Adds a triangle with corners p_WA, p_WB, p_WC [m], counter-clockwise
+  /// seen from its front. Throws std::invalid_argument for a non-finite corner.
+  Triangle& add_triangle(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
+                         const Eigen::Vector3d& p_WC, Rgba color);
   /// Adds a line segment from p_WA to p_WB [m], `width_px` pixels wide. Throws
   /// std::invalid_argument for a non-positive or non-finite width.
   Line& add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB, float width_px,
@@ -89,7 +104,7 @@ struct DrawList {
   /// list is refilled each frame with the same number of items).
   void clear();
 
-  /// Axis-aligned bounds in W [m] of the solids and lines (not the table);
+  /// Axis-aligned bounds in W [m] of the solids, triangles and lines (not the table);
   /// empty when there are none.
   Eigen::AlignedBox3d bounds() const;
 };

@@ -25,7 +25,14 @@ namespace vdt::render {
 namespace {
 
 // Unit meshes, in the order of their ranges in the shared mesh buffers.
-enum MeshIndex : int { kBoxMesh = 0, kCylinderMesh, kSphereMesh, kQuadMesh, kMeshCount };
+enum MeshIndex : int {
+  kBoxMesh = 0,
+  kCylinderMesh,
+  kSphereMesh,
+  kQuadMesh,
+  kTriangleMesh,
+  kMeshCount
+};
 constexpr int kCylinderSegments = 48;
 constexpr int kSphereSlices = 48;
 constexpr int kSphereStacks = 24;
@@ -237,6 +244,17 @@ void build_quad(std::vector<Vertex>& vertices, std::vector<GLuint>& indices) {
   indices.insert(indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
 }
 
+// Unit triangle (0, 0, 0), (1, 0, 0), (0, 1, 0) facing +z: an instance's
+// model matrix maps its x and y onto two edges and z onto the unit normal, so
+// the lit shader's normal (model S^-2 n) is the triangle's own.
+void build_triangle(std::vector<Vertex>& vertices, std::vector<GLuint>& indices) {
+  const Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
+  const GLuint first = add_vertex(vertices, Eigen::Vector3f(0.0f, 0.0f, 0.0f), n);
+  add_vertex(vertices, Eigen::Vector3f(1.0f, 0.0f, 0.0f), n);
+  add_vertex(vertices, Eigen::Vector3f(0.0f, 1.0f, 0.0f), n);
+  indices.insert(indices.end(), {first, first + 1, first + 2});
+}
+
 int mesh_of(Shape shape) {
   switch (shape) {
     case Shape::kBox:
@@ -260,6 +278,27 @@ Instance make_instance(const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& siz
   instance.color[1] = color.g;
   instance.color[2] = color.b;
   instance.color[3] = color.a;
+  return instance;
+}
+
+// Instance of the unit triangle mapped onto `triangle` (A at the origin, B
+// and C at the ends of x and y, z along its unit normal).
+Instance make_triangle_instance(const Triangle& triangle) {
+  const Eigen::Vector3d ab = triangle.p_WB - triangle.p_WA, ac = triangle.p_WC - triangle.p_WA;
+  const Eigen::Vector3d cross = ab.cross(ac);
+  const double area2 = cross.norm();
+  Eigen::Matrix4d model = Eigen::Matrix4d::Identity();
+  model.block<3, 1>(0, 0) = ab;
+  model.block<3, 1>(0, 1) = ac;
+  model.block<3, 1>(0, 2) = area2 > 0 ? Eigen::Vector3d(cross / area2) : Eigen::Vector3d::UnitZ();
+  model.block<3, 1>(0, 3) = triangle.p_WA;
+  Instance instance{};
+  const Eigen::Matrix4f model_f = model.cast<float>();
+  std::copy(model_f.data(), model_f.data() + 16, instance.model);
+  instance.color[0] = triangle.color.r;
+  instance.color[1] = triangle.color.g;
+  instance.color[2] = triangle.color.b;
+  instance.color[3] = 1.0f;
   return instance;
 }
 
@@ -475,7 +514,8 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
   std::vector<Vertex> vertices;
   std::vector<GLuint> indices;
   using Builder = void (*)(std::vector<Vertex>&, std::vector<GLuint>&);
-  const Builder builders[kMeshCount] = {build_box, build_cylinder, build_sphere, build_quad};
+  const Builder builders[kMeshCount] = {build_box, build_cylinder, build_sphere, build_quad,
+                                        build_triangle};
   for (int mesh = 0; mesh < kMeshCount; ++mesh) {
     const std::size_t first_index = indices.size();
     builders[mesh](vertices, indices);
@@ -628,6 +668,13 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
     gpu.instances.push_back(make_instance(solid.X_WG, solid.size, solid.color));
     ++gpu.opaque.back().count;
   }
+  // Triangles: one opaque run of the unit triangle (they cast shadows too).
+  if (!list.triangles.empty()) {
+    gpu.opaque.push_back({kTriangleMesh, static_cast<int>(gpu.instances.size()), 0});
+    for (const Triangle& triangle : list.triangles)
+      gpu.instances.push_back(make_triangle_instance(triangle));
+    gpu.opaque.back().count = static_cast<int>(list.triangles.size());
+  }
   for (int mesh = 0; mesh < 3; ++mesh) {
     gpu.highlighted[mesh] = {mesh, static_cast<int>(gpu.instances.size()), 0};
     for (const Solid& solid : list.solids) {
@@ -737,6 +784,11 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
                                                       (corner & 4) ? half.z() : -half.z()));
       }
     }
+  }
+  for (const Triangle& triangle : list.triangles) {
+    casters_W.extend(triangle.p_WA);
+    casters_W.extend(triangle.p_WB);
+    casters_W.extend(triangle.p_WC);
   }
   Eigen::Matrix4d light_matrix = Eigen::Matrix4d::Identity();
   double texel_world = 0.0;

@@ -15,42 +15,138 @@ constexpr double kDefaultFingerHeight = 0.020;
 constexpr double kSettleStep = 0.002;
 }  // namespace
 
-bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints& q, GripperState& g,
-                   double step, double resolution, RobotFrames& scratch) {
-  const int n_objects = world.num_bodies() - world.num_robot_bodies();
+namespace {
+
+// A pushed part may sink this far [m] into what it slides on (the table, a
+// part below it) or touches at the start without the push counting as blocked.
+constexpr double kPushTolerance = 1e-6;
+
+// One trial of the jaws at a travel: the robot's fingers at `travel` (both),
+// the pushed part (if any) moved with its finger. Poses the world.
+class JawTrial {
+ public:
+  JawTrial(const RobotModel& robot, CollisionWorld& world, const Joints& q, const GripperState& g,
+           RobotFrames& scratch)
+      : robot_(robot), world_(world), q_(q), g_(g), scratch_(scratch) {
+    // The part a finger pushes: touched by that finger alone.
+    for (int f = 0; f < 2; ++f)
+      if (g.touching[f] && !g.touching[1 - f] && g.touched_object[f] >= 0 && !g.stalled) {
+        pusher_ = f;
+        pushed_body_ = world.object_body(g.touched_object[f]);
+        X_WO_start_ = world.pose(pushed_body_);
+        forward_kinematics(robot, q, g.travel, scratch);
+        p_WF_start_ = scratch.X_WL[robot.finger_index[f]].translation();
+      }
+  }
+  int pusher() const { return pusher_; }
+
+  // Poses the fingers at `travel` and the pushed part with its finger.
+  void pose(double travel) {
+    forward_kinematics(robot_, q_, {travel, travel}, scratch_);
+    for (int f = 0; f < 2; ++f)
+      world_.set_pose(robot_.finger_index[f], scratch_.X_WL[robot_.finger_index[f]]);
+    if (pusher_ < 0)
+      return;
+    Isometry3d X = X_WO_start_;
+    X.translation() += scratch_.X_WL[robot_.finger_index[pusher_]].translation() - p_WF_start_;
+    world_.set_pose(pushed_body_, X);
+  }
+
+  // The object finger f enters (other than the pushed one), or -1.
+  int finger_hit(int f) const {
+    const int finger_body = robot_.finger_index[f];
+    for (int o = world_.num_robot_bodies(); o < world_.num_bodies(); ++o) {
+      const int object = o - world_.num_robot_bodies();
+      if (object != g_.held && (o != pushed_body_ || f != pusher_) && world_.collide(finger_body, o))
+        return object;
+    }
+    return -1;
+  }
+
+  // Whether the pushed part sinks into the table, another object or a robot
+  // body other than the fingers.
+  bool push_blocked() const {
+    if (pusher_ < 0)
+      return false;
+    if (world_.table_clearance(pushed_body_) < -kPushTolerance)
+      return true;
+    for (int b = 0; b < world_.num_bodies(); ++b) {
+      // The fingers' contacts are finger_hit's; the other finger's is the grasp.
+      if (b == pushed_body_ || b == robot_.finger_index[0] || b == robot_.finger_index[1])
+        continue;
+      if (world_.collide(pushed_body_, b) && world_.penetration(pushed_body_, b) > kPushTolerance)
+        return true;
+    }
+    return false;
+  }
+
+  // Whether the jaws can be at `travel`: no finger enters an object and the push is free.
+  bool free_at(double travel) {
+    pose(travel);
+    return finger_hit(0) < 0 && finger_hit(1) < 0 && !push_blocked();
+  }
+
+ private:
+  const RobotModel& robot_;
+  CollisionWorld& world_;
+  const Joints& q_;
+  const GripperState& g_;
+  RobotFrames& scratch_;
+  int pusher_ = -1;
+  int pushed_body_ = -1;
+  Isometry3d X_WO_start_ = Isometry3d::Identity();
+  Vector3d p_WF_start_ = Vector3d::Zero();
+};
+
+// After the jaws stopped at the last free travel: which finger touches what at
+// `blocked_travel`, and whether the push (or a fixture) stalled them.
+void record_stop(const Scene& scene, JawTrial& trial, double blocked_travel, GripperState& g) {
+  trial.pose(blocked_travel);
+  const bool pushed_blocked = trial.push_blocked();
   for (int f = 0; f < 2; ++f) {
-    if (g.touching[f] || g.travel[f] <= 0)
-      continue;
-    const int finger_body = robot.finger_index[f];
-    // The object finger f enters at a travel, or -1.
-    const auto hits = [&](double travel) {
-      std::array<double, 2> t = g.travel;
-      t[f] = travel;
-      forward_kinematics(robot, q, t, scratch);
-      world.set_pose(finger_body, scratch.X_WL[finger_body]);
-      for (int o = 0; o < n_objects; ++o)
-        if (o != g.held && world.collide(finger_body, world.object_body(o)))
-          return o;
-      return -1;
-    };
-    const double next = std::max(0.0, g.travel[f] - step);
-    const int hit = hits(next);
-    if (hit < 0) {
-      g.travel[f] = next;
-      continue;
+    const int hit = trial.finger_hit(f);
+    if (hit >= 0 && !g.touching[f]) {
+      g.touching[f] = true;
+      g.touched_object[f] = hit;
     }
-    double lo = next, hi = g.travel[f];  // lo collides, hi is free
-    while (hi - lo > resolution) {
-      const double mid = 0.5 * (lo + hi);
-      (hits(mid) >= 0 ? lo : hi) = mid;
+  }
+  // A finger that touches alone stalls the jaws unless it can push the part.
+  const int alone = g.touching[0] == g.touching[1] ? -1 : (g.touching[0] ? 0 : 1);
+  if (pushed_blocked ||
+      (alone >= 0 && (trial.pusher() == alone || !scene.objects[g.touched_object[alone]].movable ||
+                      g.touched_object[alone] == g.held)))
+    g.stalled = true;
+}
+
+}  // namespace
+
+bool close_fingers(const RobotModel& robot, const Scene& scene, CollisionWorld& world,
+                   const Joints& q, GripperState& g, double step, double resolution,
+                   RobotFrames& scratch) {
+  const auto stopped = [&] {
+    return g.stalled || (g.touching[0] && g.touching[1]) || g.travel[0] <= 0;
+  };
+  if (!stopped()) {
+    // Both jaws at one travel about the hand's centre plane.
+    const double travel = std::max(g.travel[0], g.travel[1]);
+    JawTrial trial(robot, world, q, g, scratch);
+    const double next = std::max(0.0, travel - step);
+    if (trial.free_at(next)) {
+      g.travel = {next, next};
+    } else {
+      double lo = next, hi = travel;  // lo blocked, hi free
+      while (hi - lo > resolution) {
+        const double mid = 0.5 * (lo + hi);
+        (trial.free_at(mid) ? hi : lo) = mid;
+      }
+      record_stop(scene, trial, lo, g);
+      trial.pose(hi);
+      g.travel = {hi, hi};
     }
-    g.travel[f] = hi;
-    g.touching[f] = true;
-    g.touched_object[f] = hit;
   }
   forward_kinematics(robot, q, g.travel, scratch);
   world.set_robot(scratch);
-  return (g.touching[0] || g.travel[0] <= 0) && (g.touching[1] || g.travel[1] <= 0);
+  return stopped();
 }
 
 int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionWorld& world,
@@ -84,11 +180,13 @@ int close_gripper(const RobotModel& robot, const Scene& scene, CollisionWorld& w
     return g.held;
   g.touching = {false, false};
   g.touched_object = {-1, -1};
-  // Both fingers together travel at most the full opening: a bounded loop.
+  g.stalled = false;
+  // Both fingers together travel at most the full opening: a bounded loop
+  // (a contact or a stall ends it early; each stop adds at most one step).
   const double half_max = 0.5 * robot.max_opening;
-  const int max_steps = static_cast<int>(std::ceil(half_max / options.finger_step)) + 2;
+  const int max_steps = static_cast<int>(std::ceil(half_max / options.finger_step)) + 4;
   for (int i = 0; i < max_steps; ++i)
-    if (close_fingers(robot, world, q, g, options.finger_step, options.resolution, scratch))
+    if (close_fingers(robot, scene, world, q, g, options.finger_step, options.resolution, scratch))
       break;
   g.motion = GripperState::Motion::Idle;
   const int held = attach_grasped(robot, scene, world, scratch.X_WT, g);
@@ -110,6 +208,7 @@ Release open_gripper(const RobotModel& robot, const Scene& scene, CollisionWorld
   g.travel = {0.5 * robot.max_opening, 0.5 * robot.max_opening};
   g.touching = {false, false};
   g.touched_object = {-1, -1};
+  g.stalled = false;
   g.motion = GripperState::Motion::Idle;
   pose_robot(robot, world, q, g, scratch);
   return r;

@@ -1,8 +1,13 @@
 #pragma once
 /// The gripper's rules (paper section 3.3), the one definition that teaching,
 /// verification by replay, pictures of a program and the window's replay all
-/// use: on GC the fingers close until they touch and an object that both
-/// fingers touch inside the grasp zone is attached; on GO the held object is
+/// use: on GC the RV-M1's coupled parallel jaws close together about the
+/// hand's centre plane; a finger that touches a movable part first pushes it
+/// towards the centre until the other finger touches it too (the part slides
+/// with the finger), and the jaws stall where the push is blocked (the part
+/// would sink into the table, another object or the robot) or where a finger
+/// meets a fixture; an object that both fingers touch inside the grasp zone
+/// is attached; on GO the held object is
 /// released and settles straight down, and the fingers open fully at once
 /// (the real hand opens fully on GO).
 
@@ -18,6 +23,7 @@ struct GripperState {
   enum class Motion { Idle, Closing, Opening } motion = Motion::Idle;
   std::array<bool, 2> touching{false, false};  ///< the finger stopped on an object
   std::array<int, 2> touched_object{-1, -1};   ///< which object each finger touches
+  bool stalled = false;  ///< the jaws stopped before both fingers touched (a blocked push, a fixture)
   int held = -1;                               ///< object index attached, -1 = none
   Isometry3d X_TO = Isometry3d::Identity();    ///< held object's pose in T
 
@@ -37,13 +43,18 @@ struct GripperOptions {
   double resolution = kContactResolution;  ///< first-contact bisection [m]
 };
 
-/// Moves each finger that has not stopped `step` [m] towards the centre; a
-/// finger that would enter an object stops at first contact (within
-/// `resolution` [m]) and records it. The robot bodies of `world` are left
-/// posed for q and the new travel. Returns true when both fingers have
-/// stopped (touching, or fully closed). `scratch` is a workspace sized for robot.
-bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints& q,
-                   GripperState& gripper, double step, double resolution, RobotFrames& scratch);
+/// Closes the coupled jaws by `step` [m] (both fingers at one travel from
+/// the centre plane). They stop at first contact (within `resolution` [m])
+/// and record what each finger touches; while one finger alone touches a
+/// movable part, the part moves with that finger (its pose in `world`
+/// changes) until the other finger touches, and the jaws stall (`stalled`)
+/// when the push is blocked or a finger alone touches a fixture. The robot
+/// bodies of `world` are left posed for q and the new travel. Returns true
+/// when the jaws have stopped (both touching, stalled, or fully closed).
+/// `scratch` is a workspace sized for robot.
+bool close_fingers(const RobotModel& robot, const Scene& scene, CollisionWorld& world,
+                   const Joints& q, GripperState& gripper, double step, double resolution,
+                   RobotFrames& scratch);
 
 /// After closing: attaches the object both fingers touch when it is movable
 /// and meets the grasp zone (the box between the fingers, in T) and sets
@@ -51,8 +62,9 @@ bool close_fingers(const RobotModel& robot, CollisionWorld& world, const Joints&
 int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionWorld& world,
                    const Isometry3d& X_WT, GripperState& gripper);
 
-/// GC at joints q: closes both fingers until each touches an object or is
-/// fully closed, then attaches what they grasp. Returns the held object or -1.
+/// GC at joints q: closes the coupled jaws (close_fingers) until both
+/// fingers touch, they stall or they are fully closed, then attaches what
+/// they grasp (a part pushed to the centre is attached where it ended). Returns the held object or -1.
 /// The robot (and the held part) are left posed in `world`.
 int close_gripper(const RobotModel& robot, const Scene& scene, CollisionWorld& world,
                   const Joints& q, GripperState& gripper, const GripperOptions& options,

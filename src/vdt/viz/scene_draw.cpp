@@ -92,6 +92,21 @@ void highlight_body(const RobotModel& robot, const Scene& scene, const DrawLayou
     list.solids[k].highlight = true;
 }
 
+// Radius about O [m] that holds the object's footprint in any orientation
+// (boxes and cylinders as always measured; other shapes from their bounds).
+double footprint_radius(const SceneObject& o) {
+  switch (o.shape) {
+    case ObjectShape::Box:
+    case ObjectShape::Cylinder:
+    case ObjectShape::BlockWithHole:
+      return 0.5 * o.size.head<2>().norm() + o.radius;
+    default: {
+      const Eigen::AlignedBox3d b = o.bounds_O();
+      return b.min().cwiseAbs().cwiseMax(b.max().cwiseAbs()).head<2>().norm();
+    }
+  }
+}
+
 // The table: options.table_xy grown to every object (at pose_of(i)) with a margin.
 template <typename PoseOf>
 render::TablePlane table_for(const std::vector<SceneObject>& objects, PoseOf&& pose_of,
@@ -99,8 +114,7 @@ render::TablePlane table_for(const std::vector<SceneObject>& objects, PoseOf&& p
   Eigen::AlignedBox2d xy = options.table_xy;
   for (int i = 0; i < static_cast<int>(objects.size()); ++i) {
     const Vector3d p = pose_of(i).translation();
-    const double r =
-        0.5 * objects[i].size.head<2>().norm() + objects[i].radius + options.table_margin;
+    const double r = footprint_radius(objects[i]) + options.table_margin;
     xy.extend(Eigen::Vector2d(p.x() - r, p.y() - r));
     xy.extend(Eigen::Vector2d(p.x() + r, p.y() + r));
   }
@@ -152,6 +166,10 @@ DrawLayout build_common(const RobotModel& robot, const Scene& scene, const Robot
 }  // namespace
 
 int object_solid_count(const SceneObject& object, const VizOptions& options) {
+  if (object.shape == ObjectShape::Compound)
+    return static_cast<int>(object.parts.size());
+  if (object.shape == ObjectShape::Mesh)
+    return 0;  // drawn as triangles
   if (!object.has_hole())
     return 1;
   const bool floor = object.size.z() - object.hole_depth > 0;
@@ -189,15 +207,49 @@ void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus s
   }
 }
 
+namespace {
+
+// A box, cylinder or sphere whose frame F (bottom centre) is at X_WF.
+void add_primitive(ObjectShape shape, const Vector3d& size, double radius, double length,
+                   const Isometry3d& X_WF, Rgba color, DrawList& list) {
+  switch (shape) {
+    case ObjectShape::Cylinder:
+      list.add_cylinder(X_WF * translation(0, 0, 0.5 * length), radius, length, color);
+      return;
+    case ObjectShape::Sphere:
+      list.add_sphere(X_WF * Vector3d(0, 0, radius), radius, color);
+      return;
+    default:
+      list.add_box(X_WF * translation(0, 0, 0.5 * size.z()), size, color);
+      return;
+  }
+}
+
+// A mesh's triangles, moved into W.
+void add_mesh(const TriangleMesh& mesh, const Isometry3d& X_WO, Rgba color, DrawList& list) {
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    list.add_triangle(X_WO * mesh.vertices_O[t[0]], X_WO * mesh.vertices_O[t[1]],
+                      X_WO * mesh.vertices_O[t[2]], color);
+}
+
+}  // namespace
+
 void add_object(const SceneObject& o, const Isometry3d& X_WO, const VizOptions& options,
                 DrawList& list) {
   const Rgba color = opaque(o.color);
   switch (o.shape) {
     case ObjectShape::Box:
-      list.add_box(X_WO * translation(0, 0, 0.5 * o.size.z()), o.size, color);
-      return;
     case ObjectShape::Cylinder:
-      list.add_cylinder(X_WO * translation(0, 0, 0.5 * o.length), o.radius, o.length, color);
+    case ObjectShape::Sphere:
+      add_primitive(o.shape, o.size, o.radius, o.length, X_WO, color, list);
+      return;
+    case ObjectShape::Compound:
+      for (const ObjectPart& p : o.parts)
+        add_primitive(p.shape, p.size, p.radius, p.length, X_WO * p.X_OP, color, list);
+      return;
+    case ObjectShape::Mesh:
+      if (o.mesh)
+        add_mesh(*o.mesh, X_WO, color, list);
       return;
     case ObjectShape::BlockWithHole:
       break;

@@ -91,9 +91,10 @@ struct StaticState {
   std::span<const ContactPair> contacts;
 };
 
-/// Number of solids add_object draws for `object` (box and cylinder 1; a
-/// block with a hole 4 + 2 * hole_strips, or 3 + 2 * hole_strips when the hole
-/// goes through).
+/// Number of solids add_object draws for `object` (box, cylinder and sphere
+/// 1; a compound one per part; a mesh none, its triangles go to the list's
+/// triangles and are not outlined; a block with a hole 4 + 2 * hole_strips,
+/// or 3 + 2 * hole_strips when the hole goes through).
 int object_solid_count(const SceneObject& object, const VizOptions& options);
 
 /// The table plane: z = 0 covering options.table_xy and every object at
@@ -107,7 +108,8 @@ render::TablePlane table_plane(const std::vector<SceneObject>& objects,
 void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus status,
                const VizOptions& options, render::DrawList& list);
 
-/// Appends object `object` at pose X_WO (bottom-face centre, see scene.hpp).
+/// Appends object `object` at pose X_WO (bottom-face centre, see scene.hpp):
+/// a sphere, a compound's parts, a mesh's triangles (DrawList::triangles).
 /// A block with a hole is its floor, two full-width slabs and per strip a box
 /// each side of the hole, so that the hole is open from above, plus a darker
 /// disc at the hole's bottom.

@@ -14,6 +14,8 @@
 #include <cmath>
 
 #include <cstdio>
+#include <mutex>
+
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
@@ -52,8 +54,48 @@ CollisionShape make_sphere(double radius, const Isometry3d& X_BG) {
   return s;
 }
 
+// The hierarchy of each mesh still in use, so that the collision models built
+// for one scene (one per verification, teaching session, ...) build it once:
+// kept while the mesh lives, dropped after.
+struct BvhCacheEntry {
+  std::weak_ptr<const TriangleMesh> mesh;
+  std::shared_ptr<fcl::CollisionGeometry<double>> bvh;
+};
+std::mutex bvh_cache_mutex;
+std::vector<BvhCacheEntry> bvh_cache;
+
+std::shared_ptr<fcl::CollisionGeometry<double>> cached_bvh(
+    const std::shared_ptr<const TriangleMesh>& mesh) {
+  const std::lock_guard<std::mutex> lock(bvh_cache_mutex);
+  bvh_cache.erase(std::remove_if(bvh_cache.begin(), bvh_cache.end(),
+                                 [](const BvhCacheEntry& e) { return e.mesh.expired(); }),
+                  bvh_cache.end());
+  for (const BvhCacheEntry& e : bvh_cache)
+    if (e.mesh.lock() == mesh)
+      return e.bvh;
+  return nullptr;
+}
+
+void remember_bvh(const std::shared_ptr<const TriangleMesh>& mesh,
+                  std::shared_ptr<fcl::CollisionGeometry<double>> bvh) {
+  const std::lock_guard<std::mutex> lock(bvh_cache_mutex);
+  bvh_cache.push_back({mesh, std::move(bvh)});
+}
+
 // The mesh's exact triangles in a bounding-volume hierarchy (OBB + RSS).
-CollisionShape make_mesh(const TriangleMesh& mesh) {
+CollisionShape make_mesh(const std::shared_ptr<const TriangleMesh>& mesh_ptr) {
+  const TriangleMesh& mesh = *mesh_ptr;
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::Mesh;
+  s.mesh = mesh_ptr;
+  Eigen::AlignedBox3d box;
+  for (const Vector3d& v : mesh.vertices_O)
+    box.extend(v);
+  s.center_G = box.center();
+  s.half_G = 0.5 * box.sizes();
+  s.geometry = cached_bvh(mesh_ptr);
+  if (s.geometry)
+    return s;
   auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
@@ -63,15 +105,8 @@ CollisionShape make_mesh(const TriangleMesh& mesh) {
   model->addSubModel(mesh.vertices_O, triangles);
   model->endModel();
   model->computeLocalAABB();
-  CollisionShape s;
-  s.kind = CollisionShape::Kind::Mesh;
   s.geometry = model;
-  Eigen::AlignedBox3d box;
-  for (const Vector3d& v : mesh.vertices_O)
-    box.extend(v);
-  s.center_G = box.center();
-  s.half_G = 0.5 * box.sizes();
-  s.vertices_G = mesh.vertices_O;
+  remember_bvh(mesh_ptr, model);
   return s;
 }
 
@@ -181,10 +216,13 @@ double lowest_z(const CollisionShape& s, const Isometry3d& X_WG) {
       return cz - s.half_G.x();
     case CollisionShape::Kind::Convex:
     case CollisionShape::Kind::Mesh: {
+      // Lowest vertex: only the world z row of the pose is needed.
+      const std::vector<Vector3d>& vertices = s.mesh ? s.mesh->vertices_O : s.vertices_G;
+      const Eigen::RowVector3d row = R.row(2);
       double z = 1e300;
-      for (const auto& v : s.vertices_G)
-        z = std::min(z, (X_WG * v).z());
-      return z;
+      for (const auto& v : vertices)
+        z = std::min(z, row.dot(v));
+      return z + cz;
     }
   }
   return cz;
@@ -208,7 +246,7 @@ std::vector<CollisionShape> object_shapes(const SceneObject& o) {
     }
     case ObjectShape::Mesh:
       if (o.mesh)
-        return {make_mesh(*o.mesh)};
+        return {make_mesh(o.mesh)};
       return {};
   }
   return {};
@@ -229,8 +267,19 @@ CollisionModel::CollisionModel(const RobotModel& robot, const std::vector<SceneO
   for (const Component& c : robot.components)
     bodies.push_back({c.name, component_shapes(c)});
   num_robot = static_cast<int>(bodies.size());
-  for (const SceneObject& o : objects)
+  // Objects sharing one mesh share its bounding-volume hierarchy (built once).
+  std::vector<std::pair<const TriangleMesh*, std::vector<CollisionShape>>> built;
+  for (const SceneObject& o : objects) {
+    const auto same = std::find_if(built.begin(), built.end(),
+                                   [&](const auto& b) { return o.mesh && b.first == o.mesh.get(); });
+    if (same != built.end()) {
+      bodies.push_back({o.name, same->second});
+      continue;
+    }
     bodies.push_back({o.name, object_shapes(o)});
+    if (o.shape == ObjectShape::Mesh && o.mesh)
+      built.emplace_back(o.mesh.get(), bodies.back().shapes);
+  }
 }
 
 CollisionWorld::CollisionWorld(const RobotModel& robot, const std::vector<SceneObject>& objects)
@@ -440,32 +489,67 @@ RobotCollisionRules::RobotCollisionRules(const RobotModel& robot, const Collisio
   }
 }
 
+namespace {
+
+// Whether two boxes come within `margin` [m] of each other (on the hot path
+// of every query: inlined, without temporaries).
+[[gnu::always_inline]] inline bool boxes_within(const AlignedBox3d& a, const AlignedBox3d& b,
+                                                double margin) {
+  const double* a0 = a.min().data();
+  const double* a1 = a.max().data();
+  const double* b0 = b.min().data();
+  const double* b1 = b.max().data();
+  return a0[0] <= b1[0] + margin && b0[0] <= a1[0] + margin && a0[1] <= b1[1] + margin &&
+         b0[1] <= a1[1] + margin && a0[2] <= b1[2] + margin && b0[2] <= a1[2] + margin;
+}
+
+}  // namespace
+
 template <typename Visit>
-void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held,
+void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held, double margin,
                                         Visit&& visit) const {
   const int n_robot = world.num_robot_bodies();
   const int n_objects = world.num_bodies() - n_robot;
   const int held_body = held >= 0 ? world.object_body(held) : -2;
+  // Broad phase: a sweep over the objects' boxes against two boxes of the
+  // robot, the union of the components that reach the table (carried by J2
+  // or later) and that of the rest (near the base), so that each component
+  // is then paired only with the objects near it. Pairs whose boxes are
+  // farther apart than `margin` can neither touch nor be within it, so no
+  // answer changes, and the order of the pairs stays component-major.
+  AlignedBox3d arm_box, base_box;
+  for (int i = 0; i < n_robot; ++i)
+    (against_table_[i] ? arm_box : base_box).extend(world.aabb(i));
+  thread_local std::vector<int> near;  // grows to the object count once per thread
+  near.clear();
+  for (int o = 0; o < n_objects; ++o) {
+    const int ob = world.object_body(o);
+    const AlignedBox3d& box = world.aabb(ob);
+    if (ob == held_body || (!arm_box.isEmpty() && boxes_within(arm_box, box, margin)) ||
+        (!base_box.isEmpty() && boxes_within(base_box, box, margin)))
+      near.push_back(ob);
+  }
   for (int i = 0; i < n_robot; ++i) {
     if (against_table_[i] && !visit(i, kTable))
       return;
-    for (int o = 0; o < n_objects; ++o) {
-      const int ob = world.object_body(o);
+    const AlignedBox3d& bi = world.aabb(i);
+    for (const int ob : near) {
       if (ob == held_body) {
         if (held_against_[i] && !visit(ob, i))
           return;
         continue;
       }
-      if (!visit(i, ob))
+      if (boxes_within(bi, world.aabb(ob), margin) && !visit(i, ob))
         return;
     }
   }
   if (held_body >= 0) {
     if (!visit(held_body, kTable))
       return;
+    const AlignedBox3d& bh = world.aabb(held_body);
     for (int o = 0; o < n_objects; ++o) {
       const int ob = world.object_body(o);
-      if (ob != held_body && !visit(held_body, ob))
+      if (ob != held_body && boxes_within(bh, world.aabb(ob), margin) && !visit(held_body, ob))
         return;
     }
   }
@@ -474,7 +558,7 @@ void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held,
 std::optional<ContactPair> RobotCollisionRules::first_collision(const CollisionWorld& world,
                                                                 int held) const {
   std::optional<ContactPair> hit;
-  for_each_pair(world, held, [&](int a, int b) {
+  for_each_pair(world, held, 0.0, [&](int a, int b) {
     if (world.collide(a, b)) {
       hit = ContactPair{a, b};
       return false;
@@ -487,7 +571,7 @@ std::optional<ContactPair> RobotCollisionRules::first_collision(const CollisionW
 std::vector<std::pair<ContactPair, double>> RobotCollisionRules::all_collisions(
     const CollisionWorld& world, int held) const {
   std::vector<std::pair<ContactPair, double>> out;
-  for_each_pair(world, held, [&](int a, int b) {
+  for_each_pair(world, held, 0.0, [&](int a, int b) {
     if (world.collide(a, b))
       out.push_back({ContactPair{a, b}, world.penetration(a, b)});
     return true;
@@ -500,7 +584,7 @@ bool RobotCollisionRules::deepest_penetration(const CollisionWorld& world, int h
                                               double* depth) const {
   bool hit = false;
   *depth = 0;
-  for_each_pair(world, held, [&](int a, int b) {
+  for_each_pair(world, held, 0.0, [&](int a, int b) {
     Vector3d n;
     double d = 0;
     // For a held object checked against a robot link, the link is the obstacle.
@@ -519,7 +603,7 @@ double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, 
                                          ContactPair* pair, Vector3d* p_moving,
                                          Vector3d* p_other) const {
   double best = 1e300;
-  for_each_pair(world, held, [&](int a, int b) {
+  for_each_pair(world, held, horizon, [&](int a, int b) {
     if (b == kTable) {
       if (world.aabb(a).min().z() > std::min(horizon, best))
         return true;

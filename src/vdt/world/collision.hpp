@@ -1,8 +1,9 @@
 #pragma once
 /// Collision and distance queries between the robot's components, the scene's
 /// objects and the table (the plane z = 0), on FCL. Each body is a set of
-/// convex shapes; a world-axis-aligned box per body and per shape culls pairs
-/// before FCL's narrow phase. Bodies are posed by the caller; queries are
+/// convex shapes or a triangle mesh; a broad phase over the objects' boxes
+/// (a sweep against the arm's box, then per component) and a world-axis-
+/// aligned box per body and per shape cull pairs before FCL's narrow phase. Bodies are posed by the caller; queries are
 /// const and allocate nothing.
 
 #include <Eigen/Geometry>
@@ -34,7 +35,8 @@ struct CollisionShape {
   Isometry3d X_BG = Isometry3d::Identity();  ///< pose in the body frame
   Vector3d center_G = Vector3d::Zero();      ///< centre of its local bounding box, in G [m]
   Vector3d half_G = Vector3d::Zero();        ///< half extents of its local bounding box [m]
-  std::vector<Vector3d> vertices_G;          ///< convex pieces and meshes: their vertices (for the table)
+  std::vector<Vector3d> vertices_G;          ///< convex pieces: their vertices (for the table)
+  std::shared_ptr<const TriangleMesh> mesh;  ///< Kind::Mesh: its triangles (G = O)
   enum class Kind { Box, Cylinder, Convex, Sphere, Mesh } kind = Kind::Box;
 };
 
@@ -160,8 +162,10 @@ class RobotCollisionRules {
   bool held_checks(int component) const { return held_against_[component]; }
 
  private:
+  /// Visits the pairs the rules check whose boxes lie within `margin` [m]
+  /// (after a broad phase over the objects' boxes), component-major.
   template <typename Visit>
-  void for_each_pair(const CollisionWorld& world, int held, Visit&& visit) const;
+  void for_each_pair(const CollisionWorld& world, int held, double margin, Visit&& visit) const;
 
   std::vector<bool> against_table_;
   std::vector<bool> held_against_;
