@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: installs the packages, builds,
 # runs the paper's three experiments end to end (virtual operator, teaching,
-# refinement, verification, MOVEMASTER export, storyboard pictures), and the
+# refinement, verification, MOVEMASTER export, storyboard pictures; experiment
+# 2 with the by-eye sweep), and the
 # bundled default scene's teach / refine / verify / export cycle. Results go to
 # out/ (or the directory given as $1).
 set -euo pipefail
@@ -14,7 +15,11 @@ mkdir -p "$out"
 status=0
 for n in 1 2 3; do
   echo "== experiment $n (10 trials): $out/experiment$n/"
-  "$vdt" experiment "$n" --out "$out/experiment$n" >/dev/null || status=1
+  # Experiment 2 also sweeps the operator's judgement error and stopping-short
+  # bias (24 settings x 2 conditions x 10 trials; sweep.png).
+  extra=()
+  if [ "$n" = 2 ]; then extra=(--sweep); fi
+  "$vdt" experiment "$n" "${extra[@]}" --out "$out/experiment$n" >/dev/null || status=1
   cat "$out/experiment$n/summary.md"
   echo
 done

@@ -5,6 +5,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "vdt/core/error.hpp"
 #include "vdt/experiment/runner.hpp"
 
 namespace vdt::cli {
@@ -13,25 +14,43 @@ void add_experiment_commands(CLI::App& app) {
   auto o = std::make_shared<experiment::ExperimentOptions>();
   auto out = std::make_shared<std::string>();
   auto no_pictures = std::make_shared<bool>(false);
+  auto hide_hand = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand(
       "experiment",
       "Run one of the paper's experiments end to end, headless: 1 stacking cubes, 2 a pole\n"
       "into the corner of two plates, 3 a cylinder into a hole. Per trial: the virtual\n"
       "operator's hand-sensor trace, teaching with the One Euro filter, the program, its\n"
       "refinement, verification and MOVEMASTER export; experiment 2 also teaches with the\n"
-      "operator aiming by eye and no contact constraints, experiment 3 also without auxiliary\n"
-      "lines. Writes DIR/trialN/..., DIR/summary.json, DIR/summary.md and a storyboard of PNG\n"
+      "operator aiming by eye (stopping short by --stop-short-mm) and no contact constraints,\n"
+      "and with --sweep the by-eye gap over judgement errors 0-8 mm and stopping-short biases\n"
+      "0-3 mm (DIR/sweep.png); experiment 3 also an operator watching a display without\n"
+      "auxiliary lines, insertions judged by depth in the replay. With --scene and no N, the\n"
+      "scene's goals pick the experiment (touching: 2, inside: 3, else 1) and the summary is\n"
+      "titled after the scene (the paper's figures only beside the paper's scenes).\n"
+      "Writes DIR/trialN/..., DIR/summary.json, DIR/summary.md and a storyboard of PNG\n"
       "pictures of the first trial (DIR/story_*.png). Progress on stderr. Prints summary.json.\n"
       "Exits 0 when every trial met its goals, 1 otherwise, 2 on bad input.");
-  cmd->add_option("experiment", o->experiment, "1, 2 or 3")->required()->check(CLI::Range(1, 3));
+  o->experiment = 0;
+  cmd->add_option("experiment", o->experiment, "1, 2 or 3 (optional with --scene)")
+      ->check(CLI::Range(1, 3));
   cmd->add_option("--trials", o->trials, "Trials (for each variant)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Seed of the first trial (trial k uses seed + k)")
       ->capture_default_str();
-  cmd->add_option("--out", *out, "Output directory (default: out/experimentN)");
+  cmd->add_option("--out", *out, "Output directory (default: out/experimentN, out/experiment)");
   cmd->add_option("--scene", o->scene_path, "Scene (default: scenes/experimentN.json)");
   cmd->add_flag("--no-pictures", *no_pictures, "Skip the storyboard");
+  cmd->add_flag("--hide-hand", *hide_hand, "Storyboard without the operator's hand");
+  cmd->add_flag("--sweep", o->sweep,
+                "Experiment 2: also sweep the judgement error and the stopping-short bias");
+  cmd->add_option("--sweep-trials", o->sweep_trials, "Trials per sweep setting and condition")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--stop-short-mm", o->operator_options.stop_short_mm,
+                  "Operator stops short of faces it aims at by eye by this much [mm]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--judgement-mm", o->operator_options.judgement_mm,
                   "Operator's error of visual judgement, RMS per placement [mm]")
       ->capture_default_str()
@@ -40,10 +59,15 @@ void add_experiment_commands(CLI::App& app) {
                   "Tracker noise, RMS [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  set_action(cmd, [o, out, no_pictures]() {
+  set_action(cmd, [o, out, no_pictures, hide_hand]() {
     experiment::ExperimentOptions opt = *o;
-    opt.out_dir = out->empty() ? "out/experiment" + std::to_string(opt.experiment) : *out;
+    if (opt.experiment == 0 && opt.scene_path.empty())
+      throw InputError({"", 0, "experiment"}, "give 1, 2 or 3, or --scene");
+    opt.out_dir = out->empty() ? (opt.experiment ? "out/experiment" + std::to_string(opt.experiment)
+                                                 : "out/experiment")
+                               : *out;
     opt.pictures = !*no_pictures;
+    opt.show_hand = !*hide_hand;
     opt.progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
     const nlohmann::ordered_json summary = experiment::run_experiment(opt);
     nlohmann::ordered_json brief = summary;

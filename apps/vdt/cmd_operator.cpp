@@ -48,6 +48,8 @@ int run_operator(const OperatorCliOptions& c) {
               {"duration_s", plan.trace.empty() ? 0.0 : tidy(plan.trace.back().t)},
               {"seed", options.seed},
               {"pick_pitch_deg", pitches},
+              {"insert_attempts", plan.insert_attempts},
+              {"insert_time_s", tidy(plan.insert_time_s)},
               {"judgement_offsets_mm", offsets}});
   return kExitOk;
 }
@@ -60,7 +62,11 @@ void add_operator_commands(CLI::App& app) {
       "operator",
       "Write the hand-sensor trace of a virtual operator teaching the scene's task\n"
       "(a chain of on_top_of goals, or one touching or inside goal): minimum-jerk reaches\n"
-      "at 120 Hz with seeded tracker noise, tremor and visual-judgement errors. The same\n"
+      "at 120 Hz with seeded tracker noise, tremor and visual-judgement errors. It grips a\n"
+      "part as high as needed for the fully opened fingers to clear what surrounds its goal\n"
+      "(a container is entered from above), carries it the shortest free way (straight,\n"
+      "round an obstacle through a via point, or over everything), and inserts a shaft\n"
+      "watching the teaching display until it goes in or the time limit is up. The same\n"
       "seed gives the same bytes. Feed it to `vdt teach --filter`. Prints a JSON summary.");
   cmd->add_option("--scene", c->scene, "Scene file (JSON, format vdt-scene)")->required();
   cmd->add_option("--seed", c->o.seed, "Seed of every random draw")->required();
@@ -84,6 +90,14 @@ void add_operator_commands(CLI::App& app) {
                   "Visual judgement error, RMS of the horizontal offset per placement [mm]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stop-short-mm", c->o.stop_short_mm,
+                  "Stopping short: a part aimed by eye at faces stops this far before them [mm]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--insert-time-limit", c->o.insert_time_limit_s,
+                  "Gives up inserting a shaft after this long over the hole [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--aim-past-mm", c->o.aim_past_mm,
                   "How far past faces a part is pushed that must touch them [mm]")
       ->capture_default_str()

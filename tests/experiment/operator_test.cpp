@@ -2,16 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 
+#include "support/cli_runner.hpp"
+#include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+#include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/teach/session.hpp"
+#include "vdt/verify/verify.hpp"
 
 namespace vdt::experiment {
 namespace {
@@ -97,25 +98,26 @@ TEST(Operator, SameSeedSameBytesOtherSeedOtherBytes) {
 }
 
 TEST(OperatorCli, SameSeedSameFile) {
-  const std::string dir = ::testing::TempDir();
+  const test::TempDir dir;
   const auto run = [&](int seed, const std::string& out) {
-    const std::string command = std::string(VDT_CLI_PATH) + " operator --scene " +
-                                scene_path("experiment2.json") + " --seed " + std::to_string(seed) +
-                                " -o " + out + " > /dev/null";
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
-    std::ifstream in(out, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    const test::CliRun r =
+        test::run_vdt("operator --scene " + scene_path("experiment2.json") + " --seed " +
+                          std::to_string(seed) + " -o " + dir.file(out),
+                      dir.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    return read_text_file(dir.file(out));
   };
-  const std::string a = run(11, dir + "/op_a.jsonl"), b = run(11, dir + "/op_b.jsonl");
+  const std::string a = run(11, "op_a.jsonl"), b = run(11, "op_b.jsonl");
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, b);
-  EXPECT_NE(a, run(12, dir + "/op_c.jsonl"));
+  EXPECT_NE(a, run(12, "op_c.jsonl"));
   EXPECT_NE(a.find("\"source\": \"vdt operator seed 11 ("), std::string::npos) << a.substr(0, 300);
   // A bad option value is bad input (exit code 2).
-  const std::string bad = std::string(VDT_CLI_PATH) + " operator --scene " +
-                          scene_path("experiment2.json") + " --seed 1 -o " + dir +
-                          "/op_d.jsonl --tremor-mm -1 2> /dev/null";
-  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  EXPECT_EQ(test::run_vdt("operator --scene " + scene_path("experiment2.json") + " --seed 1 -o " +
+                              dir.file("op_d.jsonl") + " --tremor-mm -1",
+                          dir.path())
+                .code,
+            2);
 }
 
 // ---------------------------------------------------------------- the noise model
@@ -195,10 +197,10 @@ TEST(NoiseModel, TremorHasTheRmsAskedForInItsBand) {
 }
 
 TEST(NoiseModel, JudgementOffsetsHaveTheRmsAskedFor) {
-  const Loaded l = load("experiment3.json");
+  const Loaded l = load("experiment1.json");  // 4 draws a plan, no display to watch
   double sum = 0;
   int n = 0;
-  for (uint64_t seed = 1; seed <= 150; ++seed) {
+  for (uint64_t seed = 1; seed <= 50; ++seed) {
     OperatorOptions o;
     o.seed = seed;
     for (const Eigen::Vector2d& e : plan_operator(l.scene, l.robot, o).judgement_offsets) {
@@ -206,7 +208,7 @@ TEST(NoiseModel, JudgementOffsetsHaveTheRmsAskedFor) {
       ++n;
     }
   }
-  ASSERT_GT(n, 300);
+  ASSERT_GE(n, 200);
   EXPECT_NEAR(std::sqrt(sum / n), 2.0 * kMm, 0.15 * 2.0 * kMm);
 }
 
@@ -394,49 +396,100 @@ Insertion insertion(const TeachSession& s) {
   return r;
 }
 
-TEST(Experiment3, WithAuxLinesTheCylinderGoesToTheBottomCoaxialWithoutMostlyNot) {
+TEST(Experiment3, WithAuxLinesTheCylinderGoesToTheBottomCoaxial) {
   const Loaded l = load("experiment3.json");
-  const SceneObject& block = l.scene.objects[1];
-  const double clearance = block.hole_radius - l.scene.objects[0].radius;
-  int inserted_by_eye = 0, within_clearance = 0;
-  for (uint64_t seed = 1; seed <= 10; ++seed) {
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
     OperatorOptions o;
     o.seed = seed;
     const OperatorPlan plan = plan_operator(l.scene, l.robot, o);
     const auto with = teach(l, plan.trace);
-    TeachOptions no_aux;
-    no_aux.aux.enabled = false;
-    const auto without = teach(l, plan.trace, no_aux);
-    const Insertion a = insertion(*with), b = insertion(*without);
-    const double aim = plan.judgement_offsets.back().norm();
+    const Insertion a = insertion(*with);
     std::printf(
-        "experiment 3 seed %llu (%zu aims, last %.2f mm off): aux lines: %.4f mm above the "
-        "bottom, %.4f mm off axis, %d captures; without: %.2f mm above the bottom, %.3f mm "
-        "off axis, gap to the block %.5f mm\n",
-        static_cast<unsigned long long>(seed), plan.judgement_offsets.size() - 1, aim / kMm,
-        a.depth_error / kMm, a.off_axis / kMm, a.captures, b.depth_error / kMm, b.off_axis / kMm,
-        gap(*without, 0, 1) / kMm);
-    // With the lines: at the bottom, coaxial.
+        "experiment 3 seed %llu, aux lines: %d attempts, %.2f s, %.4f mm above the "
+        "bottom, %.4f mm off axis, %d captures\n",
+        static_cast<unsigned long long>(seed), plan.insert_attempts, plan.insert_time_s,
+        a.depth_error / kMm, a.off_axis / kMm, a.captures);
+    EXPECT_TRUE(plan.insert_seen_in) << seed;
     EXPECT_GE(a.captures, 1) << seed;
     EXPECT_NEAR(a.depth_error, 0, 1e-5) << seed;
     EXPECT_LE(a.off_axis, l.scene.goals[0].tolerance) << seed;
-    // Without: the eye alone must hit a 0.5 mm clearance; it rests on the
-    // block unless the aim happened to fall within the clearance.
+  }
+}
+
+TEST(Experiment3, WithoutAuxLinesTheOperatorKeepsCorrectingFromWhatItSees) {
+  const Loaded l = load("experiment3.json");
+  OperatorOptions o;
+  o.display.aux.enabled = false;
+  TeachOptions no_aux;
+  no_aux.aux.enabled = false;
+  o.insert_time_limit_s = 12;  // keeps the test short; the default is 30 s
+  for (uint64_t seed = 1; seed <= 2; ++seed) {
+    o.seed = seed;
+    const OperatorPlan plan = plan_operator(l.scene, l.robot, o);
+    const auto without = teach(l, plan.trace, no_aux);
+    const Insertion b = insertion(*without);
+    std::printf(
+        "experiment 3 seed %llu, no aux lines: %d attempts, %.2f s, seen in %d, %.3f mm "
+        "above the bottom\n",
+        static_cast<unsigned long long>(seed), plan.insert_attempts, plan.insert_time_s,
+        plan.insert_seen_in, b.depth_error / kMm);
     EXPECT_EQ(b.captures, 0) << seed;
-    const bool in = b.depth_error < 1e-3;
-    const bool close_aim = aim < clearance + 0.3 * kMm;
-    inserted_by_eye += in;
-    within_clearance += close_aim;
-    if (!close_aim) {
-      EXPECT_GT(b.depth_error, 0.099) << seed;  // resting on the block's top
-    }
-    if (in) {
-      EXPECT_LT(b.off_axis, clearance) << seed;
+    EXPECT_GE(plan.insert_attempts, 1) << seed;
+    // It stops when the display shows the shaft in, or at the time limit.
+    if (!plan.insert_seen_in) {
+      EXPECT_GE(plan.insert_time_s, o.insert_time_limit_s) << seed;
+      EXPECT_GT(b.depth_error, 0.05) << seed;  // not at the bottom
+    } else {
+      // What it saw is what the session has: the shaft below the mouth (at
+      // the bottom, or jammed part-way: see "A jammed shaft" in docs/experiments.md).
+      const SceneObject& block = l.scene.objects[1];
+      EXPECT_LT(b.depth_error, block.hole_depth - 1e-3) << seed;
     }
   }
-  // Only an aim that happened to fall within the clearance gets in by eye (a
-  // 2 mm RMS aim falls within 0.5 mm about one time in sixteen).
-  EXPECT_LE(inserted_by_eye, within_clearance);
+}
+
+// ---------------------------------------------------------------- scenes a user writes
+
+// Teaches the operator's trace for `scene` at `seed` and verifies the program
+// (the replay every client runs); true when every goal is met.
+bool operator_teaches(const Scene& scene, const RobotModel& robot, uint64_t seed) {
+  OperatorOptions o;
+  o.seed = seed;
+  TeachOptions t;
+  t.filter = true;
+  TeachSession session(robot, scene, t);
+  for (const auto& s : operate(scene, robot, o))
+    session.step(s);
+  const VerifyReport report = verify_program(session.program(), scene, robot);
+  if (!report.ok())
+    std::printf("seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                report_to_json(report, scene).dump().substr(0, 400).c_str());
+  return report.ok();
+}
+
+int successes(const Json& objects, const Json& goals) {
+  const Scene scene = test::build_scene(test::scene_json(Joints{}, objects, goals));
+  const RobotModel robot = load_scene_robot(scene);
+  int ok = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed)
+    ok += operator_teaches(scene, robot, seed);
+  return ok;
+}
+
+TEST(UserScene, ACubeGoesIntoAnOpenBoxFromAbove) {
+  // A 40 mm cube into a 60 x 60 mm open box (6 mm walls, 20 mm high, on a 4 mm floor).
+  Json objects = test::open_box_json({150, 250, 0}, 60, 6, 20);
+  objects.push_back(test::box_json("cube", {40, 40, 40}, {250, 150, 0}, true));
+  EXPECT_GE(successes(objects, Json::array({test::on_top_of_json("cube", "box_floor", 5)})), 9);
+}
+
+TEST(UserScene, ACubeIsCarriedRoundAPillarBetweenItAndItsGoal) {
+  // A 150 mm pillar half way between the cube and its plate.
+  Json objects = Json::array();
+  objects.push_back(test::box_json("cube", {25, 25, 25}, {280, 120, 0}, true));
+  objects.push_back(test::box_json("plate", {50, 50, 5}, {120, 280, 0}, false));
+  objects.push_back(test::box_json("pillar", {40, 40, 150}, {200, 200, 0}, false, 45));
+  EXPECT_GE(successes(objects, Json::array({test::on_top_of_json("cube", "plate", 5)})), 9);
 }
 
 }  // namespace

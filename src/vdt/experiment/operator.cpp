@@ -1,6 +1,7 @@
 #include "vdt/experiment/operator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "vdt/core/units.hpp"
 #include "vdt/robot/kinematics.hpp"
+#include "vdt/sim/gripper.hpp"
 #include "vdt/world/collision.hpp"
 
 namespace vdt::experiment {
@@ -25,9 +27,11 @@ double reach_duration(double distance, double width, const OperatorOptions& opti
 std::string operator_source(const OperatorOptions& o) {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer,
-                "vdt operator seed %llu (tracker %g mm %g deg, tremor %g mm, judgement %g mm%s)",
+                "vdt operator seed %llu (tracker %g mm %g deg, tremor %g mm, judgement %g mm, "
+                "stopping short %g mm%s)",
                 static_cast<unsigned long long>(o.seed), o.tracker_noise_mm, o.tracker_noise_deg,
-                o.tremor_mm, o.judgement_mm, o.aim_past_contacts ? ", aims past contacts" : "");
+                o.tremor_mm, o.judgement_mm, o.stop_short_mm,
+                o.aim_past_contacts ? ", aims past contacts" : "");
   return buffer;
 }
 
@@ -62,7 +66,12 @@ class Random {
 
 // Stream numbers: each noise source has its own generator, so turning one off
 // leaves the others' draws unchanged.
-enum Stream : uint64_t { kJudgementStream = 1, kTrackerStream = 2, kTremorStream = 3 };
+enum Stream : uint64_t {
+  kJudgementStream = 1,
+  kTrackerStream = 2,
+  kTremorStream = 3,
+  kPerceptionStream = 4
+};
 
 // ---------------------------------------------------------------- constants of the operator
 
@@ -76,13 +85,27 @@ constexpr double kPreciseWidth = 0.002;    // Fitts target width of a grasp, pla
 constexpr double kRotationRadius = 0.10;   // a turn of 1 rad counts as a reach of this [m]
 constexpr double kSettleTime = 0.3;        // pause after a reach before acting [s]
 constexpr double kFingerTipClearance =
-    0.003;                              // lowest finger corner above the table at a grasp [m]
-constexpr double kPlaceGap = 0.002;     // a part is let go this far above its support [m]
-constexpr double kSlideLift = 0.005;    // a part pushed along the table is lifted this much [m]
-constexpr double kPreContact = 0.015;   // the push towards faces starts this far from them [m]
-constexpr double kInsertGrip = 0.010;   // a shaft is gripped this far below its top [m]
-constexpr double kReachMargin = 0.005;  // poses must stay reachable this much further out [m]
-constexpr double kGripMargin = 0.3;     // extra wait for the gripper [s]
+    0.003;                             // lowest finger corner above the table at a grasp [m]
+constexpr double kPlaceGap = 0.002;    // a part is let go this far above its support [m]
+constexpr double kSlideLift = 0.005;   // a part pushed along the table is lifted this much [m]
+constexpr double kPreContact = 0.015;  // the push towards faces starts this far from them [m]
+constexpr double kInsertGrip = 0.010;  // a shaft is gripped this far below its top [m]
+constexpr double kProbeDepth =
+    0.005;  // lowering a shaft, its bottom aims this far into the hole [m]
+constexpr double kSeenInDepth = 0.002;     // the display shows it this far below the mouth: in [m]
+constexpr double kReachMargin = 0.005;     // poses must stay reachable this much further out [m]
+constexpr double kGripMargin = 0.3;        // extra wait for the gripper [s]
+constexpr double kGripHeightStep = 0.004;  // higher grips are tried in these steps [m]
+constexpr int kGripHeightSteps = 10;       // at most this many steps up
+constexpr double kMinGripOverlap = 0.005;  // the fingers cover at least this much of the part [m]
+constexpr double kPathStep = 0.005;        // a path is checked for collisions this often [m]
+constexpr int kGraspAttempts = 3;
+constexpr double kPastJudgements = 2.0;  // trusting contacts, push past by 2 RMS judgements more //
+                                         // grasps tried before going on regardless
+constexpr double kLiftOff = 0.002;       // a lifted part is checked from this high up [m]
+constexpr double kApproachStep = 0.010;  // approach heights above a placement, in steps [m]
+// Via points beside the straight way round an obstacle, this far out [mm].
+constexpr std::array<double, 5> kViaOffsetsMm{40, 60, 90, 120, 160};
 
 // Palm on the robot's hand: the palm lies on the hand's back (its +z face),
 // 2 mm into it so the boxes touch, centred over the hand's length.
@@ -108,6 +131,62 @@ bool upright(const Isometry3d& X_WO) {
   return X_WO.linear().col(2).z() > 1.0 - 1e-9;
 }
 
+// ---------------------------------------------------------------- the noise model
+
+// Tracker noise and tremor added to each planned sample as it is emitted (so
+// that the operator can watch the display while it plans). The draws are made
+// in sample order, so the trace is the same whether it is built at once or
+// sample by sample.
+class Noise {
+ public:
+  explicit Noise(const OperatorOptions& o)
+      : tracker_(splitmix64(o.seed ^ kTrackerStream)),
+        amplitude_(mm_to_m(o.tremor_mm) * std::sqrt(2.0 / kComponents)),
+        sigma_p_(mm_to_m(o.tracker_noise_mm)),
+        sigma_r_(deg_to_rad(o.tracker_noise_deg)) {
+    // Tremor: per axis a sum of kComponents sinusoids with frequencies uniform
+    // in the band and uniform phases, scaled to the RMS asked for.
+    Random tremor_random(splitmix64(o.seed ^ kTremorStream));
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < kComponents; ++k) {
+        frequency_[a][k] =
+            o.tremor_low_hz + (o.tremor_high_hz - o.tremor_low_hz) * tremor_random.uniform();
+        phase_[a][k] = 2 * kPi * tremor_random.uniform();
+      }
+  }
+
+  hand::HandSample noisy(const PlannedSample& s) {
+    hand::HandSample h;
+    h.t = s.t;
+    Vector3d shake = Vector3d::Zero();
+    for (int a = 0; a < 3; ++a)
+      for (int k = 0; k < kComponents; ++k)
+        shake[a] += amplitude_ * std::sin(2 * kPi * frequency_[a][k] * s.t + phase_[a][k]);
+    Vector3d noise_p, noise_r;
+    for (int a = 0; a < 3; ++a)
+      noise_p[a] = sigma_p_ * tracker_.normal();
+    for (int a = 0; a < 3; ++a)
+      noise_r[a] = sigma_r_ * tracker_.normal();
+    h.X_WP = s.X_WP;
+    h.X_WP.translation() += shake + noise_p;
+    if (noise_r.norm() > 0)
+      h.X_WP.linear() = Eigen::AngleAxisd(noise_r.norm(), noise_r.normalized()).toRotationMatrix() *
+                        s.X_WP.linear();
+    h.flex_count = hand::kFingerCount;
+    for (int f = 0; f < hand::kFingerCount; ++f)
+      h.flex[f] = s.flex;
+    h.grip_close = s.grip_close;
+    h.grip_open = s.grip_open;
+    return h;
+  }
+
+ private:
+  static constexpr int kComponents = 8;
+  Random tracker_;
+  std::array<std::array<double, kComponents>, 3> frequency_{}, phase_{};
+  double amplitude_, sigma_p_, sigma_r_;
+};
+
 // ---------------------------------------------------------------- the planner
 
 class Planner {
@@ -117,6 +196,8 @@ class Planner {
         robot_(robot),
         options_(options),
         judgement_(splitmix64(options.seed ^ kJudgementStream)),
+        perception_(splitmix64(options.seed ^ kPerceptionStream)),
+        noise_(options),
         world_(robot, scene.objects),
         rules_(robot, world_) {
     if (!(options.rate_hz > 0))
@@ -129,6 +210,10 @@ class Planner {
       bad("tremor_mm", options.tremor_mm, "must be >= 0");
     if (options.judgement_mm < 0)
       bad("judgement_mm", options.judgement_mm, "must be >= 0");
+    if (options.stop_short_mm < 0)
+      bad("stop_short_mm", options.stop_short_mm, "must be >= 0");
+    if (!(options.look_s > 0) || !(options.insert_time_limit_s > 0))
+      bad("look_s", options.look_s, "and insert_time_limit_s must be positive");
     if (!(options.tremor_low_hz > 0 && options.tremor_high_hz >= options.tremor_low_hz))
       bad("tremor_low_hz", options.tremor_low_hz, "needs 0 < tremor_low_hz <= tremor_high_hz");
     if (!(options.grip_speed_mm_s > 0))
@@ -176,7 +261,6 @@ class Planner {
     }
     finish();
     result_.X_PT = X_PT_;
-    add_noise();
     return std::move(result_);
   }
 
@@ -206,6 +290,7 @@ class Planner {
     s.grip_close = close;
     s.grip_open = open;
     result_.plan.push_back(s);
+    result_.trace.push_back(noise_.noisy(s));
   }
 
   void hold(double seconds) {
@@ -371,8 +456,11 @@ class Planner {
     return tool_at(p_WT, pitch, roll);
   }
 
-  // Candidate grasps of object i (judgement offset e), steepest first; the
-  // caller checks the placement with `place_ok`.
+  // Grasps of object i (judgement offset e), the lowest grip first and at each
+  // height the steepest pitch first; the caller checks the placement with
+  // `place_ok`. Higher grips are tried when a low one cannot be placed (the
+  // open fingers would hit a container's walls): the grip height comes from
+  // the finger length and the free space around the part.
   template <typename PlaceOk>
   Grasp choose_grasp(int i, const Vector3d& e, double grip_height_override, PlaceOk&& place_ok) {
     const SceneObject& o = scene_.objects[i];
@@ -380,45 +468,114 @@ class Planner {
       fail("goals", "object \"" + o.name + "\" is not movable");
     if (!upright(believed_[i]))
       fail("goals", "object \"" + o.name + "\" does not stand upright");
-    const Vector3d p_O = believed_[i].translation();
-    for (int pitch_deg = -90; pitch_deg <= -45; pitch_deg += 5) {
-      const double pitch = deg_to_rad(pitch_deg);
-      const double drop = finger_drop(pitch);
-      double g = std::max(kFingerTipClearance + drop, o.height() - (finger_length_ - 0.005));
-      if (grip_height_override > 0)
-        g = std::max(g, grip_height_override);
-      const Vector3d p_grasp = p_O + e + Vector3d(0, 0, g);
-      for (const auto& [roll, width] : grip_rolls(i, p_grasp, pitch)) {
-        if (width > robot_.max_opening - 0.004)
+    for (int step = 0; step <= kGripHeightSteps; ++step)
+      for (int pitch_deg = -90; pitch_deg <= -45; pitch_deg += 5) {
+        const double pitch = deg_to_rad(pitch_deg);
+        double g = std::max(kFingerTipClearance + finger_drop(pitch),
+                            o.height() - (finger_length_ - 0.005)) +
+                   step * kGripHeightStep;
+        if (grip_height_override > 0)
+          g = std::max(g, grip_height_override);
+        if (step > 0 && (grip_height_override > 0 || g > o.height() - kMinGripOverlap))
           continue;
-        Grasp c;
-        c.pitch = pitch;
-        c.roll = roll;
-        c.width = width;
-        c.grip_height = g;
-        const auto at = tool_at(p_grasp, pitch, roll);
-        const Vector3d p_above(p_grasp.x(), p_grasp.y(), highest_top(-1) + kClearance + drop);
-        const auto above = tool_at(p_above, pitch, roll);
-        if (!at || !above)
-          continue;
-        // The open gripper comes down free of everything (checked at a few heights).
-        bool free = true;
-        for (int k = 0; k <= 4 && free; ++k) {
-          const Vector3d p = p_grasp + (p_above - p_grasp) * (k / 4.0);
-          const auto t = tool_at(p, pitch, roll);
-          free = t && free_at(t->q, robot_.max_opening, -1, Isometry3d::Identity());
+        const Vector3d p_grasp = believed_[i].translation() + e + Vector3d(0, 0, g);
+        for (const auto& [roll, width] : grip_rolls(i, p_grasp, pitch)) {
+          const std::optional<Grasp> c = grasp_at(i, p_grasp, pitch, roll, width, g);
+          if (c && place_ok(*c))
+            return *c;
         }
-        if (!free)
-          continue;
-        c.at = *at;
-        c.above = *above;
-        c.X_TO = at->X_WT.inverse() * believed_[i];
-        if (place_ok(c))
-          return c;
       }
-    }
     fail("goals", "no pitch between -90 and -45 deg reaches object \"" + o.name + "\" at " +
-                      mm(p_O) + " and its goal free of collisions");
+                      mm(believed_[i].translation()) + " and its goal free of collisions");
+  }
+
+  // A grasp of object i with the TCP at p_grasp, or nothing when the part is
+  // too wide or the open gripper cannot come down to it from above freely.
+  std::optional<Grasp> grasp_at(int i, const Vector3d& p_grasp, double pitch, double roll,
+                                double width, double g) {
+    if (width > robot_.max_opening - 0.004)
+      return std::nullopt;
+    const auto at = tool_at(p_grasp, pitch, roll);
+    const Vector3d p_above(p_grasp.x(), p_grasp.y(),
+                           highest_top(-1) + kClearance + finger_drop(pitch));
+    const auto above = tool_at(p_above, pitch, roll);
+    if (!at || !above)
+      return std::nullopt;
+    // The open gripper comes down free of everything (checked at a few heights).
+    for (int k = 0; k <= 4; ++k) {
+      const Vector3d p = p_grasp + (p_above - p_grasp) * (k / 4.0);
+      const auto t = tool_at(p, pitch, roll);
+      if (!t || !free_at(t->q, robot_.max_opening, -1, Isometry3d::Identity()))
+        return std::nullopt;
+    }
+    Grasp c;
+    c.pitch = pitch;
+    c.roll = roll;
+    c.width = width;
+    c.grip_height = g;
+    c.at = *at;
+    c.above = *above;
+    c.X_TO = at->X_WT.inverse() * believed_[i];
+    return c;
+  }
+
+  // ------------------------------------------------------------ paths
+
+  // Whether the tool can move straight from a to b (pitch, roll, gripper
+  // `opening`, holding `held` at X_TO) free of the objects, checked every
+  // kPathStep with the same collision rules as teaching and verification.
+  bool segment_free(const Vector3d& a, const Vector3d& b, double pitch, double roll, double opening,
+                    int held, const Isometry3d& X_TO) {
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kPathStep)));
+    for (int k = 0; k <= n; ++k) {
+      const auto t = tool_at(a + (b - a) * (static_cast<double>(k) / n), pitch, roll);
+      if (!t || !free_at(t->q, opening, held, X_TO))
+        return false;
+    }
+    return true;
+  }
+
+  bool path_free(const std::vector<Vector3d>& path, double pitch, double roll, double opening,
+                 int held, const Isometry3d& X_TO) {
+    for (size_t k = 1; k < path.size(); ++k)
+      if (!segment_free(path[k - 1], path[k], pitch, roll, opening, held, X_TO))
+        return false;
+    return true;
+  }
+
+  static double path_length(const std::vector<Vector3d>& path) {
+    double l = 0;
+    for (size_t k = 1; k < path.size(); ++k)
+      l += (path[k] - path[k - 1]).norm();
+    return l;
+  }
+
+  // The shortest free way for the held part from the tool at `from` to the
+  // tool at `to`: up to the higher of the two, then straight or through one
+  // via point beside the straight line, or over everything (up to z_over,
+  // across, down). Empty when none is free.
+  std::vector<Vector3d> carry_route(const Vector3d& from, const Vector3d& to, double z_over,
+                                    double pitch, double roll, double width) {
+    const double z = std::max(from.z(), to.z());
+    const Vector3d up(from.x(), from.y(), z), across(to.x(), to.y(), z);
+    // The check starts once the part is off what it stood on.
+    const Vector3d start = from + Vector3d(0, 0, kLiftOff);
+    std::vector<std::vector<Vector3d>> routes{{start, up, across, to}};
+    Vector3d side = (across - up).cross(Vector3d::UnitZ());
+    if (side.norm() > 1e-9)
+      side.normalize();
+    for (double d_mm : kViaOffsetsMm)
+      for (double sign : {1.0, -1.0})
+        routes.push_back(
+            {start, up, 0.5 * (up + across) + sign * mm_to_m(d_mm) * side, across, to});
+    routes.push_back(
+        {start, Vector3d(from.x(), from.y(), z_over), Vector3d(to.x(), to.y(), z_over), to});
+    std::stable_sort(routes.begin(), routes.end(),
+                     [](const auto& a, const auto& b) { return path_length(a) < path_length(b); });
+    for (const auto& r : routes)
+      if (path_free(r, pitch, roll, width, held_, X_TO_))
+        return r;
+    return {};
   }
 
   // Lifts straight up to z (if lower), then goes to above p (at z).
@@ -446,6 +603,44 @@ class Planner {
   void go_exact(const ToolTarget& t, double width) { reach_tool(t.X_WT, t.q, width); }
 
   // Grasp: above, down, close, wait for the fingers; the part is then held.
+  // Chooses a grasp of part i (first aimed off by e) and picks it up. The
+  // operator sees a grasp that does not hold (on the display the part stays
+  // behind): it opens, lifts and tries again with a new judgement, at most
+  // kGraspAttempts times. Whether the fingers hold it is found with the
+  // gripper's rules of the shared simulation (sim/gripper.hpp).
+  template <typename PlaceOk>
+  Grasp take(int i, Vector3d e, double grip_height_override, PlaceOk&& place_ok) {
+    for (int attempt = 1;; ++attempt) {
+      const Grasp c = choose_grasp(i, e, grip_height_override, place_ok);
+      if (attempt >= kGraspAttempts || grasp_holds(i, c)) {
+        pick(i, c);
+        return c;
+      }
+      missed_pick(c);
+      e = judge();
+    }
+  }
+
+  bool grasp_holds(int i, const Grasp& c) {
+    for (size_t k = 0; k < believed_.size(); ++k)
+      world_.set_pose(world_.object_body(static_cast<int>(k)), believed_[k]);
+    GripperState gripper;
+    gripper.travel = {0.5 * robot_.max_opening, 0.5 * robot_.max_opening};
+    return close_gripper(robot_, scene_, world_, c.at.q, gripper, GripperOptions{}, frames_) == i;
+  }
+
+  // A grasp that did not hold: down, close, wait, open, wait, up.
+  void missed_pick(const Grasp& c) {
+    transit(c.above.X_WT.translation(), c.above.X_WT.translation().z(), c.pitch, c.roll);
+    go_exact(c.at, kPreciseWidth);
+    const double wait = robot_.max_opening / mm_to_m(options_.grip_speed_mm_s) + kGripMargin;
+    press(true);
+    hold(wait);
+    press(false);
+    hold(wait);
+    go_exact(c.above, kTransportWidth);
+  }
+
   void pick(int i, const Grasp& c) {
     transit(c.above.X_WT.translation(), c.above.X_WT.translation().z(), c.pitch, c.roll);
     go_exact(c.at, kPreciseWidth);
@@ -516,6 +711,9 @@ class Planner {
     }
   }
 
+  // Puts part i on `support` (a plate, a cube, or a container's floor): comes
+  // down from above onto the place, lets go, and lifts away; every step, the
+  // open fingers at the release included, checked free of the objects.
   void place_on(int i, int support) {
     const SceneObject& s = scene_.objects[support];
     if (!upright(believed_[support]))
@@ -527,44 +725,65 @@ class Planner {
     const Vector3d p_target = top_centre(s, believed_[support]) + e_place;
     const Vector3d p_release = p_target + Vector3d(0, 0, kPlaceGap);
     std::optional<ToolTarget> place, place_above;
-    const Grasp c = choose_grasp(i, e_grasp, -1, [&](const Grasp& g) {
+    const Grasp c = take(i, e_grasp, -1, [&](const Grasp& g) {
       place = tool_for_object(p_release, g.pitch, g.roll, g.X_TO);
-      if (!place)
+      if (!place || !free_at(place->q, g.width, i, g.X_TO))
         return false;
-      const Vector3d up(place->X_WT.translation().x(), place->X_WT.translation().y(),
-                        highest_top(i) + kClearance + g.grip_height);
-      place_above = tool_at(up, g.pitch, g.roll);
-      return place_above && free_at(place->q, g.width, i, g.X_TO) &&
-             free_at(place_above->q, g.width, i, g.X_TO);
+      place_above = approach_from_above(*place, g, i);
+      return place_above && release_free(i, g, *place, *place_above, p_target);
     });
-    pick(i, c);
-    transit(place_above->X_WT.translation(), transit_z(c.pitch), c.pitch, c.roll);
+    const double z_over = highest_top(i) + kClearance +
+                          (c.at.X_WT.translation().z() - believed_[i].translation().z());
+    const std::vector<Vector3d> route = carry_route(
+        c.at.X_WT.translation(), place_above->X_WT.translation(),
+        std::max(z_over, place_above->X_WT.translation().z()), c.pitch, c.roll, c.width);
+    if (route.empty())
+      fail("goals", "no free way for \"" + scene_.objects[i].name + "\" to \"" + s.name + "\"");
+    for (size_t k = 1; k + 1 < route.size(); ++k)
+      go(route[k], c.pitch, c.roll, kTransportWidth);
+    go_exact(*place_above, kTransportWidth);
     go_exact(*place, kPreciseWidth);
     Isometry3d X_WO = place->X_WT * c.X_TO;
     X_WO.translation().z() = p_target.z();
     release(X_WO, c.width);
-    transit(place->X_WT.translation(), transit_z(c.pitch), c.pitch, c.roll);
+    go_exact(*place_above, kTransportWidth);
   }
 
-  // "touching": carry the part next to the faces it must touch, then push it
-  // towards them (past them when aiming past contacts).
-  void push_into(const Goal& goal) {
-    const int i = scene_.find(goal.object);
+  // The lowest pose above `place` from which the held part comes straight
+  // down to it free of everything (a container is entered from above).
+  std::optional<ToolTarget> approach_from_above(const ToolTarget& place, const Grasp& g, int i) {
+    const Vector3d p = place.X_WT.translation();
+    const double z_max = highest_top(i) + kClearance + g.grip_height;
+    for (double z = p.z() + kClearance; z <= z_max + kApproachStep; z += kApproachStep) {
+      const Vector3d up(p.x(), p.y(), std::min(z, z_max));
+      const auto t = tool_at(up, g.pitch, g.roll);
+      if (t && segment_free(up, p, g.pitch, g.roll, g.width, i, g.X_TO))
+        return t;
+    }
+    return std::nullopt;
+  }
+
+  // Whether the gripper, opened fully at the release (the hand opens fully on
+  // GO, sim/gripper.hpp), and lifted back up is free of everything with the
+  // part standing at p_target.
+  bool release_free(int i, const Grasp& g, const ToolTarget& place, const ToolTarget& above,
+                    const Vector3d& p_target) {
+    const Isometry3d saved = believed_[i];
+    believed_[i] = place.X_WT * g.X_TO;
+    believed_[i].translation().z() = p_target.z();
+    const bool ok = segment_free(place.X_WT.translation(), above.X_WT.translation(), g.pitch,
+                                 g.roll, robot_.max_opening, -1, Isometry3d::Identity());
+    believed_[i] = saved;
+    return ok;
+  }
+
+  // Where part i (turned to R_WO_target, lifted kSlideLift) touches every
+  // face the goal names; `normals` receives their outward normals.
+  Vector3d contact_position(const Goal& goal, int i, const Matrix3d& R_WO_target,
+                            std::vector<Vector3d>& normals) const {
     const SceneObject& o = scene_.objects[i];
-    if (o.shape != ObjectShape::Box)
-      fail("goals[0].object", "the operator pushes boxes only");
-    const Vector3d e_grasp = judge();
-    // The target: the part turned like the first face's object, moved against each face.
-    const int first = scene_.find(goal.with.front());
-    const Matrix3d R_Wf = believed_[first].linear();
-    const double period = std::abs(o.size.x() - o.size.y()) < 1e-9 ? kPi / 2 : kPi;
-    const double yaw_target =
-        yaw_of(believed_[i].linear().col(0)) +
-        wrap_period(yaw_of(R_Wf.col(0)) - yaw_of(believed_[i].linear().col(0)), period);
-    const Matrix3d R_WO_target = rot_z(yaw_target);
     Vector3d p = believed_[i].translation();
     p.z() += kSlideLift;
-    std::vector<Vector3d> normals;  // outward normals of the faces touched
     for (int pass = 0; pass < 3; ++pass) {
       normals.clear();
       for (const std::string& name : goal.with) {
@@ -585,42 +804,78 @@ class Planner {
         normals.push_back(n);
       }
     }
+    return p;
+  }
+
+  // The roll that turns the part held by g at p_WO to yaw_target (mod
+  // `period`), by a few Newton steps on the yaw; nothing when out of reach.
+  std::optional<double> roll_for_yaw(const Vector3d& p_WO, const Grasp& g, double yaw_target,
+                                     double period) const {
+    double roll = g.roll;
+    for (int k = 0; k < 4; ++k) {
+      const auto t = tool_for_object(p_WO, g.pitch, roll, g.X_TO);
+      if (!t)
+        return std::nullopt;
+      const double yaw = yaw_of((t->X_WT * g.X_TO).linear().col(0));
+      const auto t2 = tool_for_object(p_WO, g.pitch, roll + 0.01, g.X_TO);
+      if (!t2)
+        return std::nullopt;
+      const double rate = wrap_angle(yaw_of((t2->X_WT * g.X_TO).linear().col(0)) - yaw) / 0.01;
+      roll = wrap_angle(roll + wrap_period(yaw_target - yaw, period) / rate);
+    }
+    return roll;
+  }
+
+  // "touching": carry the part next to the faces it must touch, then push it
+  // towards them (past them when aiming past contacts).
+  void push_into(const Goal& goal) {
+    const int i = scene_.find(goal.object);
+    const SceneObject& o = scene_.objects[i];
+    if (o.shape != ObjectShape::Box)
+      fail("goals[0].object", "the operator pushes boxes only");
+    const Vector3d e_grasp = judge();
+    // The target: the part turned like the first face's object, moved against each face.
+    const int first = scene_.find(goal.with.front());
+    const Matrix3d R_Wf = believed_[first].linear();
+    const double period = std::abs(o.size.x() - o.size.y()) < 1e-9 ? kPi / 2 : kPi;
+    const double yaw_target =
+        yaw_of(believed_[i].linear().col(0)) +
+        wrap_period(yaw_of(R_Wf.col(0)) - yaw_of(believed_[i].linear().col(0)), period);
+    const Matrix3d R_WO_target = rot_z(yaw_target);
+    std::vector<Vector3d> normals;  // outward normals of the faces touched
+    const Vector3d p = contact_position(goal, i, R_WO_target, normals);
     Vector3d away = Vector3d::Zero();
     for (const Vector3d& n : normals)
       away += n;
     Vector3d p_pre = p + kPreContact * away;
+    // The aim: the contact position by eye, stopping short by the bias along
+    // each face's normal; or, trusting the contacts, pushing on past the
+    // faces by more than it could misjudge them (no stopping short: the
+    // contact stops the part, and the operator sees it stop).
     Vector3d p_aim = p + judge();
     if (options_.aim_past_contacts)
-      p_aim -= mm_to_m(options_.aim_past_mm) * away;
+      p_aim -= mm_to_m(options_.aim_past_mm + kPastJudgements * options_.judgement_mm) * away;
+    else
+      p_aim += mm_to_m(options_.stop_short_mm) * away;
 
     std::optional<ToolTarget> pre, aim, pre_above;
     double roll_target = 0;
-    const Grasp c = choose_grasp(i, e_grasp, -1, [&](const Grasp& g) {
+    const Grasp c = take(i, e_grasp, -1, [&](const Grasp& g) {
       // The roll at the goal that turns the part to yaw_target.
-      double roll = g.roll;
-      for (int k = 0; k < 4; ++k) {
-        const auto t = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
-        if (!t)
-          return false;
-        const double yaw = yaw_of((t->X_WT * g.X_TO).linear().col(0));
-        const auto t2 = tool_for_object(p_pre, g.pitch, roll + 0.01, g.X_TO);
-        if (!t2)
-          return false;
-        const double rate = wrap_angle(yaw_of((t2->X_WT * g.X_TO).linear().col(0)) - yaw) / 0.01;
-        roll = wrap_angle(roll + wrap_period(yaw_target - yaw, period) / rate);
-      }
-      roll_target = roll;
-      pre = tool_for_object(p_pre, g.pitch, roll, g.X_TO);
-      aim = tool_for_object(p_aim, g.pitch, roll, g.X_TO);
+      const std::optional<double> roll = roll_for_yaw(p_pre, g, yaw_target, period);
+      if (!roll)
+        return false;
+      roll_target = *roll;
+      pre = tool_for_object(p_pre, g.pitch, *roll, g.X_TO);
+      aim = tool_for_object(p_aim, g.pitch, *roll, g.X_TO);
       if (!pre || !aim)
         return false;
       const Vector3d up(pre->X_WT.translation().x(), pre->X_WT.translation().y(),
                         highest_top(i) + kClearance + g.grip_height);
-      pre_above = tool_at(up, g.pitch, roll);
+      pre_above = tool_at(up, g.pitch, *roll);
       return pre_above && free_at(pre->q, g.width, i, g.X_TO) &&
              free_at(pre_above->q, g.width, i, g.X_TO);
     });
-    pick(i, c);
     transit(pre_above->X_WT.translation(), transit_z(c.pitch), c.pitch, roll_target);
     go_exact(*pre, kTransportWidth);
     go_exact(*aim, kPreciseWidth);
@@ -635,11 +890,61 @@ class Planner {
     transit(aim->X_WT.translation(), transit_z(c.pitch), c.pitch, roll_target);
   }
 
-  // "inside": carry the shaft over the hole, line it up by eye (re-aiming
-  // until the auxiliary lines would cross), lower it in, let go.
+  // "inside": carry the shaft over the hole, aim by eye, then lower it and
+  // look: in, or lift it, look at where it is beside the hole and correct,
+  // until it goes in or the time is up. The operator does not know the
+  // auxiliary lines' capture rule; it sees what the display shows.
   void insert(const Goal& goal) {
     const int i = scene_.find(goal.object);
     const int h = scene_.find(goal.hole);
+    check_insertable(i, h);
+    const SceneObject& block = scene_.objects[h];
+    const Vector3d mouth = top_centre(block, believed_[h]);
+    const Vector3d e_grasp = judge();
+    Vector3d aim = judge();
+    std::optional<InsertPoses> poses;
+    const Grasp c = take(i, e_grasp, scene_.objects[i].height() - kInsertGrip, [&](const Grasp& g) {
+      return std::abs(g.pitch + kPi / 2) < 1e-9 &&
+             (poses = insert_poses(g, i, mouth + aim)).has_value();
+    });
+    transit(poses->over.X_WT.translation(),
+            std::max(transit_z(c.pitch), poses->over.X_WT.translation().z()), c.pitch, c.roll);
+    go_exact(poses->over, kPreciseWidth);
+    const double t_start = now();
+    bool in = false;
+    while (!in && now() - t_start < options_.insert_time_limit_s) {
+      // Lower the shaft into the mouth and look whether it went in.
+      ++result_.insert_attempts;
+      go_exact(poses->probe, kPreciseWidth);
+      hold(options_.look_s);
+      in = look().object_pose(i).translation().z() < mouth.z() - kSeenInDepth;
+      if (in)
+        break;
+      // Not in: lift it, look where it is beside the hole, correct the aim.
+      go_exact(poses->over, kPreciseWidth);
+      hold(options_.look_s);
+      aim -= seen_offset(i, mouth);
+      const auto next = insert_poses(c, i, mouth + aim);
+      if (!next)
+        break;  // a correction out of reach: the operator gives up
+      poses = next;
+      go_exact(poses->over, kPreciseWidth);
+    }
+    result_.insert_seen_in = in;
+    const ToolTarget& end = in ? poses->down : poses->probe;
+    if (in)
+      go_exact(end, kPreciseWidth);
+    result_.insert_time_s = now() - t_start;
+    // Where the operator believes the shaft goes: the hole's bottom, or
+    // resting on the block where it gave up.
+    Isometry3d X_WO = end.X_WT * c.X_TO;
+    X_WO.translation().z() =
+        in ? believed_[h].translation().z() + block.height() - block.hole_depth : mouth.z();
+    release(X_WO, c.width);
+    transit(end.X_WT.translation(), transit_z(c.pitch), c.pitch, c.roll);
+  }
+
+  void check_insertable(int i, int h) const {
     const SceneObject& o = scene_.objects[i];
     const SceneObject& block = scene_.objects[h];
     if (o.shape != ObjectShape::Cylinder)
@@ -649,95 +954,54 @@ class Planner {
     if (2 * o.radius >= 2 * block.hole_radius)
       fail("goals[0].object",
            "\"" + o.name + "\" is wider than the hole of \"" + block.name + "\"");
-    const Vector3d mouth = top_centre(block, believed_[h]);
-    const Vector3d e_grasp = judge();
-    const double g_insert = o.height() - kInsertGrip;
-    // Over the hole: the shaft's bottom clears the block's top.
-    std::optional<ToolTarget> over, down;
-    Vector3d e = judge();
-    const auto plan_over = [&](const Grasp& g, const Vector3d& off) {
-      const Vector3d bottom_over = mouth + off + Vector3d(0, 0, kClearance);
-      const Vector3d bottom_down =
-          mouth + off + Vector3d(0, 0, kFingerTipClearance - g.grip_height);
-      over = tool_for_object(bottom_over, g.pitch, g.roll, g.X_TO);
-      down = tool_for_object(bottom_down, g.pitch, g.roll, g.X_TO);
-      return over && down && free_at(over->q, g.width, i, g.X_TO);
-    };
-    const Grasp c = choose_grasp(i, e_grasp, g_insert, [&](const Grasp& g) {
-      return std::abs(g.pitch + kPi / 2) < 1e-9 && plan_over(g, e);
-    });
-    pick(i, c);
-    transit(over->X_WT.translation(), std::max(transit_z(c.pitch), over->X_WT.translation().z()),
-            c.pitch, c.roll);
-    go_exact(*over, kPreciseWidth);
-    // The operator sees whether the lines cross; if not it aims again.
-    for (int k = 0; k < options_.max_corrections && e.norm() > mm_to_m(options_.aux_capture_mm);
-         ++k) {
-      e = judge();
-      if (!plan_over(c, e))
-        fail("goals[0].hole", "the hole of \"" + block.name + "\" is out of reach");
-      go_exact(*over, kPreciseWidth);
-    }
-    go_exact(*down, kPreciseWidth);
-    Isometry3d X_WO = believed_[h];
-    X_WO.linear() = (down->X_WT * c.X_TO).linear();
-    X_WO.translation() =
-        believed_[h].translation() + Vector3d(0, 0, block.height() - block.hole_depth);
-    release(X_WO, c.width);
-    transit(down->X_WT.translation(), transit_z(c.pitch), c.pitch, c.roll);
   }
 
-  // ------------------------------------------------------------ the noise model
+  // Tool poses of an insertion aimed at p_aim (the shaft's bottom centre on
+  // the mouth): over (bottom kClearance above), probe (kProbeDepth into the
+  // mouth) and down (fingertips kFingerTipClearance above the block).
+  struct InsertPoses {
+    ToolTarget over, probe, down;
+  };
+  std::optional<InsertPoses> insert_poses(const Grasp& g, int i, const Vector3d& p_aim) {
+    const auto over = tool_for_object(p_aim + Vector3d(0, 0, kClearance), g.pitch, g.roll, g.X_TO);
+    const auto probe =
+        tool_for_object(p_aim - Vector3d(0, 0, kProbeDepth), g.pitch, g.roll, g.X_TO);
+    const auto down = tool_for_object(p_aim + Vector3d(0, 0, kFingerTipClearance - g.grip_height),
+                                      g.pitch, g.roll, g.X_TO);
+    if (!over || !probe || !down || !free_at(over->q, g.width, i, g.X_TO))
+      return std::nullopt;
+    return InsertPoses{*over, *probe, *down};
+  }
 
-  void add_noise() {
-    Random tracker(splitmix64(options_.seed ^ kTrackerStream));
-    Random tremor_random(splitmix64(options_.seed ^ kTremorStream));
-    // Tremor: per axis a sum of kComponents sinusoids with frequencies uniform
-    // in the band and uniform phases, scaled to the RMS asked for.
-    constexpr int kComponents = 8;
-    std::array<std::array<double, kComponents>, 3> frequency{}, phase{};
-    for (int a = 0; a < 3; ++a)
-      for (int k = 0; k < kComponents; ++k) {
-        frequency[a][k] =
-            options_.tremor_low_hz +
-            (options_.tremor_high_hz - options_.tremor_low_hz) * tremor_random.uniform();
-        phase[a][k] = 2 * kPi * tremor_random.uniform();
-      }
-    const double amplitude = mm_to_m(options_.tremor_mm) * std::sqrt(2.0 / kComponents);
-    const double sigma_p = mm_to_m(options_.tracker_noise_mm);
-    const double sigma_r = deg_to_rad(options_.tracker_noise_deg);
-    result_.trace.reserve(result_.plan.size());
-    for (const PlannedSample& s : result_.plan) {
-      hand::HandSample h;
-      h.t = s.t;
-      Vector3d shake = Vector3d::Zero();
-      for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < kComponents; ++k)
-          shake[a] += amplitude * std::sin(2 * kPi * frequency[a][k] * s.t + phase[a][k]);
-      Vector3d noise_p, noise_r;
-      for (int a = 0; a < 3; ++a)
-        noise_p[a] = sigma_p * tracker.normal();
-      for (int a = 0; a < 3; ++a)
-        noise_r[a] = sigma_r * tracker.normal();
-      h.X_WP = s.X_WP;
-      h.X_WP.translation() += shake + noise_p;
-      if (noise_r.norm() > 0)
-        h.X_WP.linear() =
-            Eigen::AngleAxisd(noise_r.norm(), noise_r.normalized()).toRotationMatrix() *
-            s.X_WP.linear();
-      h.flex_count = hand::kFingerCount;
-      for (int f = 0; f < hand::kFingerCount; ++f)
-        h.flex[f] = s.flex;
-      h.grip_close = s.grip_close;
-      h.grip_open = s.grip_open;
-      result_.trace.push_back(h);
-    }
+  // ------------------------------------------------------------ the display
+
+  double now() const { return static_cast<double>(sample_index_) / options_.rate_hz; }
+
+  // The teaching session fed the trace so far: what the display shows.
+  const TeachSession& look() {
+    if (!display_)
+      display_ = std::make_unique<TeachSession>(robot_, scene_, options_.display);
+    for (; fed_ < result_.trace.size(); ++fed_)
+      display_->step(result_.trace[fed_]);
+    return *display_;
+  }
+
+  // The horizontal offset of object i's axis from p_WH (the hole's mouth) as
+  // the operator sees it on the display: the true offset plus an error of
+  // visual judgement (RMS judgement_mm in the plane).
+  Vector3d seen_offset(int i, const Vector3d& p_WH) {
+    Vector3d d = look().object_pose(i).translation() - p_WH;
+    d.z() = 0;
+    const double sigma = mm_to_m(options_.judgement_mm) / std::sqrt(2.0);
+    return d + Vector3d(sigma * perception_.normal(), sigma * perception_.normal(), 0);
   }
 
   const Scene& scene_;
   const RobotModel& robot_;
   OperatorOptions options_;
   Random judgement_;
+  Random perception_;  // what the operator sees on the display, per look
+  Noise noise_;
   CollisionWorld world_;
   RobotCollisionRules rules_;
   RobotFrames frames_;
@@ -753,6 +1017,8 @@ class Planner {
   double finger_length_ = 0.045;
   long sample_index_ = 0;
   OperatorPlan result_;
+  std::unique_ptr<TeachSession> display_;  // what the operator watches (created when needed)
+  size_t fed_ = 0;                         // trace samples the display has been fed
 };
 
 }  // namespace

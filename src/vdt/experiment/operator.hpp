@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "vdt/hand/trace.hpp"
+#include "vdt/teach/session.hpp"
 #include "vdt/world/scene.hpp"
 
 namespace vdt::experiment {
@@ -27,13 +28,30 @@ struct OperatorOptions {
   double tremor_low_hz = 8;         ///< tremor band, lower edge [Hz]
   double tremor_high_hz = 12;       ///< tremor band, upper edge [Hz]
   double judgement_mm = 2.0;  ///< visual judgement: RMS of the horizontal offset per placement [mm]
+  /// Stopping short: a part pushed towards faces it must touch is aimed this
+  /// far before them, along each face's normal (a person stopping short of a
+  /// collision; an assumption, docs/experiments.md) [mm].
+  double stop_short_mm = 0.0;
   bool aim_past_contacts = true;  ///< push a part this far past faces it must touch (experiment 2)
   double aim_past_mm = 5.0;       ///< how far past the faces [mm]
-  double aux_capture_mm = 3.0;  ///< the operator re-aims until the auxiliary lines would cross [mm]
-  int max_corrections = 5;      ///< at most this many re-aims over a hole
-  double grip_speed_mm_s = 40;  ///< the gripper's speed the operator waits for [mm/s]
-  double fitts_a_s = 0.30;      ///< Fitts' law intercept [s]
-  double fitts_b_s = 0.20;      ///< Fitts' law slope [s per bit]
+  /// A shaft over a hole: the operator looks at the display this long between
+  /// corrections (visual feedback at a human rate) [s].
+  double look_s = 0.25;
+  double insert_time_limit_s = 30;  ///< gives up inserting after this long over the hole [s]
+  double grip_speed_mm_s = 40;      ///< the gripper's speed the operator waits for [mm/s]
+  double fitts_a_s = 0.30;          ///< Fitts' law intercept [s]
+  double fitts_b_s = 0.20;          ///< Fitts' law slope [s per bit]
+  /// The teaching session whose display the operator watches while it inserts
+  /// a shaft (fed the trace as it is written): what it sees, the auxiliary
+  /// lines included, is what this session shows.
+  TeachOptions display = watched_display();
+
+  /// The display's default: teaching with the One Euro filter, as the experiments teach.
+  static TeachOptions watched_display() {
+    TeachOptions t;
+    t.filter = true;
+    return t;
+  }
 };
 
 /// Minimum-jerk position profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 for
@@ -63,6 +81,11 @@ struct OperatorPlan {
   /// The judgement offsets drawn, one per grasp or placement, in order [m] (x, y in W).
   std::vector<Eigen::Vector2d> judgement_offsets;
   std::vector<double> pitches;  ///< tool pitch chosen for each pick [rad]
+  /// An "inside" task: lowering attempts, the time from first arriving over
+  /// the hole to letting go [s], and whether the display showed the shaft in.
+  int insert_attempts = 0;
+  double insert_time_s = 0;
+  bool insert_seen_in = false;
 };
 
 /// Plans the scene's task (recognised from its goals: a chain of "on_top_of",

@@ -3,83 +3,68 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/data_path.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/experiment/storyboard.hpp"
+#include "vdt/experiment/sweep.hpp"
+#include "vdt/experiment/trial.hpp"
 #include "vdt/program/export.hpp"
 #include "vdt/program/program_io.hpp"
-#include "vdt/program/refine.hpp"
-#include "vdt/render/camera.hpp"
-#include "vdt/render/renderer.hpp"
-#include "vdt/teach/session.hpp"
-#include "vdt/viz/scene_draw.hpp"
 #include "vdt/workflow/pipeline.hpp"
-#include "vdt/workflow/teach_run.hpp"
 
 namespace vdt::experiment {
 
 namespace fs = std::filesystem;
 using J = nlohmann::ordered_json;
+using namespace internal;
 
 namespace {
 
-double r3(double v) {
-  return std::round(v * 1000.0) / 1000.0;
-}
-
-// The paper's figures (section 4).
+// The paper's figures (section 4.2): mean gaps by eye to object4 and object5.
 constexpr double kPaperGapObject4Mm = 3.2;
 constexpr double kPaperGapObject5Mm = 2.1;
+// An insertion counts when the replay puts the cylinder's bottom this close
+// to the hole's bottom (issue 16) [m].
+constexpr double kInsertedDepth = 0.001;
 
-// One teaching run over a trace, with the sample indices of its key moments.
-struct Taught {
-  Program program;
-  TeachCounters counters;
-  std::vector<Isometry3d> final_poses;
-  std::vector<int> grasp_samples, release_samples, capture_samples;
+// What every trial of a run needs.
+struct Run {
+  explicit Run(const ExperimentOptions& o) : opt(o) {}
+  const ExperimentOptions& opt;
+  int experiment = 1;  // 1..3, resolved from the scene when 0
+  int paper = 0;       // the paper's experiment whose scene this is, or 0
+  std::string scene_path;
+  Scene scene;
+  RobotModel robot;
+  fs::path out;
+  void say(const std::string& s) const {
+    if (opt.progress)
+      opt.progress(s);
+  }
 };
 
-Taught teach(const RobotModel& robot, const Scene& scene,
-             const std::vector<hand::HandSample>& trace, const TeachOptions& options) {
-  Taught out;
-  int grasps = 0, captures = 0;
-  size_t events = 0;
-  // The key moments, seen after each sample.
-  const auto after_step = [&](size_t i, const TeachSession& session) {
-    if (session.counters().grasps > grasps)
-      out.grasp_samples.push_back(static_cast<int>(i));
-    if (session.counters().aux_captures > captures)
-      out.capture_samples.push_back(static_cast<int>(i));
-    for (; events < session.program().events.size(); ++events)
-      if (session.program().events[events].action == GripperAction::Open &&
-          !session.program().events[events].object.empty())
-        out.release_samples.push_back(static_cast<int>(i));
-    grasps = session.counters().grasps;
-    captures = session.counters().aux_captures;
-  };
-  const workflow::TeachRun run =
-      workflow::teach_from_samples(robot, scene, trace, options, after_step);
-  out.program = run.program;
-  out.counters = run.session->counters();
-  for (size_t i = 0; i < scene.objects.size(); ++i)
-    out.final_poses.push_back(run.session->object_pose(static_cast<int>(i)));
-  return out;
-}
+// The figures gathered over the trials.
+struct Tally {
+  int success = 0;
+  J results = J::array();
+  std::vector<std::vector<double>> placement_errors;
+  std::vector<double> gap_a_contact, gap_b_contact, gap_a_eye, gap_b_eye;  // [m]
+  int inserted_aux = 0, inserted_no_aux = 0;
+  std::vector<double> time_aux, time_no_aux, attempts_aux, attempts_no_aux;
+  std::vector<std::string> pictures;
+};
 
-// Signed gap [m] between two objects at the given poses: distance, or minus
-// the penetration when they overlap.
-double signed_gap(const RobotModel& robot, const Scene& scene, const std::vector<Isometry3d>& poses,
-                  int a, int b) {
-  CollisionWorld world(robot, scene.objects);
-  for (size_t i = 0; i < poses.size(); ++i)
-    world.set_pose(world.object_body(static_cast<int>(i)), poses[i]);
-  const int ba = world.object_body(a), bb = world.object_body(b);
-  if (world.collide(ba, bb))
-    return -world.penetration(ba, bb);
-  return world.distance(ba, bb);
+int experiment_from_goals(const Scene& scene) {
+  for (const Goal& g : scene.goals) {
+    if (g.type == GoalType::Touching)
+      return 2;
+    if (g.type == GoalType::Inside)
+      return 3;
+  }
+  return 1;
 }
 
 J counters_json(const TeachCounters& c) {
@@ -92,100 +77,296 @@ J counters_json(const TeachCounters& c) {
       {"aux_captures", c.aux_captures}};
 }
 
-J stats_json(const std::vector<double>& values_m) {
-  double sum = 0, mx = 0, sum_signed = 0;
-  for (double v : values_m) {
-    sum += std::abs(v);
-    sum_signed += v;
-    mx = std::max(mx, std::abs(v));
-  }
-  const double n = values_m.empty() ? 1.0 : static_cast<double>(values_m.size());
-  J raw = J::array();
-  for (double v : values_m)
-    raw.push_back(r3(m_to_mm(v)));
-  return {{"mean", r3(m_to_mm(sum / n))},
-          {"max", r3(m_to_mm(mx))},
-          {"mean_signed", r3(m_to_mm(sum_signed / n))},
-          {"values", raw}};
+// Whether the replayed poses put the "inside" goal's cylinder with its bottom
+// within kInsertedDepth of the hole's bottom, inside the hole.
+bool inserted_by_depth(const Scene& scene, const std::vector<Isometry3d>& poses) {
+  for (const Goal& g : scene.goals)
+    if (g.type == GoalType::Inside) {
+      const int c = scene.find(g.object), h = scene.find(g.hole);
+      const SceneObject& block = scene.objects[h];
+      const Vector3d bottom = poses[h] * Vector3d(0, 0, block.height() - block.hole_depth);
+      const Vector3d d = poses[c].translation() - bottom;
+      return std::abs(d.z()) <= kInsertedDepth && d.head<2>().norm() <= block.hole_radius;
+    }
+  return false;
 }
 
-void write_trace(const std::string& path, const std::vector<hand::HandSample>& trace,
-                 const std::string& source, const std::string& scene) {
-  std::ostringstream ss;
-  hand::TraceWriter w(ss);
-  w.write_header({source, scene});
-  for (const auto& s : trace)
-    w.write(s);
-  write_file_atomically(path, ss.str());
+// Experiment 2's variant: the operator aims by eye (stopping short by its
+// bias) and the trace is taught without contact constraints.
+void vision_only_variant(const Run& run, const OperatorOptions& oo, const TeachOptions& to,
+                         const VerifyReport& report, const fs::path& dir, Tally& tally, J& result) {
+  const PolePlates pp = pole_plates(run.scene);
+  tally.gap_a_contact.push_back(
+      signed_gap(run.robot, run.scene, report.final_object_poses, pp.pole, pp.plate_a));
+  tally.gap_b_contact.push_back(
+      signed_gap(run.robot, run.scene, report.final_object_poses, pp.pole, pp.plate_b));
+  OperatorOptions eye = oo;
+  eye.aim_past_contacts = false;
+  const std::vector<hand::HandSample> eye_trace = operate(run.scene, run.robot, eye);
+  write_trace((dir / "trace_vision_only.jsonl").string(), eye_trace,
+              operator_source(eye) + ", aiming by eye", run.scene_path);
+  TeachOptions no_contacts = to;
+  no_contacts.contacts = false;
+  const Taught t_eye = teach(run.robot, run.scene, eye_trace, no_contacts);
+  save_program((dir / "program_vision_only.json").string(), t_eye.program);
+  tally.gap_a_eye.push_back(
+      signed_gap(run.robot, run.scene, t_eye.final_poses, pp.pole, pp.plate_a));
+  tally.gap_b_eye.push_back(
+      signed_gap(run.robot, run.scene, t_eye.final_poses, pp.pole, pp.plate_b));
+  result["gap_mm"] = {
+      {"contact",
+       {r3(m_to_mm(tally.gap_a_contact.back())), r3(m_to_mm(tally.gap_b_contact.back()))}},
+      {"vision_only", {r3(m_to_mm(tally.gap_a_eye.back())), r3(m_to_mm(tally.gap_b_eye.back()))}}};
 }
 
-// The storyboard: pictures of the key states of one teaching run, rendered
-// from a second, identical (deterministic) run over the same trace.
-std::vector<std::string> storyboard(const RobotModel& robot, const Scene& scene,
-                                    const std::vector<hand::HandSample>& trace,
-                                    const TeachOptions& options, const Taught& taught,
-                                    const ExperimentOptions& opt, const fs::path& dir) {
-  // Key samples and captions, in time order.
-  std::vector<std::pair<int, std::string>> keys;
-  keys.push_back({0, "initial state"});
-  const int n = static_cast<int>(trace.size());
-  for (size_t k = 0; k < taught.grasp_samples.size(); ++k) {
-    const int g = taught.grasp_samples[k];
-    keys.push_back(
-        {std::min(n - 1, g + 90), "part " + std::to_string(k + 1) + " picked up, being moved"});
-    if (k < taught.release_samples.size()) {
-      const int r = taught.release_samples[k];
-      keys.push_back({std::max(0, r - 15), "part " + std::to_string(k + 1) + " being placed"});
-      keys.push_back(
-          {std::min(n - 1, r + 40), "part " + std::to_string(k + 1) + " placed, gripper opened"});
+// Experiment 3's variants: with auxiliary lines (the main trial, judged by
+// its refined program's replay) and without them, where the operator watches
+// a display without lines and keeps correcting (its own trace).
+void insertion_variants(const Run& run, const OperatorOptions& oo, const OperatorPlan& plan,
+                        const TeachOptions& to, const VerifyReport& report, const fs::path& dir,
+                        Tally& tally, J& result) {
+  const bool in_aux = inserted_by_depth(run.scene, report.final_object_poses);
+  OperatorOptions blind = oo;
+  blind.display.aux.enabled = false;
+  const OperatorPlan plan_no = plan_operator(run.scene, run.robot, blind);
+  write_trace((dir / "trace_no_aux_lines.jsonl").string(), plan_no.trace,
+              operator_source(blind) + ", no auxiliary lines", run.scene_path);
+  TeachOptions no_aux = to;
+  no_aux.aux.enabled = false;
+  const Taught t_no = teach(run.robot, run.scene, plan_no.trace, no_aux);
+  save_program((dir / "program_no_aux_lines.json").string(), t_no.program);
+  const VerifyReport r_no = verify_program(t_no.program, run.scene, run.robot);
+  const bool in_no = inserted_by_depth(run.scene, r_no.final_object_poses);
+  tally.inserted_aux += in_aux;
+  tally.inserted_no_aux += in_no;
+  tally.time_aux.push_back(plan.insert_time_s);
+  tally.time_no_aux.push_back(plan_no.insert_time_s);
+  tally.attempts_aux.push_back(plan.insert_attempts);
+  tally.attempts_no_aux.push_back(plan_no.insert_attempts);
+  result["inserted"] = {{"aux_lines", in_aux}, {"no_aux_lines", in_no}};
+  result["time_s"] = {{"aux_lines", r3(plan.insert_time_s)},
+                      {"no_aux_lines", r3(plan_no.insert_time_s)}};
+  result["attempts"] = {{"aux_lines", plan.insert_attempts},
+                        {"no_aux_lines", plan_no.insert_attempts}};
+}
+
+// One trial: the operator's trace, teaching with the One Euro filter, the
+// pipeline every client runs (refinement with shortcuts replayed in the
+// scene, verification of the refined program, the MOVEMASTER export:
+// workflow/pipeline.hpp), the files, and the experiment's variants.
+void run_trial(const Run& run, int k, Tally& tally) {
+  const uint64_t seed = run.opt.seed + static_cast<uint64_t>(k);
+  const fs::path dir = run.out / ("trial" + std::to_string(k + 1));
+  fs::create_directories(dir);
+  run.say("experiment " + std::to_string(run.experiment) + ": trial " + std::to_string(k + 1) +
+          "/" + std::to_string(run.opt.trials) + " (seed " + std::to_string(seed) + ")");
+  OperatorOptions oo = run.opt.operator_options;
+  oo.seed = seed;
+  const OperatorPlan plan = plan_operator(run.scene, run.robot, oo);
+  write_trace((dir / "trace.jsonl").string(), plan.trace, operator_source(oo), run.scene_path);
+  TeachOptions to;
+  to.filter = true;
+  Taught taught = teach(run.robot, run.scene, plan.trace, to);
+  taught.program.source =
+      "vdt experiment " + std::to_string(run.experiment) + " trial " + std::to_string(k + 1);
+  save_program((dir / "program.json").string(), taught.program);
+  const workflow::PipelineResult pipeline =
+      workflow::refine_verify_export(taught.program, run.scene, run.robot);
+  save_program((dir / "refined.json").string(), pipeline.refined.program);
+  const J report_json = report_to_json(pipeline.report, run.scene);
+  write_file_atomically((dir / "verify.json").string(), report_json.dump(2) + "\n");
+  const bool ok = pipeline.report.ok();
+  tally.success += ok;
+  if (pipeline.exported.ok())
+    workflow::write_export((dir / "program.txt").string(), pipeline.exported);
+  J result = {
+      {"trial", k + 1},
+      {"seed", seed},
+      {"success", ok},
+      {"teach", counters_json(taught.counters)},
+      {"refine",
+       {{"points_before", pipeline.refined.points_before},
+        {"points_after", pipeline.refined.points_after}}},
+      {"verify",
+       {{"ok", ok}, {"problems", report_json["problems"]}, {"goals", report_json["goals"]}}},
+      {"exported", pipeline.exported.ok() ? J("program.txt") : J(pipeline.exported.failure)}};
+  for (size_t g = 0; g < pipeline.report.goals.size(); ++g)
+    tally.placement_errors[g].push_back(pipeline.report.goals[g].error);
+  if (run.experiment == 2)
+    vision_only_variant(run, oo, to, pipeline.report, dir, tally, result);
+  if (run.experiment == 3)
+    insertion_variants(run, oo, plan, to, pipeline.report, dir, tally, result);
+  tally.results.push_back(result);
+  if (k == 0 && run.opt.pictures) {
+    StoryOptions story{run.opt.picture_width, run.opt.picture_height, run.opt.show_hand,
+                       run.experiment == 2};
+    try {
+      tally.pictures = storyboard(run.robot, run.scene, plan.trace, to, taught, story, run.out);
+    } catch (const std::exception& e) {
+      run.say(std::string("warning: no pictures: ") + e.what());
     }
   }
-  for (int c : taught.capture_samples) {
-    keys.push_back({std::max(0, c - 3), "auxiliary lines crossing, before alignment"});
-    keys.push_back({std::min(n - 1, c + 20), "auxiliary lines aligned"});
-  }
-  keys.push_back({n - 1, "goal state"});
-  std::sort(keys.begin(), keys.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+}
 
-  render::HeadlessContext context;
-  render::RenderOptions ropt;
-  render::Renderer renderer(ropt);
-  // Frame the objects and the robot's working area.
-  Eigen::AlignedBox3d box;
-  for (const SceneObject& o : scene.objects) {
-    box.extend(o.X_WO.translation());
-    box.extend(o.X_WO * Vector3d(0, 0, o.height()));
+// summary.json's figures of experiment 2 (plates a, b) and 3.
+void add_variant_figures(const Run& run, const Tally& t, J& summary) {
+  if (run.experiment == 2) {
+    const PolePlates pp = pole_plates(run.scene);
+    summary["gap_mm"] = {
+        {"contact",
+         {{pp.name_a, stats_json(t.gap_a_contact)}, {pp.name_b, stats_json(t.gap_b_contact)}}},
+        {"vision_only",
+         {{pp.name_a, stats_json(t.gap_a_eye)}, {pp.name_b, stats_json(t.gap_b_eye)}}}};
+    if (run.paper == 2)
+      summary["gap_mm"]["paper"] = {{pp.name_a, kPaperGapObject4Mm},
+                                    {pp.name_b, kPaperGapObject5Mm}};
+    summary["signed_gap_mm"] = {{"contact",
+                                 {{pp.name_a, signed_stats_json(t.gap_a_contact)},
+                                  {pp.name_b, signed_stats_json(t.gap_b_contact)}}},
+                                {"vision_only",
+                                 {{pp.name_a, signed_stats_json(t.gap_a_eye)},
+                                  {pp.name_b, signed_stats_json(t.gap_b_eye)}}}};
+    summary["operator"] = {{"judgement_mm", run.opt.operator_options.judgement_mm},
+                           {"stop_short_mm", run.opt.operator_options.stop_short_mm}};
   }
-  // The robot's base and the height the arm works at, so the whole arm shows.
-  box.extend(Vector3d(0, 0, 0.0));
-  box.extend(Vector3d(0, 0, 0.35));
-  box.min().array() -= 0.05;
-  box.max().array() += 0.05;
-  const render::Camera camera = render::camera_preset(
-      render::CameraView::kIso, box, double(opt.picture_width) / opt.picture_height, 0.95);
+  if (run.experiment == 3) {
+    summary["inserted"] = {{"aux_lines", t.inserted_aux}, {"no_aux_lines", t.inserted_no_aux}};
+    summary["time_s"] = {{"aux_lines", mean_max_json(t.time_aux)},
+                         {"no_aux_lines", mean_max_json(t.time_no_aux)}};
+    summary["attempts"] = {{"aux_lines", mean_max_json(t.attempts_aux)},
+                           {"no_aux_lines", mean_max_json(t.attempts_no_aux)}};
+    summary["insert_time_limit_s"] = run.opt.operator_options.insert_time_limit_s;
+  }
+}
 
-  TeachSession session(robot, scene, options);
-  viz::VizOptions vopt;
-  vopt.show_hand =
-      false;  // the operator's hand is erasable (paper section 4.1); here it would hide the parts
-  render::DrawList list;
-  std::vector<std::string> files;
-  size_t next = 0;
-  for (int i = 0; i < n && next < keys.size(); ++i) {
-    session.step(trace[i]);
-    while (next < keys.size() && keys[next].first == i) {
-      viz::build_draw_list(session, vopt, list);
-      const render::Image image =
-          renderer.render_to_image(list, camera, opt.picture_width, opt.picture_height);
-      char name[64];
-      std::snprintf(name, sizeof name, "story_%c.png", static_cast<char>('a' + next));
-      render::write_png((dir / name).string(), image);
-      files.push_back(std::string(name) + ": " + keys[next].second);
-      ++next;
+std::string title(const Run& run) {
+  if (run.paper)
+    return "Experiment " + std::to_string(run.paper);
+  return "Scene " + fs::path(run.scene_path).stem().string();
+}
+
+void experiment1_markdown(const Run& run, const J& goals, std::ostringstream& md) {
+  md << "| goal | mean error (mm) | largest (mm) |\n|---|---|---|\n";
+  for (const auto& g : goals)
+    md << "| " << g["object"].get<std::string>() << " | " << g["mean"] << " | " << g["max"]
+       << " |\n";
+  if (run.paper == 1)
+    md << "\nThe paper reports the task done (Fig. 8) without placement errors.\n";
+}
+
+void experiment2_markdown(const Run& run, const J& summary, std::ostringstream& md) {
+  const PolePlates pp = pole_plates(run.scene);
+  const auto& gm = summary["gap_mm"];
+  const auto& sg = summary["signed_gap_mm"];
+  md << "| gap to |" << (run.paper ? " paper (by eye) |" : "")
+     << " by eye, no contacts: mean / largest magnitude | signed mean, min, max (overlaps) | "
+        "contact constraints: mean / largest | signed mean, min, max (overlaps) |\n|---|"
+     << (run.paper ? "---|" : "") << "---|---|---|---|\n";
+  for (const std::string& name : {pp.name_a, pp.name_b}) {
+    const auto cell = [&](const J& s) {
+      std::ostringstream c;
+      c << s["mean"] << ", " << s["min"] << ", " << s["max"] << " mm (" << s["overlaps"] << ")";
+      return c.str();
+    };
+    md << "| " << name << " | ";
+    if (run.paper)
+      md << gm["paper"][name] << " mm | ";
+    md << gm["vision_only"][name]["mean"] << " / " << gm["vision_only"][name]["max"] << " mm | "
+       << cell(sg["vision_only"][name]) << " | " << gm["contact"][name]["mean"] << " / "
+       << gm["contact"][name]["max"] << " mm | " << cell(sg["contact"][name]) << " |\n";
+    if (name == pp.name_b)
+      break;
+  }
+  md << "\nGaps are between the pole and each plate at the end; signed: positive apart, "
+        "negative overlapping (the pole inside a plate), magnitudes in `gap_mm`. The operator "
+        "aims by eye with a judgement error of "
+     << run.opt.operator_options.judgement_mm << " mm RMS and stops short by "
+     << run.opt.operator_options.stop_short_mm
+     << " mm (model assumptions, see the sweep). Goal: at most "
+     << r3(m_to_mm(run.scene.goals.front().tolerance)) << " mm with contact constraints.\n";
+}
+
+void experiment3_markdown(const Run& run, const J& s, std::ostringstream& md) {
+  const auto row = [&](const char* name, const char* key) {
+    md << "| " << name << " | " << s["inserted"][key] << " of " << run.opt.trials << " | "
+       << s["time_s"][key]["mean"] << " / " << s["time_s"][key]["max"] << " s | "
+       << s["attempts"][key]["mean"] << " / " << s["attempts"][key]["max"] << " |\n";
+  };
+  md << "| | inserted | time to insert: mean / largest | attempts: mean / largest |\n"
+        "|---|---|---|---|\n";
+  row("with auxiliary lines", "aux_lines");
+  row("without", "no_aux_lines");
+  md << "\nInserted: the kinematic replay of the taught program (src/vdt/sim, as `vdt verify`) "
+        "puts the cylinder's bottom within 1 mm of the hole's bottom (MuJoCo's physical replay "
+        "is not used here). The operator lowers the shaft, looks at the display whether it "
+        "went in, and if not lifts it, looks where it is beside the hole (its estimate off by "
+        "the judgement error) and corrects, every "
+     << run.opt.operator_options.look_s << " s of looking, until in or "
+     << run.opt.operator_options.insert_time_limit_s
+     << " s are up; it does not know the auxiliary lines' capture rule. Time: from first "
+        "arriving over the hole to letting go.";
+  if (run.paper == 3)
+    md << " The paper shows the insertion succeeding with auxiliary lines (Fig. 10).";
+  md << "\n";
+}
+
+// summary.md, for a person: the figures (beside the paper's for its scenes).
+std::string summary_markdown(const Run& run, const J& summary, const J& goals) {
+  const ExperimentOptions& opt = run.opt;
+  std::ostringstream md;
+  md << "# " << title(run) << "\n\n";
+  md << "Scene `" << run.scene_path << "`, " << opt.trials << " trials, seeds " << opt.seed << ".."
+     << opt.seed + opt.trials - 1
+     << ". Each trial: virtual operator trace, teaching with the One Euro filter, refinement, "
+        "verification of the refined program, MOVEMASTER export (files in trialN/).\n\n";
+  md << "Goals met (verification of the refined program) in **" << summary["success"] << " of "
+     << opt.trials << "** trials.\n\n";
+  if (run.experiment == 1)
+    experiment1_markdown(run, goals, md);
+  if (run.experiment == 2)
+    experiment2_markdown(run, summary, md);
+  if (run.experiment == 3)
+    experiment3_markdown(run, summary, md);
+  if (summary.contains("sweep")) {
+    const double pa = run.paper == 2 ? kPaperGapObject4Mm : -1;
+    const double pb = run.paper == 2 ? kPaperGapObject5Mm : -1;
+    md << sweep_markdown(summary["sweep"], pole_plates(run.scene), pa, pb, opt.sweep_trials);
+  }
+  if (!summary["pictures"].empty()) {
+    md << "\n## Storyboard (trial 1)\n\n";
+    for (const auto& j : summary["pictures"]) {
+      const std::string p = j.get<std::string>();
+      const std::string file = p.substr(0, p.find(':'));
+      md << "- " << p.substr(p.find(':') + 2) << ": ![](" << file << ")\n";
     }
   }
-  return files;
+  return md.str();
+}
+
+Run prepare(const ExperimentOptions& opt) {
+  if (opt.experiment < 0 || opt.experiment > 3)
+    throw InputError({"", 0, "experiment"},
+                     "expected 1, 2 or 3, got " + std::to_string(opt.experiment));
+  if (opt.experiment == 0 && opt.scene_path.empty())
+    throw InputError({"", 0, "experiment"}, "give 1, 2 or 3, or a scene");
+  if (opt.trials < 1)
+    throw InputError({"", 0, "--trials"}, "expected at least 1, got " + std::to_string(opt.trials));
+  if (opt.sweep_trials < 1)
+    throw InputError({"", 0, "--sweep-trials"},
+                     "expected at least 1, got " + std::to_string(opt.sweep_trials));
+  Run run(opt);
+  run.scene_path = opt.scene_path.empty() ? experiment_scene_path(opt.experiment) : opt.scene_path;
+  run.scene = load_scene(run.scene_path);
+  run.robot = load_scene_robot(run.scene);
+  run.experiment = opt.experiment ? opt.experiment : experiment_from_goals(run.scene);
+  run.paper = paper_experiment_of(run.scene_path);
+  if (run.paper != run.experiment)
+    run.paper = 0;
+  if (opt.sweep && run.experiment != 2)
+    throw InputError({"", 0, "--sweep"}, "the sweep is experiment 2's (a \"touching\" goal)");
+  run.out = opt.out_dir;
+  fs::create_directories(run.out);
+  return run;
 }
 
 }  // namespace
@@ -196,210 +377,47 @@ std::string experiment_scene_path(int n) {
   return (data.parent_path() / "scenes" / ("experiment" + std::to_string(n) + ".json")).string();
 }
 
-namespace {
-
-// summary.md, for a person: the summary's figures beside the paper's.
-std::string summary_markdown(const ExperimentOptions& opt, const std::string& scene_path,
-                             const J& summary, const J& goals,
-                             const std::vector<std::string>& pictures) {
-  const int success = summary["success"].get<int>();
-  const int inserted_aux = opt.experiment == 3 ? summary["inserted"]["aux_lines"].get<int>() : 0;
-  const int inserted_no_aux =
-      opt.experiment == 3 ? summary["inserted"]["no_aux_lines"].get<int>() : 0;
-  std::ostringstream md;
-  md << "# Experiment " << opt.experiment << "\n\n";
-  md << "Scene `" << scene_path << "`, " << opt.trials << " trials, seeds " << opt.seed << ".."
-     << opt.seed + opt.trials - 1
-     << ". Each trial: virtual operator trace, teaching with the One Euro "
-     << "filter, refinement, verification of the refined program, MOVEMASTER export (files in "
-        "trialN/).\n\n";
-  md << "Goals met (verification of the refined program) in **" << success << " of " << opt.trials
-     << "** trials.\n\n";
-  if (opt.experiment == 1) {
-    md << "| goal | mean error (mm) | largest (mm) |\n|---|---|---|\n";
-    for (const auto& g : goals)
-      md << "| " << g["object"].get<std::string>() << " on its support, off centre | " << g["mean"]
-         << " | " << g["max"] << " |\n";
-    md << "\nThe paper reports the task done (Fig. 8) without placement errors.\n";
-  }
-  if (opt.experiment == 2) {
-    const auto& gm = summary["gap_mm"];
-    md << "| gap to | paper (by eye) | ours, by eye (no contacts): mean / largest | ours, contact "
-          "constraints: "
-          "mean / largest |\n|---|---|---|---|\n";
-    for (const auto& [name, paper] : gm["paper"].items())
-      md << "| " << name << " | " << paper << " mm | " << gm["vision_only"][name]["mean"] << " / "
-         << gm["vision_only"][name]["max"] << " mm | " << gm["contact"][name]["mean"] << " / "
-         << gm["contact"][name]["max"] << " mm |\n";
-    md << "\nGaps are the distance between the pole and each plate at the end (magnitudes; an "
-          "overlap counts "
-          "by its depth). Goal: mean of at most 0.1 mm with contact constraints.\n";
-  }
-  if (opt.experiment == 3) {
-    md << "| | inserted |\n|---|---|\n| with auxiliary lines | " << inserted_aux << " of "
-       << opt.trials << " |\n| without (same traces) | " << inserted_no_aux << " of " << opt.trials
-       << " |\n";
-    md << "\nThe paper shows the insertion succeeding with auxiliary lines (Fig. 10).\n";
-  }
-  if (!pictures.empty()) {
-    md << "\n## Storyboard (trial 1)\n\n";
-    for (const std::string& p : pictures) {
-      const std::string file = p.substr(0, p.find(':'));
-      md << "- " << p.substr(p.find(':') + 2) << ": ![](" << file << ")\n";
-    }
-  }
-  return md.str();
+int paper_experiment_of(const std::string& path) {
+  std::error_code ec;
+  for (int n = 1; n <= 3; ++n)
+    if (fs::equivalent(path, experiment_scene_path(n), ec))
+      return n;
+  return 0;
 }
 
-}  // namespace
-
 nlohmann::ordered_json run_experiment(const ExperimentOptions& opt) {
-  if (opt.experiment < 1 || opt.experiment > 3)
-    throw InputError({"", 0, "experiment"},
-                     "expected 1, 2 or 3, got " + std::to_string(opt.experiment));
-  if (opt.trials < 1)
-    throw InputError({"", 0, "--trials"}, "expected at least 1, got " + std::to_string(opt.trials));
-  const auto say = [&](const std::string& s) {
-    if (opt.progress)
-      opt.progress(s);
-  };
-  const std::string scene_path =
-      opt.scene_path.empty() ? experiment_scene_path(opt.experiment) : opt.scene_path;
-  const Scene scene = load_scene(scene_path);
-  const RobotModel robot = load_scene_robot(scene);
-  const fs::path out(opt.out_dir);
-  fs::create_directories(out);
-
-  J results = J::array();
-  int success = 0;
-  std::vector<double> gap4_contact, gap5_contact, gap4_eye, gap5_eye;
-  int inserted_aux = 0, inserted_no_aux = 0;
-  std::vector<std::vector<double>> placement_errors(scene.goals.size());
-  std::vector<std::string> pictures;
-
-  for (int k = 0; k < opt.trials; ++k) {
-    const uint64_t seed = opt.seed + static_cast<uint64_t>(k);
-    const fs::path dir = out / ("trial" + std::to_string(k + 1));
-    fs::create_directories(dir);
-    say("experiment " + std::to_string(opt.experiment) + ": trial " + std::to_string(k + 1) + "/" +
-        std::to_string(opt.trials) + " (seed " + std::to_string(seed) + ")");
-
-    // 1. The operator's trace.
-    OperatorOptions oo = opt.operator_options;
-    oo.seed = seed;
-    const std::vector<hand::HandSample> trace = operate(scene, robot, oo);
-    write_trace((dir / "trace.jsonl").string(), trace, operator_source(oo), scene_path);
-
-    // 2. Teaching, with the One Euro filter, as live input would be.
-    TeachOptions to;
-    to.filter = true;
-    Taught taught = teach(robot, scene, trace, to);
-    taught.program.source =
-        "vdt experiment " + std::to_string(opt.experiment) + " trial " + std::to_string(k + 1);
-    save_program((dir / "program.json").string(), taught.program);
-
-    // 3-5. Refinement (shortcuts replayed in the scene), verification of the
-    // refined program, and the program for the real robot: the pipeline every
-    // client runs (workflow/pipeline.hpp).
-    const workflow::PipelineResult pipeline =
-        workflow::refine_verify_export(taught.program, scene, robot);
-    const RefineResult& refined = pipeline.refined;
-    const VerifyReport& report = pipeline.report;
-    const ExportResult& ex = pipeline.exported;
-    save_program((dir / "refined.json").string(), refined.program);
-    const J report_json = report_to_json(report, scene);
-    write_file_atomically((dir / "verify.json").string(), report_json.dump(2) + "\n");
-    const bool ok = report.ok();
-    success += ok;
-    if (ex.ok())
-      workflow::write_export((dir / "program.txt").string(), ex);
-
-    J result = {
-        {"trial", k + 1},
-        {"seed", seed},
-        {"success", ok},
-        {"teach", counters_json(taught.counters)},
-        {"refine",
-         {{"points_before", refined.points_before}, {"points_after", refined.points_after}}},
-        {"verify",
-         {{"ok", ok}, {"problems", report_json["problems"]}, {"goals", report_json["goals"]}}},
-        {"exported", ex.ok() ? J("program.txt") : J(ex.failure)}};
-    for (size_t g = 0; g < report.goals.size(); ++g)
-      placement_errors[g].push_back(report.goals[g].error);
-
-    // Variants the experiments compare.
-    if (opt.experiment == 2) {
-      const int pole = scene.find(scene.goals.front().object);
-      const int p4 = scene.find(scene.goals.front().with.at(0));
-      const int p5 =
-          scene.goals.front().with.size() > 1 ? scene.find(scene.goals.front().with[1]) : p4;
-      gap4_contact.push_back(signed_gap(robot, scene, report.final_object_poses, pole, p4));
-      gap5_contact.push_back(signed_gap(robot, scene, report.final_object_poses, pole, p5));
-      // Vision only: the operator aims by eye at the corner, no contact constraints.
-      OperatorOptions eye = oo;
-      eye.aim_past_contacts = false;
-      const std::vector<hand::HandSample> eye_trace = operate(scene, robot, eye);
-      write_trace((dir / "trace_vision_only.jsonl").string(), eye_trace,
-                  operator_source(eye) + ", aiming by eye", scene_path);
-      TeachOptions no_contacts = to;
-      no_contacts.contacts = false;
-      const Taught t_eye = teach(robot, scene, eye_trace, no_contacts);
-      save_program((dir / "program_vision_only.json").string(), t_eye.program);
-      gap4_eye.push_back(signed_gap(robot, scene, t_eye.final_poses, pole, p4));
-      gap5_eye.push_back(signed_gap(robot, scene, t_eye.final_poses, pole, p5));
-      result["gap_mm"] = {
-          {"contact", {r3(m_to_mm(gap4_contact.back())), r3(m_to_mm(gap5_contact.back()))}},
-          {"vision_only", {r3(m_to_mm(gap4_eye.back())), r3(m_to_mm(gap5_eye.back()))}}};
-    }
-    if (opt.experiment == 3) {
-      inserted_aux += ok;
-      TeachOptions no_aux = to;
-      no_aux.aux.enabled = false;
-      const Taught t_no = teach(robot, scene, trace, no_aux);
-      save_program((dir / "program_no_aux_lines.json").string(), t_no.program);
-      const VerifyReport r_no = verify_program(t_no.program, scene, robot);
-      const bool in = !r_no.goals.empty() && r_no.goals.front().met;
-      inserted_no_aux += in;
-      result["inserted"] = {{"aux_lines", ok}, {"no_aux_lines", in}};
-    }
-    results.push_back(result);
-
-    // 6. The storyboard of the first trial.
-    if (k == 0 && opt.pictures) {
-      try {
-        pictures = storyboard(robot, scene, trace, to, taught, opt, out);
-      } catch (const std::exception& e) {
-        say(std::string("warning: no pictures: ") + e.what());
-      }
-    }
-  }
-
-  J summary = {{"experiment", opt.experiment}, {"trials", opt.trials},
-               {"success", success},           {"seed", opt.seed},
-               {"scene", scene_path},          {"results", results}};
+  const Run run = prepare(opt);
+  Tally tally;
+  tally.placement_errors.resize(run.scene.goals.size());
+  for (int k = 0; k < opt.trials; ++k)
+    run_trial(run, k, tally);
+  J summary = {{"experiment", run.experiment}, {"trials", opt.trials},
+               {"success", tally.success},     {"seed", opt.seed},
+               {"scene", run.scene_path},      {"paper_scene", run.paper != 0},
+               {"results", tally.results}};
   // Per goal: the measured errors over the trials.
   J goals = J::array();
-  for (size_t g = 0; g < scene.goals.size(); ++g) {
-    J s = stats_json(placement_errors[g]);
-    s["object"] = scene.goals[g].object;
+  for (size_t g = 0; g < run.scene.goals.size(); ++g) {
+    J s = stats_json(tally.placement_errors[g]);
+    s["object"] = run.scene.goals[g].object;
     goals.push_back(s);
   }
   summary["goal_error_mm"] = goals;
-  if (opt.experiment == 2) {
-    const std::string n4 = scene.goals.front().with.at(0);
-    const std::string n5 = scene.goals.front().with.size() > 1 ? scene.goals.front().with[1] : n4;
-    summary["gap_mm"] = {
-        {"contact", {{n4, stats_json(gap4_contact)}, {n5, stats_json(gap5_contact)}}},
-        {"vision_only", {{n4, stats_json(gap4_eye)}, {n5, stats_json(gap5_eye)}}},
-        {"paper", {{n4, kPaperGapObject4Mm}, {n5, kPaperGapObject5Mm}}}};
+  add_variant_figures(run, tally, summary);
+  if (opt.sweep) {
+    SweepOptions so;
+    so.trials = opt.sweep_trials;
+    so.judgement_mm = opt.sweep_judgement_mm;
+    so.bias_mm = opt.sweep_bias_mm;
+    so.seed = opt.seed;
+    summary["sweep"] = run_sweep(run.scene, run.robot, opt.operator_options, so, opt.progress);
+    write_sweep_plot((run.out / "sweep.png").string(), summary["sweep"],
+                     run.paper == 2 ? kPaperGapObject4Mm : -1,
+                     run.paper == 2 ? kPaperGapObject5Mm : -1);
   }
-  if (opt.experiment == 3)
-    summary["inserted"] = {{"aux_lines", inserted_aux}, {"no_aux_lines", inserted_no_aux}};
-  summary["pictures"] = pictures;
-  write_file_atomically((out / "summary.json").string(), summary.dump(2) + "\n");
-
-  write_file_atomically((out / "summary.md").string(),
-                        summary_markdown(opt, scene_path, summary, goals, pictures));
+  summary["pictures"] = tally.pictures;
+  write_file_atomically((run.out / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomically((run.out / "summary.md").string(), summary_markdown(run, summary, goals));
   return summary;
 }
 

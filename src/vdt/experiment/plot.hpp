@@ -1,0 +1,43 @@
+#pragma once
+/// A small line plot drawn into an RGBA image (for sweep.png): axes with
+/// ticks and numbers, lines with markers, dashed horizontal reference lines.
+/// No text other than the tick numbers; the caller's summary names the lines.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vdt/render/renderer.hpp"
+
+namespace vdt::experiment {
+
+/// An RGB colour, 0-255 a channel.
+using Rgb = std::array<std::uint8_t, 3>;
+
+/// One line: points (x[k], y[k]) joined in order, a marker on each.
+struct PlotLine {
+  std::vector<double> x, y;
+  Rgb colour{0, 0, 0};
+  bool dashed = false;
+};
+
+/// A dashed horizontal line at y with a diamond marker at x (a reference
+/// figure, e.g. the paper's).
+struct PlotReference {
+  double x = 0, y = 0;
+  Rgb colour{0, 0, 0};
+};
+
+/// The plot's axes: data ranges and tick spacing (in data units).
+struct PlotAxes {
+  double x_min = 0, x_max = 1, x_tick = 1;
+  double y_min = 0, y_max = 1, y_tick = 1;
+};
+
+/// Draws the lines and references over white with axes, ticks and tick
+/// numbers. `width` x `height` pixels (each at least 200).
+render::Image plot_lines(const std::vector<PlotLine>& lines,
+                         const std::vector<PlotReference>& references, const PlotAxes& axes,
+                         int width, int height);
+
+}  // namespace vdt::experiment
