@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kFrameMargin = 0.025;  // room around the parts of interest [m]
 constexpr double kFill = 0.85;          // they fill this share of the frame
+constexpr double kAboveTool = 0.060;    // with the tool: this much of the hand above it [m]
 constexpr int kAfterGrasp = 90;         // "being moved": samples after the grasp (0.75 s)
 constexpr int kBeforeRelease = 15;      // "being placed": samples before the release
 constexpr int kAfterRelease = 40;       // "placed": samples after it
@@ -67,8 +68,10 @@ std::vector<Key> key_states(const Scene& scene, const Taught& taught, int n, boo
         {std::max(0, c - 3), "auxiliary lines crossing, before alignment", all_goals, true, false});
     keys.push_back({std::min(n - 1, c + 20), "auxiliary lines aligned", all_goals, true, false});
   }
-  keys.push_back({n - 1, top_at_goal ? "goal state, from above" : "goal state", all_goals, false,
-                  top_at_goal});
+  keys.push_back(
+      {n - 1,
+       top_at_goal ? "goal state, from above (the arm over the parts cut away)" : "goal state",
+       all_goals, false, top_at_goal});
   for (Key& k : keys)
     k.objects.erase(std::remove(k.objects.begin(), k.objects.end(), -1), k.objects.end());
   std::stable_sort(keys.begin(), keys.end(),
@@ -88,6 +91,18 @@ void extend_by_object(Eigen::AlignedBox3d& box, const SceneObject& o, const Isom
   }
 }
 
+// From above for the goal when asked (Fig. 9(f)); while the hand holds the
+// part, level and across the arm, so the part under the fingers is not hidden
+// by the hand above it; otherwise from above the front-right.
+render::CameraView key_view(const Key& key, const Isometry3d& X_WT) {
+  if (key.top)
+    return render::CameraView::kTop;
+  if (!key.with_tool)
+    return render::CameraView::kIso;
+  const Vector3d p = X_WT.translation();
+  return std::abs(p.x()) > std::abs(p.y()) ? render::CameraView::kFront : render::CameraView::kSide;
+}
+
 render::Camera key_camera(const Key& key, const RobotModel& robot, const TeachSession& session,
                           double aspect) {
   const Scene& scene = session.scene();
@@ -101,13 +116,22 @@ render::Camera key_camera(const Key& key, const RobotModel& robot, const TeachSe
   } else {
     for (int i : key.objects)
       extend_by_object(box, scene.objects[i], session.object_pose(i));
-    if (key.with_tool)
-      box.extend(tool_pose(robot, session.state().q).translation());
+    if (key.with_tool) {
+      // The fingertips and some of the fingers and hand above them.
+      const Vector3d p_WT = tool_pose(robot, session.state().q).translation();
+      box.extend(p_WT);
+      box.extend(p_WT + Vector3d(0, 0, kAboveTool));
+    }
   }
   box.min().array() -= kFrameMargin;
   box.max().array() += kFrameMargin;
-  return render::camera_preset(key.top ? render::CameraView::kTop : render::CameraView::kIso, box,
-                               aspect, kFill);
+  render::Camera camera =
+      render::camera_preset(key_view(key, tool_pose(robot, session.state().q)), box, aspect, kFill);
+  // From above, whatever is higher than the parts (the arm over them) is cut
+  // away by the near plane, so the bird's-eye view shows the parts.
+  if (key.top && camera.eye.z() - box.max().z() > camera.near)
+    camera.near = camera.eye.z() - box.max().z();
+  return camera;
 }
 
 }  // namespace
