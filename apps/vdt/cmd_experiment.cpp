@@ -24,9 +24,9 @@ void add_experiment_commands(CLI::App& app) {
       "operator aiming by eye (stopping short by --stop-short-mm) and no contact constraints,\n"
       "and with --sweep the by-eye gap over judgement errors 0-8 mm and stopping-short biases\n"
       "0-3 mm (DIR/sweep.png); experiment 3 also an operator watching a display without\n"
-      "auxiliary lines, insertions judged by depth in the replay. With --scene and no N, the\n"
-      "scene's goals pick the experiment (touching: 2, inside: 3, else 1) and the summary is\n"
-      "titled after the scene (the paper's figures only beside the paper's scenes).\n"
+      "auxiliary lines, insertions judged by depth in the kinematic replay. With --scene and\n"
+      "no N, the scene's goals pick the experiment (touching: 2, inside: 3, else 1) and the\n"
+      "summary is titled after the scene (the paper's figures only beside its scenes).\n"
       "Writes DIR/trialN/..., DIR/summary.json, DIR/summary.md and a storyboard of PNG\n"
       "pictures of the first trial (DIR/story_*.png). Progress on stderr. Prints summary.json.\n"
       "Exits 0 when every trial met its goals, 1 otherwise, 2 on bad input.");
