@@ -102,8 +102,11 @@ TEST(Runner, TheSweepRisesWithTheJudgementErrorByEyeAndStaysAtTheContactWithCont
       const auto& e = s["sweep"][j * 2 + b];
       EXPECT_DOUBLE_EQ(e["judgement_mm"].get<double>(), o.sweep_judgement_mm[j]);
       EXPECT_DOUBLE_EQ(e["bias_mm"].get<double>(), o.sweep_bias_mm[b]);
+      // Without a bias the by-eye gap is the judgement error's alone, so it
+      // rises with it (with a bias, noise can first cancel the bias).
       const double eye = e["vision_only"]["abs_mean"].get<double>();
-      EXPECT_GT(eye, previous) << e.dump();
+      if (o.sweep_bias_mm[b] == 0)
+        EXPECT_GT(eye, previous) << e.dump();
       previous = eye;
       EXPECT_LT(e["contact"]["abs_mean"].get<double>(), 0.1) << e.dump();
       for (const char* plate : {"object4", "object5"})

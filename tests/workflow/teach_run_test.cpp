@@ -15,6 +15,7 @@
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/experiment/operator.hpp"
+#include "vdt/hand/trace.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/verify/verify.hpp"
 
@@ -53,7 +54,14 @@ workflow::TeachRun teach_operator(const Scene& scene, const RobotModel& robot, u
 TEST(TeachRun, OpenBoxRefusesOpeningTheGripperIntoTheWall) {
   const Scene scene = load_scene(test_scene("open_box.json"));
   const RobotModel robot = load_scene_robot(scene);
-  const workflow::TeachRun run = teach_operator(scene, robot, 1, 120);
+  // A trace that grips the cube low, 3 mm above its bottom (the virtual
+  // operator before it learnt to grip above the walls: `vdt operator --seed 1
+  // --rate-hz 60` of that time), so the fingers would open into the walls.
+  TeachOptions to;
+  to.filter = true;
+  const workflow::TeachRun run = workflow::teach_from_samples(
+      robot, scene, hand::read_trace_file(std::string(VDT_TEST_DATA_DIR) + "/hand/open_box_low_grip.jsonl"),
+      to);
   const TeachSession& s = *run.session;
   // The opening was refused, naming a finger and a wall of the box.
   EXPECT_GT(s.counters().gripper_blocked, 0);

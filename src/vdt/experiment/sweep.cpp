@@ -26,9 +26,19 @@ constexpr std::array<Rgb, 4> kContactColours{
     {{20, 140, 60}, {60, 160, 60}, {100, 180, 60}, {140, 200, 60}}};
 constexpr Rgb kPaperColour{0, 0, 0};
 
-// Gaps [m] to both plates over the trials of one setting and condition.
+// A trial whose pole ends this close to where it started was never carried
+// (the grasp failed), so it has no gap to measure [m].
+constexpr double kNotCarried_m = 1e-3;
+// A pole that ends farther than this from a plate was not placed between
+// them (lost from the jaws on the way): 2.5 times the sweep's largest
+// judgement error (8 mm RMS), so no placement by eye is counted out [m].
+constexpr double kNotPlaced_m = 20e-3;
+
+// Gaps [m] to both plates over the trials of one setting and condition, and
+// the trials in which the pole was never carried.
 struct Gaps {
   std::vector<double> a, b;
+  int not_placed = 0;
 };
 
 Gaps run_condition(const Scene& scene, const RobotModel& robot, const PolePlates& pp,
@@ -41,8 +51,16 @@ Gaps run_condition(const Scene& scene, const RobotModel& robot, const PolePlates
   for (int k = 0; k < s.trials; ++k) {
     o.seed = s.seed + static_cast<uint64_t>(k);
     const Taught taught = teach(robot, scene, operate(scene, robot, o), t);
-    g.a.push_back(signed_gap(robot, scene, taught.final_poses, pp.pole, pp.plate_a));
-    g.b.push_back(signed_gap(robot, scene, taught.final_poses, pp.pole, pp.plate_b));
+    const Vector3d moved = taught.final_poses[pp.pole].translation() -
+                           scene.objects[pp.pole].X_WO.translation();
+    const double gap_a = signed_gap(robot, scene, taught.final_poses, pp.pole, pp.plate_a);
+    const double gap_b = signed_gap(robot, scene, taught.final_poses, pp.pole, pp.plate_b);
+    if (moved.norm() < kNotCarried_m || std::max(gap_a, gap_b) > kNotPlaced_m) {
+      ++g.not_placed;
+      continue;
+    }
+    g.a.push_back(gap_a);
+    g.b.push_back(gap_b);
   }
   return g;
 }
@@ -53,7 +71,8 @@ J condition_json(const Gaps& g, const PolePlates& pp) {
   b["abs_mean"] = abs_mean_mm(g.b);
   std::vector<double> both = g.a;
   both.insert(both.end(), g.b.begin(), g.b.end());
-  return {{pp.name_a, a}, {pp.name_b, b}, {"abs_mean", abs_mean_mm(both)}};
+  return {{pp.name_a, a}, {pp.name_b, b}, {"abs_mean", abs_mean_mm(both)},
+          {"not_placed", g.not_placed}};
 }
 
 // How far a by-eye setting's mean gaps are from the paper's, RMS over both plates [mm].
