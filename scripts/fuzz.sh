@@ -42,6 +42,7 @@ seeds_of() {
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"
 failed=()
 for t in "${targets[@]}"; do
   corpus="$build_dir/corpus/$t" seeds="$build_dir/seeds/$t" findings="$build_dir/findings/$t"

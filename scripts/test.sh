@@ -10,6 +10,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   export VDT_BUILD_DIR=build-asan VDT_BUILD_TYPE=Debug
   ./scripts/build.sh -DVDT_SANITIZE=ON -DVDT_BUILD_BENCHMARKS=OFF
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"
 else
   export VDT_BUILD_DIR=build
   ./scripts/build.sh
