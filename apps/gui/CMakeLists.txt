@@ -29,6 +29,7 @@ add_library(vdt_gui
   panels.cpp
   emulator_view.cpp
   program_panel.cpp
+  back_buffer.cpp
   commands.cpp
   ${imgui_backends})
 add_library(vdt::gui ALIAS vdt_gui)

@@ -1,5 +1,7 @@
 #include "emulator_view.hpp"
 
+#include "back_buffer.hpp"
+
 #include <dlfcn.h>
 #include <epoxy/gl.h>
 #include <link.h>
@@ -169,21 +171,7 @@ bool EmulatorView::draw(const EmulatorStatus& status, const std::string& screens
 }
 
 void EmulatorView::write_back_buffer(const std::string& path, int width, int height) {
-  // The back buffer as drawn this frame, rows flipped to top-first, opaque.
-  render::Image image;
-  image.width = width;
-  image.height = height;
-  image.rgba.resize(static_cast<size_t>(width) * height * 4);
-  std::vector<std::uint8_t> rows(image.rgba.size());
-  glReadBuffer(GL_BACK);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  const size_t stride = static_cast<size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)
-    std::copy_n(rows.data() + (height - 1 - y) * stride, stride, image.rgba.data() + y * stride);
-  for (size_t i = 3; i < image.rgba.size(); i += 4)
-    image.rgba[i] = 255;
-  render::write_png(path, image);
+  write_back_buffer_png(path, width, height);
 }
 
 }  // namespace vdt::gui

@@ -1,5 +1,7 @@
 #include "gui_app.hpp"
 
+#include "back_buffer.hpp"
+
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -476,21 +478,7 @@ void GuiApp::draw_view(int fb_width, int fb_height) {
 }
 
 void GuiApp::write_screenshot(const std::string& path, int fb_width, int fb_height) {
-  // The back buffer as drawn this frame, rows flipped to top-first.
-  render::Image image;
-  image.width = fb_width;
-  image.height = fb_height;
-  image.rgba.resize(static_cast<size_t>(fb_width) * fb_height * 4);
-  std::vector<std::uint8_t> rows(image.rgba.size());
-  glReadBuffer(GL_BACK);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, fb_width, fb_height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  const size_t stride = static_cast<size_t>(fb_width) * 4;
-  for (int y = 0; y < fb_height; ++y)
-    std::copy_n(rows.data() + (fb_height - 1 - y) * stride, stride, image.rgba.data() + y * stride);
-  for (size_t i = 3; i < image.rgba.size(); i += 4)
-    image.rgba[i] = 255;
-  render::write_png(path, image);
+  write_back_buffer_png(path, fb_width, fb_height);
 }
 
 int GuiApp::run() {
