@@ -79,13 +79,19 @@ void add_export_command(CLI::App& app) {
       "Metadata in OUT.meta.json. At most 629 positions. docs/movemaster.md.\n"
       "Lines end in LF unless --crlf (vdt send ends them as the unit wants).\n"
       "csv: one row per waypoint (mm, deg, s). json: waypoints and events (mm, deg, s).\n"
+      "Any other arm (a program taught on a URDF): csv is t_s,<joint names>, one row a\n"
+      "waypoint, timed at the arm's joint speeds at --speed; json the same with events;\n"
+      "urscript (6 revolute joints) one movej / movel a waypoint at its taught speed and\n"
+      "the gripper as hook functions (docs/robots.md). movemaster is the RV-M1's only.\n"
       "Exits 2 on bad input, 3 when a rounded pose is out of reach.");
   exp->add_option("program", ex->program, "Program file (vdt-program JSON)")->required();
-  exp->add_option("--format", ex->format, "movemaster, csv or json")
-      ->check(CLI::IsMember({"movemaster", "csv", "json"}))
+  exp->add_option("--format", ex->format, "movemaster, csv, json or urscript")
+      ->check(CLI::IsMember({"movemaster", "csv", "json", "urscript"}))
       ->capture_default_str();
   exp->add_option("-o,--output", ex->output, "Output file")->required();
-  exp->add_option("--speed", ex->speed, "movemaster: SP speed 0..9 (9 fastest)")
+  exp->add_option("--speed", ex->speed,
+                  "movemaster: SP speed 0..9 (9 fastest); any arm's csv / json: the same "
+                  "fraction (n + 1) / 10 of its joint speeds")
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
   exp->add_flag("--crlf", ex->crlf, "movemaster: end lines with CR LF instead of LF");

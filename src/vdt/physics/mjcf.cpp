@@ -127,10 +127,21 @@ std::string robot_solver_attributes() {
 void write_component_geom(std::ostringstream& out, const Geometry& g, const std::string& name,
                           double friction) {
   out << "      <geom name=\"" << escape_xml(name) << "\" " << pose_attributes(g.X_LG);
-  if (g.shape == Geometry::Shape::Cylinder)
-    out << " type=\"cylinder\" size=\"" << num(g.radius) << " " << num(0.5 * g.length) << "\"";
-  else
-    out << " type=\"box\" size=\"" << vec(0.5 * g.size) << "\"";
+  switch (g.shape) {
+    case Geometry::Shape::Cylinder:
+      out << " type=\"cylinder\" size=\"" << num(g.radius) << " " << num(0.5 * g.length) << "\"";
+      break;
+    case Geometry::Shape::Sphere:
+      out << " type=\"sphere\" size=\"" << num(g.radius) << "\"";
+      break;
+    case Geometry::Shape::Mesh:
+      // Its asset, named as the geom (write_robot_mesh_assets).
+      out << " type=\"mesh\" mesh=\"" << escape_xml(name) << "\"";
+      break;
+    case Geometry::Shape::Box:
+      out << " type=\"box\" size=\"" << vec(0.5 * g.size) << "\"";
+      break;
+  }
   out << " contype=\"" << kRobotType << "\" conaffinity=\"" << kRobotAffinity << "\" condim=\""
       << kRobotContactDim << "\" " << friction_attribute(friction) << robot_solver_attributes()
       << "/>\n";
@@ -142,11 +153,32 @@ void write_component_geoms(std::ostringstream& out, const Component& c, double f
                          friction);
 }
 
+// A robot link's meshes (any arm's URDF) as assets named as their geoms
+// (MuJoCo collides with each one's convex hull).
+void write_robot_mesh_assets(std::ostringstream& out, const RobotModel& robot) {
+  for (const Component& c : robot.components)
+    for (size_t k = 0; k < c.geometry.size(); ++k) {
+      const Geometry& g = c.geometry[k];
+      if (g.shape != Geometry::Shape::Mesh)
+        continue;
+      const std::shared_ptr<const TriangleMesh> mesh = component_mesh(c, g);
+      out << "    <mesh name=\""
+          << escape_xml(robot_body_name(c.name) + "/" + std::to_string(k)) << "\" vertex=\"";
+      for (const Vector3d& v : mesh->vertices_O)
+        out << vec(v) << " ";
+      out << "\" face=\"";
+      for (const Eigen::Vector3i& t : mesh->triangles)
+        out << t[0] << " " << t[1] << " " << t[2] << " ";
+      out << "\"/>\n";
+    }
+}
+
 // The mesh assets: the objects' convex pieces (a block's wedges) by their
 // vertices, a mesh object by its triangles (MuJoCo collides with its convex
 // hull and takes its volume and inertia from the triangles).
-void write_assets(std::ostringstream& out, const Scene& scene) {
+void write_assets(std::ostringstream& out, const Scene& scene, const RobotModel& robot) {
   out << "  <asset>\n";
+  write_robot_mesh_assets(out, robot);
   for (const SceneObject& o : scene.objects) {
     const std::vector<CollisionShape> shapes = object_shapes(o);
     for (size_t k = 0; k < shapes.size(); ++k) {
@@ -385,7 +417,7 @@ std::string write_mjcf(const Scene& scene, const RobotModel& robot, const Physic
       << std::min(kMaxConstraintRows, kRowsPerContact * contact_buffer(scene)) << "\"/>\n"
       << "  <default>\n    <geom solref=\"" << kContactSolref << "\" solimp=\"" << kContactSolimp
       << "\"/>\n  </default>\n";
-  write_assets(out, scene);
+  write_assets(out, scene, robot);
   out << "  <worldbody>\n    <geom name=\"table\" type=\"plane\" size=\"" << num(kTableHalfSize)
       << " " << num(kTableHalfSize) << " 0.01\" contype=\"" << kPartType << "\" conaffinity=\""
       << kTableAffinity << "\" " << friction_attribute(scene.table_friction) << "/>\n";

@@ -20,15 +20,15 @@ double move_fraction(double tau) {
   return s * s * (3.0 - 2.0 * s);
 }
 
-double move_duration(const Waypoint& from, const Waypoint& to, int speed) {
-  double t = unit_segment_time(from, to, speed);
+double move_duration(const Waypoint& from, const Waypoint& to, int speed, const Joints* top_speed) {
+  double t = unit_segment_time(from, to, speed, top_speed);
   // Each joint's top speed at this level from the unit's own timing of a
   // one-radian move, and the acceleration that reaches it in kUnitRampTime.
-  for (int j = 0; j < kNumJoints; ++j) {
-    Joints unit{};
+  for (size_t j = 0; j < from.q.size(); ++j) {
+    Joints unit(static_cast<int>(from.q.size()));
     unit[j] = 1.0;
-    const double top_speed = 1.0 / unit_joint_move_time(Joints{}, unit, speed);
-    const double acceleration = top_speed / kUnitRampTime;
+    const double top = 1.0 / unit_joint_move_time(Joints(unit.size()), unit, speed, top_speed);
+    const double acceleration = top / kUnitRampTime;
     t = std::max(t,
                  std::sqrt(kProfilePeakAcceleration * std::abs(to.q[j] - from.q[j]) / acceleration));
   }
@@ -51,7 +51,7 @@ std::vector<ScheduleItem> build_schedule(const Program& program, const RobotMode
     move.q0 = from.q;
     move.q1 = w.q;
     move.motion = w.motion;
-    move.duration = move_duration(from, w, speed);
+    move.duration = move_duration(from, w, speed, program_top_speed(program));
     items.push_back(move);
     from = w;
     const auto [first, last] = events.equal_range(index);

@@ -34,7 +34,8 @@ std::vector<ScheduleItem> build_schedule(const Program& program, const RobotMode
 /// the unit's time (unit_segment_time), or longer when the smooth profile
 /// would exceed the joints' acceleration (top speed at the level over
 /// kUnitRampTime).
-double move_duration(const Waypoint& from, const Waypoint& to, int speed);
+double move_duration(const Waypoint& from, const Waypoint& to, int speed,
+                     const Joints* top_speed = nullptr);
 
 /// The fraction of a move done at fraction `tau` of its time: the smooth
 /// profile 3 tau^2 - 2 tau^3 (at rest at both ends; peak acceleration 6 / T^2

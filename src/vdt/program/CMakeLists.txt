@@ -11,6 +11,7 @@ set(vdt_program_sources
   drive_unit.cpp
   import.cpp
   segment.cpp
+  trajectory_export.cpp
 )
 add_library(vdt_program ${vdt_program_sources})
 add_library(vdt::program ALIAS vdt_program)

@@ -10,9 +10,8 @@ namespace vdt {
 
 namespace {
 
-/// Top joint speeds J1..J5 [deg/s] (FORTRONIQ ar/rv-m1/rvm1_podaci.js VMAX,
-/// its reading of the manual; shared/reference/rv-m1.md lists them as unverified).
-constexpr double kTopJointSpeedDeg[kNumJoints] = {120, 72, 109, 100, 163};
+/// Top joint speeds J1..J5 [deg/s]: the description's (robot/robot_model.hpp).
+constexpr const double (&kTopJointSpeedDeg)[kNumJoints] = kRvM1JointSpeedDegS;
 /// Positions the unit holds.
 constexpr int kPositions = 629;
 /// Nesting of GS and RC (FORTRONIQ assumes 9 levels; no source gives a number).
@@ -70,34 +69,45 @@ double unit_speed_fraction(int speed) {
   return (std::clamp(speed, 0, 9) + 1) / 10.0;
 }
 
-double unit_joint_move_time(const Joints& a, const Joints& b, int speed) {
+double unit_joint_move_time(const Joints& a, const Joints& b, int speed, const Joints* top_speed) {
   double t = 0;
-  for (int j = 0; j < kNumJoints; ++j)
-    t = std::max(
-        t, std::abs(b[j] - a[j]) / (deg_to_rad(kTopJointSpeedDeg[j]) * unit_speed_fraction(speed)));
+  for (size_t j = 0; j < a.size(); ++j) {
+    const double top = top_speed ? (*top_speed)[j] : deg_to_rad(kTopJointSpeedDeg[j]);
+    t = std::max(t, std::abs(b[j] - a[j]) / (top * unit_speed_fraction(speed)));
+  }
   return t;
 }
 
-double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed) {
-  return std::max(unit_joint_move_time(a, b, speed),
+double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed,
+                               const Joints* top_speed) {
+  return std::max(unit_joint_move_time(a, b, speed, top_speed),
                   path_m / (kUnitTopPathSpeed * unit_speed_fraction(speed)));
 }
 
-double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed) {
+double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed,
+                         const Joints* top_speed) {
   return to.motion == Motion::Straight
-             ? unit_straight_move_time(from.q, to.q, (to.pose.p_WT - from.pose.p_WT).norm(), speed)
-             : unit_joint_move_time(from.q, to.q, speed);
+             ? unit_straight_move_time(from.q, to.q, (to.pose.p_WT - from.pose.p_WT).norm(), speed,
+                                       top_speed)
+             : unit_joint_move_time(from.q, to.q, speed, top_speed);
 }
 
 double unit_event_time(const GripperEvent& event, double grip_dwell) {
   return (event.action == GripperAction::Close ? event.grip.start_time : kOpenTime) + grip_dwell;
 }
 
+const Joints* program_top_speed(const Program& program) {
+  return program.joint_speed.size() == program.joint_prismatic.size() &&
+                 !program.joint_prismatic.empty()
+             ? &program.joint_speed
+             : nullptr;
+}
+
 double unit_program_duration(const Program& program, int speed, double grip_dwell) {
   double t = 0;
   const auto& w = program.waypoints;
   for (size_t i = 1; i < w.size(); ++i)
-    t += unit_segment_time(w[i - 1], w[i], speed);
+    t += unit_segment_time(w[i - 1], w[i], speed, program_top_speed(program));
   for (const GripperEvent& e : program.events)
     t += unit_event_time(e, grip_dwell);
   return t;

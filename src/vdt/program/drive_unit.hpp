@@ -28,14 +28,18 @@ double unit_speed_fraction(int speed);
 inline constexpr double kUnitTopPathSpeed = 1.0;
 
 /// Time [s] the unit takes for a joint-interpolated move between a and b at SP `speed`.
-double unit_joint_move_time(const Joints& a, const Joints& b, int speed);
+/// `top_speed` [rad/s or m/s per joint]: any arm's (RobotModel::joint_speed);
+/// null for the RV-M1's.
+double unit_joint_move_time(const Joints& a, const Joints& b, int speed,
+                            const Joints* top_speed = nullptr);
 
 /// Time [s] for a straight move: the longer of the joint time and the path
 /// length / path speed.
-double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed);
+double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed,
+                               const Joints* top_speed = nullptr);
 
-/// Time GO takes [s] (FORTRONIQ's assumption: 0.4 s).
-inline constexpr double kUnitOpenTime = 0.4;
+/// Time GO takes [s] (FORTRONIQ's assumption: 0.4 s; robot/robot_model.hpp).
+inline constexpr double kUnitOpenTime = kRvM1GoTime;
 /// Time GC takes until GP sets another [s] (FORTRONIQ's GP 10, 6, 3 at power-on: 0.3 s).
 inline constexpr double kUnitCloseTime = 0.3;
 
@@ -44,7 +48,12 @@ inline constexpr double kUnitCloseTime = 0.3;
 /// unit_straight_move_time along the TCP's path): the one clock of the
 /// program's moves that unit_program_duration, the window's timeline and the
 /// physical run count.
-double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed);
+double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed,
+                         const Joints* top_speed = nullptr);
+
+/// The top speeds a program's moves are timed at: its arm's
+/// (Program::joint_speed), or null for the RV-M1's.
+const Joints* program_top_speed(const Program& program);
 
 /// Time [s] a gripper event takes on the unit (closing: its GP's starting
 /// time, 0.3 s at GP 10, 6, 3; opening 0.4 s) with the `grip_dwell` [s] (the

@@ -13,6 +13,7 @@
 #include "vdt/program/movemaster.hpp"
 #include "vdt/program/program_json.hpp"
 #include "vdt/program/refine.hpp"
+#include "vdt/program/trajectory_export.hpp"
 
 namespace vdt {
 
@@ -451,14 +452,37 @@ ExportResult export_json(const Program& p) {
   return r;
 }
 
+// Any arm other than the RV-M1: its joint trajectory or URScript.
+ExportResult export_any_arm(const Program& program, const RobotModel& model,
+                            const ExportOptions& options) {
+  ExportResult r;
+  switch (options.format) {
+    case ExportFormat::Movemaster:
+      throw InputError({"", 0, "format"}, "MOVEMASTER is the RV-M1's language; " + model.name +
+                                              " exports csv, json or urscript");
+    case ExportFormat::Csv:
+      r.text = export_joint_csv(program, model, options.speed);
+      break;
+    case ExportFormat::Json:
+      r.text = export_joint_json(program, model, options.speed);
+      break;
+    case ExportFormat::Urscript:
+      r.text = export_urscript(program, model);
+      break;
+  }
+  return r;
+}
+
 }  // namespace
 
 ExportResult export_program(const Program& program, const RobotModel& model,
                             const ExportOptions& options) {
-  assert(std::abs(model.dims.tool_length - program.tool_length) < 1e-9 &&
-         "export_program: the model must carry the program's tool length");
   if (options.speed < 0 || options.speed > 9)
     throw InputError({"", 0, "speed"}, "speed " + std::to_string(options.speed) + " outside 0..9");
+  if (!model.closed_form())
+    return export_any_arm(program, model, options);
+  assert(std::abs(model.dims.tool_length - program.tool_length) < 1e-9 &&
+         "export_program: the model must carry the program's tool length");
   switch (options.format) {
     case ExportFormat::Movemaster:
       return export_movemaster(program, model, options);
@@ -466,6 +490,9 @@ ExportResult export_program(const Program& program, const RobotModel& model,
       return export_csv(program);
     case ExportFormat::Json:
       return export_json(program);
+    case ExportFormat::Urscript:
+      throw InputError({"", 0, "format"},
+                       "URScript is for Universal Robots arms; export the RV-M1 as movemaster");
   }
   return {};
 }
@@ -477,8 +504,10 @@ ExportFormat parse_export_format(const std::string& name, const std::string& fie
     return ExportFormat::Csv;
   if (name == "json")
     return ExportFormat::Json;
+  if (name == "urscript")
+    return ExportFormat::Urscript;
   throw InputError({"", 0, field},
-                   "unknown format \"" + name + "\", expected movemaster, csv or json");
+                   "unknown format \"" + name + "\", expected movemaster, csv, json or urscript");
 }
 
 }  // namespace vdt

@@ -22,6 +22,7 @@ enum class ExportFormat {
   Movemaster,  ///< drive-unit commands: NT, TL, SP, OG, PD ..., MO / MS ..., GC / GO + TI
   Csv,         ///< one row per waypoint
   Json,        ///< "vdt-export": waypoints and events in mm / deg
+  Urscript,    ///< any 6-axis arm: movej / movel (program/trajectory_export.hpp)
 };
 
 /// An edit made to the program after it was taught (in the window), listed

@@ -17,9 +17,7 @@ class Recorder : public ArmDriver {
  public:
   Recorder(const ImportOptions& options) : options_(options) {
     model_ = load_robot_model(options.robot, options.tool_length);
-    program_.robot_name = model_.name;
-    program_.robot_hash = model_.content_hash;
-    program_.tool_length = model_.dims.tool_length;
+    set_program_robot(program_, model_);
     program_.scene = options.scene;
     program_.source = options.source;
   }

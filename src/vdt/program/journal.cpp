@@ -21,7 +21,7 @@ namespace {
 
 constexpr const char* kFormat = "vdt-journal";
 // Version 3 (issue 24): close events carry GP's force, as in the program file.
-constexpr int kVersion = 3;
+constexpr int kVersion = 4;
 // Permissions of a new journal (before the umask).
 constexpr mode_t kFileMode = 0644;
 // Longest journal line read back [bytes]: the header embeds the scene, which
@@ -82,6 +82,13 @@ void JournalWriter::open(const std::string& path, const Program& header) {
   internal::append_json_string(line_, header.robot_hash);
   line_.append(",\"tool_length\":");
   internal::append_number(line_, m_to_mm(header.tool_length), internal::kLengthDecimals);
+  if (!header.robot_urdf.empty()) {
+    line_.append(",\"urdf\":");
+    internal::append_json_string(line_, header.robot_urdf);
+    line_.append(",\"tool_link\":");
+    internal::append_json_string(line_, header.tool_link);
+  }
+  prismatic_ = header.joint_prismatic;
   line_.append("},\"source\":");
   internal::append_json_string(line_, header.source);
   line_.append(",\"scene\":");
@@ -94,7 +101,7 @@ void JournalWriter::append_waypoint(const Waypoint& waypoint) {
   assert(is_open());
   line_.clear();
   line_.append("{\"waypoint\":");
-  internal::append_waypoint_json(line_, waypoint);
+  internal::append_waypoint_json(line_, waypoint, prismatic_);
   line_.append("}\n");
   write_line();
 }
@@ -158,10 +165,7 @@ void read_body_line(const Json& j, const InputLocation& where, const RobotModel&
     throw InputError(where, "expected {\"waypoint\": {...}} or {\"event\": {...}}");
   if (j.contains("waypoint")) {
     Waypoint w = internal::parse_waypoint(j["waypoint"], r.at("waypoint"));
-    // Version 1 turned J1 the other way.
-    if (version == 1)
-      internal::convert_v1_joints(w.q);
-    internal::check_waypoint_tcp(w, model, r.at("waypoint"));
+    internal::finish_waypoint(w, version, model, r.at("waypoint"));
     if (!p.waypoints.empty() && w.t < p.waypoints.back().t)
       throw InputError(r.at("waypoint.t"), "time " + std::to_string(w.t) +
                                                " s is before the previous waypoint's " +
@@ -207,9 +211,13 @@ JournalRecovery recover_journal(const std::string& path) {
     if (got == LineRead::TooLong)
       throw InputError(where, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
     const Json j = parse_json(line, where);
-    if (line_no == 1)
+    if (line_no == 1) {
       model = read_header_line(j, where, out.program, version);
-    else
+      if (!model.closed_form()) {
+        out.program.joint_prismatic = model.joint_prismatic;
+        out.program.joint_speed = model.joint_speed;
+      }
+    } else
       read_body_line(j, where, model, version, out);
   }
   if (in.bad())

@@ -53,6 +53,7 @@ class JournalWriter {
   int fd_ = -1;
   std::string path_;
   std::string line_;  ///< the line being assembled, reused
+  std::vector<bool> prismatic_;  ///< per joint: prismatic, written in mm (the header's)
   bool remove_when_done_ = false;
 };
 

@@ -20,8 +20,8 @@ enum class Motion {
 /// One recorded robot configuration.
 struct Waypoint {
   double t = 0;                   ///< time since the start of teaching [s]
-  Joints q{};                     ///< joint angles J1..J5 [rad]
-  Pose5 pose;                     ///< tool pose of q (TCP [m], pitch, roll [rad]), kept for export
+  Joints q{};                     ///< joints Q1..QN [rad, or m for a prismatic joint]
+  Pose5 pose;                     ///< tool pose of q (TCP [m], orientation, pitch, roll [rad]), kept for export
   double opening = 0;             ///< gripper opening [m]
   std::string held;               ///< name of the object held at this point; empty when none
   Motion motion = Motion::Joint;  ///< how the arm arrives here from the previous waypoint
@@ -66,10 +66,21 @@ struct Program {
   std::string robot_name;  ///< robot description name, e.g. "rv-m1"
   std::string robot_hash;  ///< content hash of the robot description file
   double tool_length = 0;  ///< flange to TCP [m]
+  std::string robot_urdf;  ///< any arm: its URDF (absolute path); empty for a bundled description
+  std::string tool_link;   ///< any arm: the tool link named ("" for the URDF's default)
+  std::vector<bool> joint_prismatic;  ///< per joint: prismatic (mm in files); empty: all revolute
+  Joints joint_speed{};  ///< any arm: each joint's top speed [rad/s or m/s] (from its description)
   nlohmann::json scene;    ///< the scene, embedded in the scene file's own format (mm, deg)
   std::string source;      ///< what produced it, e.g. "vdt teach --input trace.jsonl"
   std::vector<Waypoint> waypoints;
   std::vector<GripperEvent> events;
 };
+
+/// Sets a program's robot header (name, hash, tool length, and for any arm
+/// its URDF, tool link and joint kinds) from the robot it is taught on.
+void set_program_robot(Program& program, const RobotModel& robot);
+
+/// Copies a program's robot header (set_program_robot's fields) to `to`.
+void copy_program_robot(const Program& from, Program& to);
 
 }  // namespace vdt

@@ -59,6 +59,10 @@ nlohmann::ordered_json program_to_json(const Program& p) {
   j["robot"] = {{"name", p.robot_name},
                 {"hash", p.robot_hash},
                 {"tool_length", round_decimals(m_to_mm(p.tool_length), internal::kLengthDecimals)}};
+  if (!p.robot_urdf.empty()) {
+    j["robot"]["urdf"] = p.robot_urdf;
+    j["robot"]["tool_link"] = p.tool_link;
+  }
   j["source"] = p.source;
   j["scene"] = to_ordered(p.scene);
   // Waypoints and events: the same text the journal writes, parsed back so the
@@ -67,7 +71,7 @@ nlohmann::ordered_json program_to_json(const Program& p) {
   std::string buf;
   for (const Waypoint& w : p.waypoints) {
     buf.clear();
-    internal::append_waypoint_json(buf, w);
+    internal::append_waypoint_json(buf, w, p.joint_prismatic);
     waypoints.push_back(ordered_json::parse(buf));
   }
   j["waypoints"] = std::move(waypoints);
@@ -125,6 +129,10 @@ Program program_from_document(const Json& json, const std::string& file_name,
   Program p;
   const int version = read_program_header(r, p);
   const RobotModel model = internal::load_program_robot(p, {file_name});
+  if (!model.closed_form()) {
+    p.joint_prismatic = model.joint_prismatic;
+    p.joint_speed = model.joint_speed;
+  }
   const Json& waypoints = array_field(r, "waypoints");
   const Json& events = array_field(r, "events");
   if (streamed && streamed->error)
@@ -144,10 +152,8 @@ Program program_from_document(const Json& json, const std::string& file_name,
   for (size_t i = 0; i < p.waypoints.size(); ++i) {
     const int line =
         streamed && i < streamed->waypoint_lines.size() ? streamed->waypoint_lines[i] : 0;
-    if (version == 1)
-      internal::convert_v1_joints(p.waypoints[i].q);
-    internal::check_waypoint_tcp(p.waypoints[i], model,
-                                 element_location({file_name, line}, "waypoints", i));
+    internal::finish_waypoint(p.waypoints[i], version, model,
+                              element_location({file_name, line}, "waypoints", i));
   }
   r.finish();
   check_sequence(p, file_name);
@@ -155,6 +161,34 @@ Program program_from_document(const Json& json, const std::string& file_name,
 }
 
 }  // namespace
+
+void set_program_robot(Program& program, const RobotModel& robot) {
+  program.robot_name = robot.name;
+  program.robot_hash = robot.content_hash;
+  program.joint_prismatic = robot.joint_prismatic;
+  program.joint_speed = robot.joint_speed;
+  if (robot.closed_form()) {
+    program.joint_prismatic.clear();
+    program.tool_length = robot.dims.tool_length;
+    program.robot_urdf.clear();
+    program.tool_link.clear();
+    return;
+  }
+  // Any arm: T's distance from the tool link stands for the tool length.
+  program.tool_length = robot.X_FT().translation().norm();
+  program.robot_urdf = robot.source_path;
+  program.tool_link = robot.components[robot.hand_index].name;
+}
+
+void copy_program_robot(const Program& from, Program& to) {
+  to.robot_name = from.robot_name;
+  to.robot_hash = from.robot_hash;
+  to.tool_length = from.tool_length;
+  to.robot_urdf = from.robot_urdf;
+  to.tool_link = from.tool_link;
+  to.joint_prismatic = from.joint_prismatic;
+  to.joint_speed = from.joint_speed;
+}
 
 Program program_from_json(const nlohmann::json& json, const std::string& file_name) {
   return program_from_document(json, file_name, nullptr);
@@ -165,9 +199,7 @@ void save_program(const std::string& path, const Program& program) {
   // line, so no document of the whole program is ever held. The bytes are
   // layout_document(program_to_json(program))'s (the golden tests hold them).
   Program header_only;
-  header_only.robot_name = program.robot_name;
-  header_only.robot_hash = program.robot_hash;
-  header_only.tool_length = program.tool_length;
+  copy_program_robot(program, header_only);
   header_only.scene = program.scene;
   header_only.source = program.source;
   nlohmann::ordered_json header = program_to_json(header_only);
@@ -194,7 +226,8 @@ void save_program(const std::string& path, const Program& program) {
       out.write("  ]");
   };
   array("waypoints", program.waypoints.size(),
-        [&](std::string& o, size_t i) { internal::append_waypoint_json(o, program.waypoints[i]); });
+        [&](std::string& o, size_t i) { internal::append_waypoint_json(o, program.waypoints[i], program.joint_prismatic);
+        });
   array("events", program.events.size(),
         [&](std::string& o, size_t i) { internal::append_event_json(o, program.events[i]); });
   out.write("\n}\n");

@@ -20,7 +20,10 @@ namespace vdt {
 /// file is read by negating each waypoint's J1 (the poses are unchanged).
 /// Version 3 (issue 24) records GP's force on each close event ("grip"); a
 /// close of an older file has the unit's power-on GP 10, 6, 3.
-inline constexpr int kProgramFormatVersion = 3;
+/// Version 4 (issue 26) writes every joint of any arm (mm for a prismatic
+/// one) and each tcp's "quaternion" [w, x, y, z]; an older file's is
+/// computed from its joints, and robot "urdf" names any arm's description.
+inline constexpr int kProgramFormatVersion = 4;
 
 /// The program as a vdt-program JSON document (mm, deg, s). Numbers are
 /// rounded to fixed decimals (time 1e-9 s, lengths 1e-9 mm, angles 1e-12 deg).

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "vdt/core/units.hpp"
+#include "vdt/robot/arm_model.hpp"
 
 namespace vdt::internal {
 
@@ -90,20 +91,32 @@ void append_json_string(std::string& out, std::string_view text) {
   out.push_back('"');
 }
 
-void append_waypoint_json(std::string& out, const Waypoint& w) {
+void append_waypoint_json(std::string& out, const Waypoint& w, const std::vector<bool>& prismatic) {
   out.append("{\"t\":");
   append_number(out, w.t, kTimeDecimals);
   out.append(",\"joints\":[");
-  for (int j = 0; j < kNumJoints; ++j) {
+  for (size_t j = 0; j < w.q.size(); ++j) {
     if (j)
       out.push_back(',');
-    append_number(out, rad_to_deg(w.q[j]), kAngleDecimals);
+    if (j < prismatic.size() && prismatic[j])
+      append_number(out, m_to_mm(w.q[j]), kLengthDecimals);
+    else
+      append_number(out, rad_to_deg(w.q[j]), kAngleDecimals);
   }
   out.append("],\"tcp\":{\"position\":[");
   for (int k = 0; k < 3; ++k) {
     if (k)
       out.push_back(',');
     append_number(out, m_to_mm(w.pose.p_WT[k]), kLengthDecimals);
+  }
+  out.append("],\"quaternion\":[");
+  const Quaterniond& u = w.pose.quaternion;
+  const double sign = u.w() < 0 ? -1 : 1;  // one of q and -q: w >= 0
+  const double wxyz[4] = {sign * u.w(), sign * u.x(), sign * u.y(), sign * u.z()};
+  for (int k = 0; k < 4; ++k) {
+    if (k)
+      out.push_back(',');
+    append_number(out, wxyz[k], kQuaternionDecimals);
   }
   out.append("],\"pitch\":");
   append_number(out, rad_to_deg(w.pose.pitch), kAngleDecimals);
@@ -163,11 +176,25 @@ Waypoint parse_waypoint(const Json& value, const InputLocation& where) {
   const JsonReader r(value, where);
   Waypoint w;
   w.t = r.number("t");
-  const auto joints = r.numbers("joints", kNumJoints);
-  for (int j = 0; j < kNumJoints; ++j)
-    w.q[j] = deg_to_rad(joints[j]);
+  // As written (deg, or mm for a prismatic joint): finish_waypoint converts
+  // them once the robot is known.
+  const Json& joints = r.raw("joints");
+  if (!joints.is_array() || joints.empty() || joints.size() > size_t(kMaxArmJoints))
+    r.fail("joints", "expected 1 to " + std::to_string(kMaxArmJoints) + " joint values, got " +
+                         describe_json(joints));
+  const auto values = r.numbers("joints", joints.size());
+  w.q = Joints(static_cast<int>(values.size()));
+  std::copy(values.begin(), values.end(), w.q.begin());
   const JsonReader tcp = r.object("tcp");
   w.pose.p_WT = tcp.vec3("position") / kMmPerM;
+  w.pose.quaternion.coeffs().setConstant(std::nan(""));  // absent: from the joints (finish_waypoint)
+  if (tcp.has("quaternion")) {
+    const auto u = tcp.numbers("quaternion", 4);
+    const Quaterniond read(u[0], u[1], u[2], u[3]);
+    if (std::abs(read.norm() - 1) > kQuaternionNormTolerance)
+      tcp.fail("quaternion", "not a unit quaternion (norm " + std::to_string(read.norm()) + ")");
+    w.pose.quaternion = read.normalized();
+  }
   w.pose.pitch = deg_to_rad(tcp.number("pitch"));
   w.pose.roll = deg_to_rad(tcp.number("roll"));
   tcp.finish();
@@ -200,10 +227,33 @@ GripperEvent parse_event(const Json& value, const InputLocation& where) {
   return e;
 }
 
+void finish_waypoint(Waypoint& w, int version, const RobotModel& model,
+                     const InputLocation& where) {
+  if (static_cast<int>(w.q.size()) != model.dof()) {
+    InputLocation at = where;
+    at.field = (where.field.empty() ? "" : where.field + ".") + "joints";
+    throw InputError(at, std::to_string(w.q.size()) + " joint values, but " + model.name +
+                             " has " + std::to_string(model.dof()));
+  }
+  for (int j = 0; j < model.dof(); ++j)
+    w.q[j] = model.joint_prismatic[j] ? mm_to_m(w.q[j]) : deg_to_rad(w.q[j]);
+  if (version == 1)
+    convert_v1_joints(w.q);
+  // Before version 4 no quaternion was written: it is the joints' (converted on read).
+  if (std::isnan(w.pose.quaternion.w()))
+    w.pose.quaternion = tool_pose5(model, w.q).quaternion;
+  check_waypoint_tcp(w, model, where);
+}
+
 void check_waypoint_tcp(const Waypoint& w, const RobotModel& model, const InputLocation& where) {
   const Pose5 fk = tool_pose5(model, w.q);
   InputLocation at = where;
   const std::string base = where.field.empty() ? "" : where.field + ".";
+  if (!(fk.quaternion.angularDistance(w.pose.quaternion) <= kTcpAngleTolerance)) {
+    at.field = base + "tcp.quaternion";
+    throw InputError(at, "differs by " + format_deg(fk.quaternion.angularDistance(w.pose.quaternion)) +
+                             " deg from the forward kinematics of its joints");
+  }
   // Position: within kTcpTolerance of the FK of the joints.
   const double dist = (fk.p_WT - w.pose.p_WT).norm();
   if (!(dist <= kTcpTolerance)) {
@@ -282,6 +332,9 @@ void parse_robot_header(const JsonReader& header, Program& program) {
     robot.fail("name", "empty robot name");
   program.robot_hash = robot.string("hash");
   program.tool_length = mm_to_m(robot.positive("tool_length"));
+  // Any arm (version 4): its URDF by absolute path, and its tool link.
+  program.robot_urdf = robot.string_or("urdf", "");
+  program.tool_link = robot.string_or("tool_link", "");
   robot.finish();
 }
 
@@ -294,6 +347,8 @@ void parse_scene(const JsonReader& header, Program& program) {
 
 RobotModel load_program_robot(const Program& program, const InputLocation& where) {
   try {
+    if (!program.robot_urdf.empty())
+      return load_arm_model(program.robot_urdf, UrdfOptions{program.tool_link, {}});
     return load_bundled_robot_model(program.robot_name, program.tool_length);
   } catch (const InputError& e) {
     InputLocation at = where;

@@ -20,8 +20,13 @@ inline constexpr int kAngleDecimals = 12;  ///< degrees: 1.7e-14 rad
 
 /// Largest allowed distance between a waypoint's tcp and the FK of its joints [m].
 inline constexpr double kTcpTolerance = 1e-5;
-/// Largest allowed difference of its pitch / roll from J2+J3+J4 / J5 [rad].
+/// Largest allowed difference of its pitch / roll from J2+J3+J4 / J5, and of
+/// its orientation from the joints' [rad].
 inline constexpr double kTcpAngleTolerance = 1e-6;
+/// Decimals of a quaternion's components: 1e-12.
+inline constexpr int kQuaternionDecimals = 12;
+/// How far from 1 a quaternion's norm may be as read (its 12 decimals give 1e-12).
+inline constexpr double kQuaternionNormTolerance = 1e-6;
 
 /// Converts joints read from a version-1 program or journal, whose J1 turned
 /// counter-clockwise seen from above, to today's sense (J1 negated; the
@@ -37,7 +42,9 @@ void append_number(std::string& out, double value, int decimals);
 void append_json_string(std::string& out, std::string_view text);
 
 /// Appends a waypoint / an event as one compact JSON object (mm, deg, s).
-void append_waypoint_json(std::string& out, const Waypoint& waypoint);
+/// `prismatic` says per joint which are written in mm (Program::joint_prismatic).
+void append_waypoint_json(std::string& out, const Waypoint& waypoint,
+                          const std::vector<bool>& prismatic = {});
 void append_event_json(std::string& out, const GripperEvent& event);
 
 /// Reads a waypoint / an event object strictly; `where` names the object.
@@ -47,6 +54,13 @@ GripperEvent parse_event(const Json& value, const InputLocation& where);
 /// Reads a close event's "grip" object {start, retain: levels 0..15, time: 0..9.9 s}.
 GripForce parse_grip_force(const JsonReader& grip);
 
+/// Completes a waypoint as parse_waypoint read it from a file of `version`
+/// once the robot is known: its joint count checked, its joints converted
+/// from degrees (millimetres for a prismatic joint) and from version 1's J1,
+/// the quaternion of an older file computed from the joints, and its tcp
+/// checked (check_waypoint_tcp). Throws InputError at `where`.
+void finish_waypoint(Waypoint& waypoint, int version, const RobotModel& model,
+                     const InputLocation& where);
 /// Throws at `where` when the waypoint's tcp disagrees with the FK of its joints.
 void check_waypoint_tcp(const Waypoint& waypoint, const RobotModel& model,
                         const InputLocation& where);

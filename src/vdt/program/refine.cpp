@@ -180,9 +180,7 @@ RefineResult refine_program(const Program& program, const RefineOptions& options
 
   // The refined program, with events remapped to the kept waypoints.
   Program& out = result.program;
-  out.robot_name = program.robot_name;
-  out.robot_hash = program.robot_hash;
-  out.tool_length = program.tool_length;
+  copy_program_robot(program, out);
   out.scene = program.scene;
   out.source = program.source;
   std::vector<int> new_index(n, -1);
@@ -206,7 +204,7 @@ ShortcutCheck joint_range_check(const RobotModel& model) {
     // Joint interpolation stays in the box spanned by its ends.
     for (const int k : {from, to}) {
       const Joints& q = program.waypoints[k].q;
-      for (int j = 0; j < kNumJoints; ++j)
+      for (size_t j = 0; j < q.size(); ++j)
         if (q[j] < lower[j] || q[j] > upper[j])
           return false;
     }

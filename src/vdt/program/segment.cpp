@@ -31,10 +31,18 @@ IkResult MotionSegment::at(double s) const {
     return out;
   }
   // Joints linear in s: the joint move, and the straight line's IK seed.
-  for (int j = 0; j < kNumJoints; ++j)
+  out.q = q0_;
+  for (size_t j = 0; j < q0_.size(); ++j)
     out.q[j] = q0_[j] + s * (q1_[j] - q0_[j]);
   if (motion_ != Motion::Straight)
     return out;
+  if (!robot_->closed_form()) {
+    // Any arm: the TCP on the line, its orientation by slerp, the joints the
+    // numeric IK's nearest to the interpolated ones.
+    const Vector3d p = pose0_.p_WT + s * (pose1_.p_WT - pose0_.p_WT);
+    const Quaterniond r = pose0_.quaternion.slerp(s, pose1_.quaternion);
+    return solve_ik(*robot_, make_pose(p, r.toRotationMatrix()), out.q);
+  }
   return solve_ik(*robot_, line_pose(s), out.q);
 }
 

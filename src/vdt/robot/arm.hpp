@@ -12,11 +12,9 @@
 #include <vector>
 
 #include "vdt/core/pose.hpp"
+#include "vdt/robot/joints.hpp"
 
 namespace vdt {
-
-/// Most movable joints on an arm's chain (the 1 to 12).
-inline constexpr int kMaxArmJoints = 12;
 
 /// One shape of a link, in the link frame L (URDF <collision> or <visual>).
 struct LinkShape {

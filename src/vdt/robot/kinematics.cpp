@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "vdt/core/units.hpp"
+#include "vdt/robot/arm_kinematics.hpp"
+#include "vdt/robot/arm_model.hpp"
 
 namespace vdt {
 
@@ -118,6 +120,8 @@ double IkResult::excess() const {
     case IkFailure::OutOfReach:
     case IkFailure::JointLimit:
       return value > limit_high ? value - limit_high : limit_low - value;
+    case IkFailure::NoSolution:
+      return value;
     case IkFailure::NotArmPlane:
       return value;
     case IkFailure::None:
@@ -146,6 +150,12 @@ std::string IkResult::message(const RobotModel& model) const {
                     model.joint_names[joint].c_str(), rad_to_deg(value), rad_to_deg(limit_low),
                     rad_to_deg(limit_high));
       return buf;
+    case IkFailure::NoSolution:
+      std::snprintf(buf, sizeof buf,
+                    "no solution within the joint limits: the nearest found is %.3f mm and "
+                    "%.3f deg from the target",
+                    m_to_mm(value), rad_to_deg(limit_low));
+      return buf;
     case IkFailure::NotArmPlane:
       std::snprintf(buf, sizeof buf,
                     "not a 5-DOF pose: %.3g off the arm plane (project it with project_to_5dof)",
@@ -167,7 +177,46 @@ Matrix3d tool_rotation(double j1, double pitch, double roll) {
   return R;
 }
 
+namespace {
+
+// T in W for any chain: the components from the hand up to the root.
+Isometry3d chain_tool_pose(const RobotModel& model, const Joints& q) {
+  Isometry3d X = model.X_FT();
+  for (int k = model.hand_index; k >= 0; k = model.components[k].parent) {
+    const Component& c = model.components[k];
+    Isometry3d X_PL = c.X_PL0;
+    if (c.joint == JointType::Revolute)
+      X_PL.rotate(Eigen::AngleAxisd(q[c.joint_index], c.axis));
+    else if (c.joint == JointType::Prismatic)
+      X_PL.translate(q[c.joint_index] * c.axis);
+    X = X_PL * X;
+  }
+  return X;
+}
+
+// Numeric IK of any chain (robot/arm_kinematics.hpp) for T at X_WT.
+IkResult numeric_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints& current) {
+  ArmJoints seed(model.dof());
+  for (int j = 0; j < model.dof(); ++j)
+    seed[j] = current.size() == size_t(model.dof()) ? current[j] : model.home[j];
+  const ArmIkResult r = arm_solve_ik(*model.arm, tool_link_pose(model, X_WT), seed);
+  IkResult res;
+  res.q = model.zero_joints();
+  for (int j = 0; j < model.dof(); ++j)
+    res.q[j] = r.q[j];
+  if (!r.ok()) {
+    res.failure = IkFailure::NoSolution;
+    res.value = r.position_error;
+    res.limit_low = r.rotation_error;
+  }
+  return res;
+}
+
+}  // namespace
+
 Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
+  if (!model.closed_form())
+    return chain_tool_pose(model, q);
   const ArmDimensions& d = model.dims;
   // Wrist centre and TCP in the arm's vertical plane.
   const double a2 = q[1], a3 = q[1] + q[2], pitch = q[1] + q[2] + q[3];
@@ -181,7 +230,16 @@ Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
 
 Pose5 tool_pose5(const RobotModel& model, const Joints& q) {
   Pose5 pose;
-  pose.p_WT = tool_pose(model, q).translation();
+  const Isometry3d X_WT = tool_pose(model, q);
+  pose.p_WT = X_WT.translation();
+  pose.quaternion = Quaterniond(X_WT.linear());
+  if (!model.closed_form()) {
+    // R = Rz(azimuth) Ry(-pitch) Rx(roll): pitch from the approach's height, roll from the last row.
+    const Matrix3d& R = X_WT.linear();
+    pose.pitch = std::asin(std::clamp(R(2, 0), -1.0, 1.0));
+    pose.roll = std::atan2(R(2, 1), R(2, 2));
+    return pose;
+  }
   pose.pitch = wrap_angle(q[1] + q[2] + q[3]);
   pose.roll = wrap_angle(q[4]);
   return pose;
@@ -213,6 +271,14 @@ void forward_kinematics(const RobotModel& model, const Joints& q,
 }
 
 IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& current) {
+  if (!model.closed_form()) {
+    // The drive unit's pose for any arm: approach in the vertical plane through the TCP.
+    const Vector3d& t = target.p_WT;
+    const double azimuth = std::hypot(t.x(), t.y()) > kOnAxis ? std::atan2(t.y(), t.x()) : 0.0;
+    return numeric_ik(model, make_pose(t, tool_rotation(j1_for_azimuth(azimuth), target.pitch,
+                                                         target.roll)),
+                      current);
+  }
   const Vector3d& p = target.p_WT;
   const double rho = std::hypot(p.x(), p.y());
   // Facing the target's azimuth (r_T = rho), or reaching over the base (r_T = -rho);
@@ -233,6 +299,8 @@ IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& cu
 }
 
 IkResult solve_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints& current) {
+  if (!model.closed_form())
+    return numeric_ik(model, X_WT, current);
   const Matrix3d& R = X_WT.linear();
   const Vector3d p = X_WT.translation();
   const Vector3d approach = R.col(0);

@@ -16,6 +16,9 @@ struct Pose5 {
   Vector3d p_WT = Vector3d::Zero();  ///< tool centre point in W [m]
   double pitch = 0;                  ///< approach axis above horizontal, J2 + J3 + J4 [rad]
   double roll = 0;                   ///< rotation about the approach axis, J5 [rad]
+  /// The full orientation of T in W (tool_pose5 fills it; the closed-form IK
+  /// of a Pose5 target reads only pitch and roll).
+  Quaterniond quaternion = Quaterniond::Identity();
 };
 
 /// World poses of every component, indexed like RobotModel::components.
@@ -37,7 +40,8 @@ void forward_kinematics(const RobotModel& model, const Joints& q, double opening
 void forward_kinematics(const RobotModel& model, const Joints& q,
                         const std::array<double, 2>& finger_travel, RobotFrames& frames);
 
-/// Pose of the tool centre point T in W, closed form.
+/// Pose of the tool centre point T in W: closed form for the RV-M1, along the
+/// chain for any other arm.
 Isometry3d tool_pose(const RobotModel& model, const Joints& q);
 
 /// The arm's azimuth [rad] (direction of its vertical plane, from +X
@@ -64,6 +68,7 @@ enum class IkFailure {
   OutOfReach,   ///< the wrist centre is too far from (or too close to) the shoulder
   JointLimit,   ///< a joint of the only elbow-up solution lies outside its range
   NotArmPlane,  ///< (6-DOF input) the pose is not one a 5-axis arm can take
+  NoSolution,   ///< (numeric IK, any arm) no seed converged within the joint limits
 };
 
 /// Result of an inverse-kinematics query. On failure `q` holds the computed
@@ -73,8 +78,10 @@ struct IkResult {
   IkFailure failure = IkFailure::None;
   Joints q{};
   int joint = -1;         ///< JointLimit: 0..4 for J1..J5
-  double value = 0;       ///< JointLimit: the joint's value [rad]; OutOfReach: wrist distance [m]
-  double limit_low = 0;   ///< JointLimit: the range [rad]; OutOfReach: min reach [m]
+  double value = 0;       ///< JointLimit: the joint's value [rad]; OutOfReach: wrist distance [m];
+                          ///< NoSolution: the nearest configuration's position error [m]
+  double limit_low = 0;   ///< JointLimit: the range [rad]; OutOfReach: min reach [m];
+                          ///< NoSolution: its rotation error [rad]
   double limit_high = 0;  ///< JointLimit: the range [rad]; OutOfReach: max reach [m]
 
   bool ok() const { return failure == IkFailure::None; }
@@ -93,6 +100,10 @@ struct IkResult {
 /// solution is returned.
 IkResult solve_ik(const RobotModel& model, const Pose5& target, const Joints& current);
 
+/// Any arm other than the RV-M1 (RobotModel::closed_form() false) is solved
+/// numerically for the full pose (robot/arm_kinematics.hpp), the solution
+/// nearest `current` within the limits, NoSolution when none is found; a
+/// Pose5 target then means the approach in the vertical plane through the TCP.
 /// Inverse kinematics for a full tool pose that a 5-axis arm can take (e.g.
 /// the output of project_to_5dof): the arm's azimuth is read from the approach
 /// axis, or from the position when the approach is vertical, or kept from

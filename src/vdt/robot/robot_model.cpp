@@ -8,13 +8,22 @@
 #include "vdt/core/hash.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/robot/arm_model.hpp"
 
 namespace vdt {
 
 Vector3d Geometry::half_extents() const {
-  if (shape == Shape::Box)
-    return 0.5 * size;
-  return {radius, radius, 0.5 * length};
+  switch (shape) {
+    case Shape::Box:
+      return 0.5 * size;
+    case Shape::Cylinder:
+      return {radius, radius, 0.5 * length};
+    case Shape::Sphere:
+      return {radius, radius, radius};
+    case Shape::Mesh:
+      break;
+  }
+  return Vector3d::Zero();
 }
 
 int RobotModel::find(const std::string& component_name) const {
@@ -25,11 +34,13 @@ int RobotModel::find(const std::string& component_name) const {
 }
 
 Isometry3d RobotModel::X_FT() const {
+  if (!closed_form())
+    return X_FT_numeric;
   return make_pose(Vector3d(dims.tool_length, 0, 0));
 }
 
 bool RobotModel::within_limits(const Joints& q, double slack) const {
-  for (int j = 0; j < kNumJoints; ++j)
+  for (int j = 0; j < dof(); ++j)
     if (q[j] < lower[j] - slack || q[j] > upper[j] + slack)
       return false;
   return true;
@@ -335,6 +346,12 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
   RobotModel model;
   model.source_path = where_name;
   model.content_hash = content_hash(text);
+  model.joint_names.assign(kNumJoints, "");
+  model.joint_prismatic.assign(kNumJoints, false);
+  for (int j = 0; j < kNumJoints; ++j)
+    model.joint_speed[j] = deg_to_rad(kRvM1JointSpeedDegS[j]);
+  model.finger_speed = kRvM1FingerSpeed;
+  model.go_time = kRvM1GoTime;
   const int version = read_robot_header(r, model);
   const FileTool file_tool = read_tool_and_gripper(r, model);
   read_components(r, where, version, model);
@@ -345,6 +362,8 @@ RobotModel parse_robot_model(const std::string& text, const std::string& where_n
 }
 
 RobotModel load_robot_model(const std::string& name_or_path, double tool_length) {
+  if (is_urdf_path(name_or_path))
+    return load_arm_model(name_or_path);
   const std::string path = resolve_robot_path(name_or_path);
   return parse_robot_model(read_text_file(path, kMaxRobotFileBytes), path, tool_length);
 }

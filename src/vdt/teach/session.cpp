@@ -69,9 +69,7 @@ TeachSession::TeachSession(RobotModel robot, Scene scene, TeachOptions options)
   apply(scene_.initial_joints);
   state_.hand = hand::pose_hand(hand_model_, hand::HandSample{});
   // The program's header.
-  program_.robot_name = robot_.name;
-  program_.robot_hash = robot_.content_hash;
-  program_.tool_length = robot_.dims.tool_length;
+  set_program_robot(program_, robot_);
   program_.scene = scene_.json;
 }
 

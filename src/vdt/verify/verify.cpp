@@ -32,15 +32,16 @@ struct Replay {
   MotionOptions motion;
   VerifyReport report;
   CollisionTracker collisions;
-  std::vector<bool> joint_active = std::vector<bool>(kNumJoints, false);
+  std::vector<bool> joint_active;
 
   Replay(const Scene& s, const RobotModel& r, const VerifyOptions& o)
-      : options(o), cell(r, s), motion{o.max_step, o.max_joint_step} {}
+      : options(o), cell(r, s), motion{o.max_step, o.max_joint_step},
+        joint_active(r.dof(), false) {}
 
   // A joint outside its range starts a problem; one lasting is the same problem.
   void check_joints(const Joints& q, double t, int waypoint) {
     const RobotModel& robot = cell.robot();
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = 0; j < robot.dof(); ++j) {
       const bool out =
           q[j] < robot.lower[j] - kJointRangeSlack || q[j] > robot.upper[j] + kJointRangeSlack;
       if (out && !joint_active[j]) {
@@ -187,7 +188,7 @@ std::function<bool(const Program&, int, int)> replay_shortcut_check(const Progra
     replay.cell.gripper = s.gripper;
     replay.report.problems.clear();
     replay.collisions.reset();
-    replay.joint_active.assign(kNumJoints, false);
+    replay.joint_active.assign(replay.cell.robot().dof(), false);
     replay.move(p.waypoints[from].q, p.waypoints[to], p.waypoints[from].t, to);
     return replay.report.problems.empty();
   };

@@ -143,7 +143,7 @@ UnitClock::UnitClock(const Program& program, int speed, double grip_dwell) : spe
   double u = 0;
   for (size_t i = 0; i < w.size(); ++i) {
     if (i > 0)
-      u += unit_segment_time(w[i - 1], w[i], speed);
+      u += unit_segment_time(w[i - 1], w[i], speed, program_top_speed(program));
     t_.push_back(w[i].t);
     arrive_.push_back(u);
     for (const GripperEvent& e : program.events)

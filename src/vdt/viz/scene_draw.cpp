@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "vdt/world/collision.hpp"
+
 namespace vdt::viz {
 
 namespace {
@@ -207,6 +209,36 @@ render::TablePlane table_plane(const std::vector<SceneObject>& objects,
       objects, [&](int i) -> const Isometry3d& { return X_WO[i]; }, options);
 }
 
+namespace {
+
+// A mesh's triangles, moved into W.
+void add_mesh(const TriangleMesh& mesh, const Isometry3d& X_WO, Rgba color, DrawList& list) {
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    list.add_triangle(X_WO * mesh.vertices_O[t[0]], X_WO * mesh.vertices_O[t[1]],
+                      X_WO * mesh.vertices_O[t[2]], color);
+}
+
+// One shape of a robot component at X_WG.
+void add_component_shape(const Component& c, const Geometry& g, const Isometry3d& X_WG, Rgba color,
+                         Rgba outline, DrawList& list) {
+  switch (g.shape) {
+    case Geometry::Shape::Box:
+      list.add_box(X_WG, g.size, color).outline = outline;
+      return;
+    case Geometry::Shape::Cylinder:
+      list.add_cylinder(X_WG, g.radius, g.length, color).outline = outline;
+      return;
+    case Geometry::Shape::Sphere:
+      list.add_sphere(X_WG.translation(), g.radius, color).outline = outline;
+      return;
+    case Geometry::Shape::Mesh:
+      add_mesh(*component_mesh(c, g), X_WG, color, list);
+      return;
+  }
+}
+
+}  // namespace
+
 void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus status,
                const VizOptions& options, DrawList& list) {
   assert(frames.X_WL.size() == robot.components.size());
@@ -223,13 +255,8 @@ void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus s
       if (options.tint_robot)
         color = blend(color, bound ? options.bound_tint : options.rejected_tint);
     }
-    for (const Geometry& g : c.geometry) {
-      const Isometry3d X_WG = frames.X_WL[i] * g.X_LG;
-      render::Solid& solid = g.shape == Geometry::Shape::Box
-                                 ? list.add_box(X_WG, g.size, color)
-                                 : list.add_cylinder(X_WG, g.radius, g.length, color);
-      solid.outline = outline;
-    }
+    for (const Geometry& g : c.geometry)
+      add_component_shape(c, g, frames.X_WL[i] * g.X_LG, color, outline, list);
   }
 }
 
@@ -249,13 +276,6 @@ void add_primitive(ObjectShape shape, const Vector3d& size, double radius, doubl
       list.add_box(X_WF * translation(0, 0, 0.5 * size.z()), size, color);
       return;
   }
-}
-
-// A mesh's triangles, moved into W.
-void add_mesh(const TriangleMesh& mesh, const Isometry3d& X_WO, Rgba color, DrawList& list) {
-  for (const Eigen::Vector3i& t : mesh.triangles)
-    list.add_triangle(X_WO * mesh.vertices_O[t[0]], X_WO * mesh.vertices_O[t[1]],
-                      X_WO * mesh.vertices_O[t[2]], color);
 }
 
 }  // namespace

@@ -92,14 +92,15 @@ std::optional<Pose5> HandEdit::step(const hand::HandSample& sample) {
 
 void HandEdit::follow(const Isometry3d& X_WT_goal) {
   // Teaching's projection and IK: only poses the arm can take within its ranges.
-  const Isometry3d projected = project_to_5dof(X_WT_goal, q_[0]);
+  const Isometry3d projected =
+      robot_->closed_form() ? project_to_5dof(X_WT_goal, q_[0]) : X_WT_goal;
   const IkResult ik = solve_ik(*robot_, projected, q_);
   if (!ik.ok()) {
     rejected_ = ik.message(*robot_);
     return;
   }
   rejected_.clear();
-  for (int j = 0; j < kNumJoints; ++j)
+  for (size_t j = 0; j < q_.size(); ++j)
     moved_ = moved_ || std::abs(ik.q[j] - q_[j]) > kMovedJointChange;
   q_ = ik.q;
 }

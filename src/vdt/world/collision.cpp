@@ -15,12 +15,14 @@
 #include <cmath>
 
 #include <cstdio>
+#include <map>
 #include <mutex>
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/world/collision_depth.hpp"
+#include "vdt/world/mesh.hpp"
 
 namespace vdt {
 
@@ -323,13 +325,37 @@ std::vector<CollisionShape> object_shapes(const SceneObject& o) {
   return {};
 }
 
+std::shared_ptr<const TriangleMesh> component_mesh(const Component& c, const Geometry& g) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, double>, std::shared_ptr<const TriangleMesh>> cache;
+  // A URDF's mesh is in metres; load_triangle_mesh reads millimetres.
+  const double scale = kMmPerM * g.mesh_scale.x();
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& entry = cache[{g.mesh_path, scale}];
+  if (!entry)
+    entry = std::make_shared<const TriangleMesh>(load_triangle_mesh(
+        g.mesh_path, scale, InputLocation(g.mesh_path, 0, "link " + c.name), c.name));
+  return entry;
+}
+
 std::vector<CollisionShape> component_shapes(const Component& c) {
   std::vector<CollisionShape> shapes;
   for (const Geometry& g : c.geometry) {
-    if (g.shape == Geometry::Shape::Box)
-      shapes.push_back(make_box(g.size, g.X_LG));
-    else
-      shapes.push_back(make_cylinder(g.radius, g.length, g.X_LG));
+    switch (g.shape) {
+      case Geometry::Shape::Box:
+        shapes.push_back(make_box(g.size, g.X_LG));
+        break;
+      case Geometry::Shape::Cylinder:
+        shapes.push_back(make_cylinder(g.radius, g.length, g.X_LG));
+        break;
+      case Geometry::Shape::Sphere:
+        shapes.push_back(make_sphere(g.radius, g.X_LG));
+        break;
+      case Geometry::Shape::Mesh:
+        shapes.push_back(make_mesh(component_mesh(c, g)));
+        shapes.back().X_BG = g.X_LG;
+        break;
+    }
   }
   return shapes;
 }

@@ -51,6 +51,10 @@ struct CollisionShape {
 /// compound one shape per part; a mesh its triangles).
 std::vector<CollisionShape> object_shapes(const SceneObject& object);
 
+/// A robot component's mesh (Geometry::Shape::Mesh, in metres as URDF gives
+/// it), read once per file and scale and shared. Throws InputError naming the
+/// file and the link when it cannot be used.
+std::shared_ptr<const TriangleMesh> component_mesh(const Component& component, const Geometry& g);
 /// Shapes of a robot component in its frame L.
 std::vector<CollisionShape> component_shapes(const Component& component);
 

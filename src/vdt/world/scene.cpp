@@ -1,10 +1,13 @@
 #include "vdt/world/scene.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
 #include "vdt/core/data_path.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/robot/arm_model.hpp"
+#include "vdt/robot/urdf_reader.hpp"
 #include "vdt/world/collision.hpp"
 #include "vdt/world/mesh.hpp"
 
@@ -399,6 +402,71 @@ Goal read_goal(const JsonReader& r, const Scene& scene) {
   return g;
 }
 
+// The robot of a scene whose "urdf" names any arm's URDF (version 3): the
+// file relative to the scene's, its tool link, and its starting joints in
+// degrees (revolute) and millimetres (prismatic), as many as its chain has.
+void read_urdf_robot(const JsonReader& rr, Scene& scene) {
+  const std::filesystem::path file(rr.string("urdf"));
+  const std::string base_dir = std::filesystem::path(scene.source).parent_path().string();
+  scene.robot_urdf = std::filesystem::absolute(file.is_absolute() || base_dir.empty()
+                                                   ? file
+                                                   : std::filesystem::path(base_dir) / file)
+                         .lexically_normal()
+                         .string();
+  scene.robot_tool_link = rr.string_or("tool_link", "");
+  const ArmDescription arm = load_urdf_arm(scene.robot_urdf, UrdfOptions{scene.robot_tool_link, {}});
+  scene.robot_model = arm.name;
+  scene.initial_joints = Joints(arm.dof());
+  for (int k = 0; k < arm.dof(); ++k)
+    scene.initial_joints[k] = std::clamp(0.0, arm.joints[arm.chain[k]].lower,
+                                         arm.joints[arm.chain[k]].upper);
+  if (rr.has("joints")) {
+    const auto j = rr.numbers("joints", arm.dof());
+    for (int k = 0; k < arm.dof(); ++k)
+      scene.initial_joints[k] = arm.joints[arm.chain[k]].type == ArmJointType::Prismatic
+                                    ? mm_to_m(j[k])
+                                    : deg_to_rad(j[k]);
+  }
+  // Programs embed the scene: the URDF by its absolute path, as mesh files.
+  scene.json["robot"]["urdf"] = scene.robot_urdf;
+}
+
+// The "robot" object: a bundled description by name, or a URDF (version 3).
+void read_scene_robot(const JsonReader& rr, int version, Scene& scene) {
+  if (rr.has("urdf")) {
+    if (version < kSceneFormatUrdfVersion)
+      rr.fail("urdf", "a robot from a URDF needs scene version " +
+                          std::to_string(kSceneFormatUrdfVersion));
+    if (rr.has("model") || rr.has("tool_length"))
+      rr.fail(rr.has("model") ? "model" : "tool_length", "not with \"urdf\"");
+    read_urdf_robot(rr, scene);
+    rr.finish();
+    return;
+  }
+  scene.robot_model = rr.string_or("model", "rv-m1");
+  // A name among the bundled descriptions, never a path.
+  try {
+    bundled_robot_path(scene.robot_model);
+  } catch (const InputError& e) {
+    rr.fail("model", e.reason());
+  }
+  if (rr.has("tool_length")) {
+    scene.tool_length = rr.positive("tool_length") / kMmPerM;
+    if (scene.tool_length > kMaxToolLength)
+      rr.fail("tool_length", "tool length " + describe_json(rr.raw("tool_length")) +
+                                 " mm out of range (0, 1000]");
+  }
+  if (rr.has("joints")) {
+    const auto j = rr.numbers("joints", kNumJoints);
+    for (int k = 0; k < kNumJoints; ++k)
+      scene.initial_joints[k] = deg_to_rad(j[k]);
+    // Version 1 turned J1 the other way (counter-clockwise seen from above).
+    if (version == 1 && scene.initial_joints[0] != 0)
+      scene.initial_joints[0] = -scene.initial_joints[0];
+  }
+  rr.finish();
+}
+
 }  // namespace
 
 Scene parse_scene(const Json& json, const std::string& source) {
@@ -410,38 +478,16 @@ Scene parse_scene(const Json& json, const std::string& source) {
   if (r.string("format") != "vdt-scene")
     r.fail("format", "expected \"vdt-scene\"");
   const int version = r.integer("version");
-  if (version != kSceneFormatVersion && version != 1)
-    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
-                          std::to_string(kSceneFormatVersion));
+  if (version < 1 || version > kSceneFormatUrdfVersion)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1, " +
+                          std::to_string(kSceneFormatVersion) + " or " +
+                          std::to_string(kSceneFormatUrdfVersion));
   check_units(r, "mm", "deg");
   r.string_or("description", "");
 
   // Robot set-up.
-  if (r.has("robot")) {
-    const JsonReader rr = r.object("robot");
-    scene.robot_model = rr.string_or("model", "rv-m1");
-    // A name among the bundled descriptions, never a path.
-    try {
-      bundled_robot_path(scene.robot_model);
-    } catch (const InputError& e) {
-      rr.fail("model", e.reason());
-    }
-    if (rr.has("tool_length")) {
-      scene.tool_length = rr.positive("tool_length") / kMmPerM;
-      if (scene.tool_length > kMaxToolLength)
-        rr.fail("tool_length", "tool length " + describe_json(rr.raw("tool_length")) +
-                                   " mm out of range (0, 1000]");
-    }
-    if (rr.has("joints")) {
-      const auto j = rr.numbers("joints", kNumJoints);
-      for (int k = 0; k < kNumJoints; ++k)
-        scene.initial_joints[k] = deg_to_rad(j[k]);
-      // Version 1 turned J1 the other way (counter-clockwise seen from above).
-      if (version == 1 && scene.initial_joints[0] != 0)
-        scene.initial_joints[0] = -scene.initial_joints[0];
-    }
-    rr.finish();
-  }
+  if (r.has("robot"))
+    read_scene_robot(r.object("robot"), version, scene);
 
   // The table top.
   if (r.has("table")) {
@@ -494,19 +540,24 @@ Scene load_scene(const std::string& path) {
 RobotModel load_scene_robot(const Scene& scene) {
   RobotModel model;
   try {
-    model = load_bundled_robot_model(scene.robot_model, scene.tool_length);
+    model = scene.robot_urdf.empty()
+                ? load_bundled_robot_model(scene.robot_model, scene.tool_length)
+                : load_arm_model(scene.robot_urdf, UrdfOptions{scene.robot_tool_link, {}});
   } catch (const InputError& e) {
     if (!e.where().file.empty())
       throw;  // a fault of the description itself
     throw InputError({scene.source, 0, "robot.model"}, e.reason());
   }
   // The starting joints must lie in the robot's ranges.
-  for (int k = 0; k < kNumJoints; ++k) {
+  for (int k = 0; k < model.dof(); ++k) {
     const double q = scene.initial_joints[k];
     if (q < model.lower[k] || q > model.upper[k]) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "J%d = %g deg outside the robot's range [%g, %g] deg", k + 1,
-                    rad_to_deg(q), rad_to_deg(model.lower[k]), rad_to_deg(model.upper[k]));
+      const bool mm = model.joint_prismatic[k];
+      const auto show = [mm](double v) { return mm ? m_to_mm(v) : rad_to_deg(v); };
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s = %g %s outside the robot's range [%g, %g] %s",
+                    model.joint_names[k].c_str(), show(q), mm ? "mm" : "deg",
+                    show(model.lower[k]), show(model.upper[k]), mm ? "mm" : "deg");
       throw InputError({scene.source, 0, "robot.joints[" + std::to_string(k) + "]"}, buf);
     }
   }

@@ -20,6 +20,9 @@ namespace vdt {
 /// an object's mass, density and friction and the table's friction are
 /// optional fields read in either version.
 inline constexpr int kSceneFormatVersion = 2;
+/// Version 3 adds a robot read from any arm's URDF: "robot": {"urdf": PATH
+/// (relative to the scene file), "tool_link": LINK, "joints": [...]}.
+inline constexpr int kSceneFormatUrdfVersion = 3;
 
 /// Shapes a scene object can have.
 enum class ObjectShape {
@@ -141,9 +144,11 @@ struct Goal {
 struct Scene {
   std::string source;  ///< file name, for messages
   Json json;           ///< the file's JSON as read, mesh files by their absolute path (embedded in programs)
-  std::string robot_model = "rv-m1";
+  std::string robot_model = "rv-m1";  ///< the bundled description, or the URDF's robot name
+  std::string robot_urdf;       ///< a URDF robot: its file (absolute); empty for a bundled one
+  std::string robot_tool_link;  ///< a URDF robot: its tool link; empty for the default rule
   double tool_length = -1;  ///< [m]; -1 = the robot description's
-  Joints initial_joints{};  ///< [rad]
+  Joints initial_joints{};  ///< [rad, or m for a prismatic joint], one per chain joint
   std::vector<SceneObject> objects;
   std::vector<Goal> goals;
   double table_friction = 0.5;  ///< Coulomb friction of the table top, "table.friction"
@@ -164,7 +169,7 @@ Scene parse_scene(const Json& json, const std::string& source);
 /// Reads and parses a scene file (at most kMaxTextFileBytes).
 Scene load_scene(const std::string& path);
 
-/// Loads the bundled robot the scene names, with the scene's tool length;
+/// Loads the robot the scene names (bundled, or its URDF), with the scene's tool length;
 /// throws InputError naming the scene's robot.joints[k] when a starting joint
 /// lies outside the robot's range, and refuses a start where objects overlap
 /// (check_scene_start), so every command that loads a scene refuses it.
