@@ -224,7 +224,7 @@ class Planner {
     q_ = scene_.initial_joints;
     X_WT_ = tool_pose(robot_, q_);
     // The palm is put on the robot's hand, so the tool in the palm is known.
-    const Isometry3d X_WP0 = X_WT_ * robot_.X_FT().inverse() * palm_in_flange();
+    const Isometry3d X_WP0 = X_WT_ * X_TH(robot_) * palm_in_flange();
     X_PT_ = X_WP0.inverse() * X_WT_;
     X_WP_ = X_WP0;
     const Component& finger = robot_.components[robot_.finger_index[0]];

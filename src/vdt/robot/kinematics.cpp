@@ -214,6 +214,10 @@ IkResult numeric_ik(const RobotModel& model, const Isometry3d& X_WT, const Joint
 
 }  // namespace
 
+Isometry3d X_TH(const RobotModel& model) {
+  return make_pose(Vector3d(-model.X_FT().translation().norm(), 0, 0));
+}
+
 Isometry3d tool_pose(const RobotModel& model, const Joints& q) {
   if (!model.closed_form())
     return chain_tool_pose(model, q);

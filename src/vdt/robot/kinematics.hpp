@@ -44,6 +44,12 @@ void forward_kinematics(const RobotModel& model, const Joints& q,
 /// chain for any other arm.
 Isometry3d tool_pose(const RobotModel& model, const Joints& q);
 
+/// The hand frame H in T: the RV-M1's convention for where the operator's
+/// palm goes (x the approach, z normal to the fingers' plane), T moved back
+/// along the approach to the flange. For the RV-M1 H is its hand frame F; for
+/// any arm the tool link's frame turned as T is (robot/arm_model.hpp).
+Isometry3d X_TH(const RobotModel& model);
+
 /// The arm's azimuth [rad] (direction of its vertical plane, from +X
 /// counter-clockwise) for waist angle J1 [rad]: 90 deg - J1, because a
 /// positive J1 turns the arm clockwise seen from above, from +Y towards +X,

@@ -9,6 +9,20 @@ EventsByWaypoint index_events(const Program& program) {
   return events;
 }
 
+AlignedBox3d Cell::hand_box() const {
+  const RobotModel& r = *robot_;
+  if (!r.components[r.hand_index].geometry.empty())
+    return world.aabb(r.hand_index);
+  AlignedBox3d box = world.aabb(r.finger_index[0]);
+  box.extend(world.aabb(r.finger_index[1]));
+  int k = r.components[r.hand_index].parent;
+  while (k >= 0 && r.components[k].geometry.empty())
+    k = r.components[k].parent;
+  if (k >= 0)
+    box.extend(world.aabb(k));
+  return box;
+}
+
 Cell::Cell(const RobotModel& robot, const Scene& scene)
     : world(robot, scene.objects), rules(robot, world), robot_(&robot), scene_(&scene) {
   frames.resize(robot);

@@ -48,6 +48,10 @@ class Cell {
         on_open(*it->second, open(options));
     }
   }
+  /// World box of the robot's hand, what the operator's palm binds to (paper
+  /// section 3.2): the hand component's; for an arm whose tool link has no
+  /// shape, its fingers' and the nearest link above with one (the flange).
+  AlignedBox3d hand_box() const;
   /// Pose of scene object i [m].
   const Isometry3d& object_pose(int i) const { return world.pose(world.object_body(i)); }
 

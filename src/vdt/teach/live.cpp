@@ -187,7 +187,7 @@ Isometry3d palm_on_robot_hand(const TeachSession& session) {
 }
 
 Isometry3d palm_on_robot_hand(const RobotModel& robot, const Isometry3d& X_WT) {
-  const Isometry3d X_WF = X_WT * robot.X_FT().inverse();
+  const Isometry3d X_WF = X_WT * X_TH(robot);
   return X_WF * make_pose(Vector3d(kPalmOffsetFromFlange, 0, 0));
 }
 

@@ -206,7 +206,7 @@ void TeachSession::bind_or_unbind() {
     // Paper section 3.2: binding needs the palm's box to touch the robot
     // hand's box; the nearest approach is kept for the summary.
     const AlignedBox3d palm = hand::palm_box_world(state_.hand);
-    const AlignedBox3d& robot_hand = cell_.world.aabb(robot_.hand_index);
+    const AlignedBox3d robot_hand = cell_.hand_box();
     nearest_approach_ =
         std::min(nearest_approach_, std::sqrt(palm.squaredExteriorDistance(robot_hand)));
     if (state_.gesture == hand::Gesture::Grasp && palm.intersects(robot_hand)) {

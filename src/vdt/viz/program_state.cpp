@@ -192,14 +192,14 @@ hand::HandPose hand_on_robot(const RobotModel& robot, const RobotFrames& frames,
   const hand::RigidPartSpec& palm = model.spec().rigid[hand::kPalmPart];
   double bottom_z = -0.018;
   const Component& hand_component = robot.components[robot.hand_index];
-  if (!hand_component.geometry.empty()) {
+  if (robot.closed_form() && !hand_component.geometry.empty()) {
     const Geometry& g = hand_component.geometry.front();
     bottom_z = g.X_LG.translation().z() - g.half_extents().z();
   }
   const double palm_z = bottom_z - palm.half_extents.z() + palm.p_PG.z();
   const Isometry3d X_FP = make_pose(Vector3d(-0.01, 0, palm_z), rot_x(kPi));
   const std::array<double, 5> bend{flex, flex, flex, flex, flex};
-  return hand::pose_hand(model, frames.X_WL[robot.hand_index] * X_FP, bend);
+  return hand::pose_hand(model, frames.X_WT * X_TH(robot) * X_FP, bend);
 }
 
 }  // namespace vdt::viz
