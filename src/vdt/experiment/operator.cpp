@@ -227,10 +227,10 @@ class Planner {
     const Isometry3d X_WP0 = X_WT_ * X_TH(robot_) * palm_in_flange();
     X_PT_ = X_WP0.inverse() * X_WT_;
     X_WP_ = X_WP0;
-    const Component& finger = robot_.components[robot_.finger_index[0]];
-    finger_half_height_ = finger.geometry.empty() ? 0.010 : 0.5 * finger.geometry.front().size.z();
-    finger_length_ = finger.geometry.empty() ? 0.045 : finger.geometry.front().size.x();
-    finger_thickness_ = finger.geometry.empty() ? 0.008 : finger.geometry.front().size.y();
+    const Vector3d finger = finger_size(robot_);
+    finger_half_height_ = 0.5 * finger.z();
+    finger_length_ = finger.x();
+    finger_thickness_ = finger.y();
   }
 
   OperatorPlan run() {

@@ -331,10 +331,12 @@ void parse_robot_header(const JsonReader& header, Program& program) {
   if (program.robot_name.empty())
     robot.fail("name", "empty robot name");
   program.robot_hash = robot.string("hash");
-  program.tool_length = mm_to_m(robot.positive("tool_length"));
-  // Any arm (version 4): its URDF by absolute path, and its tool link.
+  // Any arm (version 4): its URDF by absolute path, and its tool link; its
+  // tool length (T from the tool link) may be 0.
   program.robot_urdf = robot.string_or("urdf", "");
   program.tool_link = robot.string_or("tool_link", "");
+  program.tool_length = mm_to_m(program.robot_urdf.empty() ? robot.positive("tool_length")
+                                                           : robot.number_in("tool_length", 0, 1e3));
   robot.finish();
 }
 

@@ -121,11 +121,21 @@ void add_default_fingers(RobotModel& model) {
   }
 }
 
-// How far T lies along the approach from the tool link [m]: the fingertips.
-double tip_distance(const ArmDescription& arm, const std::vector<int>& fingers) {
-  double base = 0;
-  for (int j : fingers)
-    base = std::max(base, arm.joints[j].X_PJ.translation().z());
+// How far T lies along the approach (z) from the tool link [m]: the
+// fingertips, kArmFingerLength beyond the finger joints (taken at the zero
+// pose, in the tool link's frame), or beyond the tool link for the default gripper.
+double tip_distance(const RobotModel& model, bool modelled) {
+  if (!modelled)
+    return kArmFingerLength;
+  std::vector<Isometry3d> X_WL(model.components.size());
+  for (size_t i = 0; i < model.components.size(); ++i) {
+    const Component& c = model.components[i];
+    X_WL[i] = c.parent < 0 ? c.X_PL0 : X_WL[c.parent] * c.X_PL0;
+  }
+  const Isometry3d X_LW = X_WL[model.hand_index].inverse();
+  double base = -INFINITY;
+  for (int f : model.finger_index)
+    base = std::max(base, (X_LW * X_WL[f]).translation().z());
   return base + kArmFingerLength;
 }
 
@@ -162,7 +172,8 @@ RobotModel robot_model_from_arm(std::shared_ptr<const ArmDescription> arm_ptr) {
   model.max_opening = arm.gripper.stroke;
   model.finger_speed = arm.gripper.speed;
   model.go_time = arm.gripper.go_time;
-  model.X_FT_numeric = make_pose(tip_distance(arm, fingers) * Vector3d::UnitZ(), R_tool_link_T());
+  model.X_FT_numeric =
+      make_pose(tip_distance(model, !fingers.empty()) * Vector3d::UnitZ(), R_tool_link_T());
   model.arm = std::move(arm_ptr);
   return model;
 }

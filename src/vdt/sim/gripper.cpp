@@ -149,17 +149,40 @@ bool close_fingers(const RobotModel& robot, const Scene& scene, CollisionWorld& 
   return stopped();
 }
 
+Vector3d finger_size(const RobotModel& robot) {
+  const Component& finger = robot.components[robot.finger_index[0]];
+  if (finger.geometry.empty())
+    return {kDefaultFingerLength, 0.008, kDefaultFingerHeight};
+  if (robot.closed_form())
+    return finger.geometry.front().size;
+  RobotFrames frames;
+  frames.resize(robot);
+  forward_kinematics(robot, robot.zero_joints(), 0.0, frames);
+  const Isometry3d X_TF = frames.X_WT.inverse() * frames.X_WL[robot.finger_index[0]];
+  AlignedBox3d box;
+  for (const Geometry& g : finger.geometry) {
+    const Isometry3d X_TG = X_TF * g.X_LG;
+    if (g.shape == Geometry::Shape::Mesh) {
+      for (const Vector3d& v : component_mesh(finger, g)->vertices_O)
+        box.extend(X_TG * v);
+      continue;
+    }
+    const Vector3d h = g.half_extents();
+    for (int c = 0; c < 8; ++c)
+      box.extend(X_TG * Vector3d((c & 1) ? h.x() : -h.x(), (c & 2) ? h.y() : -h.y(),
+                                 (c & 4) ? h.z() : -h.z()));
+  }
+  return box.sizes();
+}
+
 int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionWorld& world,
                    const Isometry3d& X_WT, GripperState& g) {
   const int o = g.touched_object[0];
   if (o < 0 || o != g.touched_object[1] || !scene.objects[o].movable)
     return -1;
   // The grasp zone: the box between the fingers (paper section 3.3), in T.
-  const Component& finger = robot.components[robot.finger_index[0]];
-  const double finger_length =
-      finger.geometry.empty() ? kDefaultFingerLength : finger.geometry.front().size.x();
-  const double finger_height =
-      finger.geometry.empty() ? kDefaultFingerHeight : finger.geometry.front().size.z();
+  const Vector3d size = finger_size(robot);
+  const double finger_length = size.x(), finger_height = size.z();
   AlignedBox3d zone;
   for (int c = 0; c < 8; ++c) {
     const Vector3d corner_T((c & 1) ? -finger_length : 0.0, (c & 2) ? g.travel[0] : -g.travel[1],

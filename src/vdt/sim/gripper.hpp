@@ -34,6 +34,12 @@ struct GripperState {
 /// 40 mm/s of the RV-M1's hand (both fingers together) over one period of a
 /// 120 Hz tracker, as teaching and verification always used.
 inline constexpr double kFingerStep = 0.5 * 0.040 / 120.0;
+/// A finger's size along T's axes [m]: x its length along the approach, y
+/// its thickness along the closing line, z its height. The RV-M1's fingers
+/// are one box each; any arm's (URDF meshes, primitives) are measured over
+/// their shapes, turned into T at the zero pose.
+Vector3d finger_size(const RobotModel& robot);
+
 /// How close to first contact a finger or a settling part stops [m].
 inline constexpr double kContactResolution = 1e-6;
 
