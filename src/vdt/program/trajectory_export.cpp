@@ -20,6 +20,10 @@ constexpr int kDecimals = 6;
 /// 1.4 rad/s^2 for joint moves, 1.2 m/s^2 for straight ones.
 constexpr double kUrJointAcceleration = 1.4;
 constexpr double kUrToolAcceleration = 1.2;
+/// Speeds of a move with no taught time (the move to the first waypoint):
+/// URScript's defaults, 1.05 rad/s for movej and 0.25 m/s for movel.
+constexpr double kUrDefaultJointSpeed = 1.05;
+constexpr double kUrDefaultToolSpeed = 0.25;
 /// Slowest speed written, so that a waypoint taught at rest still moves:
 /// 0.01 rad/s and 1 mm/s.
 constexpr double kMinJointSpeed = 0.01;
@@ -133,10 +137,11 @@ std::string ur_pose(const Isometry3d& X) {
          number(rv.x()) + ", " + number(rv.y()) + ", " + number(rv.z()) + "]";
 }
 
-// The speed a move was taught at: its change over its taught time, clamped.
-double taught_speed(double change, double dt, double lo, double hi) {
+// The speed a move was taught at: its change over its taught time, clamped;
+// `untimed` when it has no taught time.
+double taught_speed(double change, double dt, double lo, double hi, double untimed) {
   if (!(dt > 0))
-    return hi;
+    return std::min(untimed, hi);
   return std::clamp(change / dt, lo, hi);
 }
 
@@ -148,7 +153,7 @@ std::string ur_move(const RobotModel& robot, const Waypoint& from, const Waypoin
     const Isometry3d X_WL = make_pose(to.pose.p_WT, to.pose.quaternion.toRotationMatrix()) *
                             robot.X_FT().inverse();
     return "  movel(" + ur_pose(X_BaseW * X_WL) + ", a=" + number(kUrToolAcceleration, 2) +
-           ", v=" + number(taught_speed(path, dt, kMinToolSpeed, kMaxToolSpeed)) + ")\n";
+           ", v=" + number(taught_speed(path, dt, kMinToolSpeed, kMaxToolSpeed, kUrDefaultToolSpeed)) + ")\n";
   }
   double change = 0, top = INFINITY;
   std::string q = "[";
@@ -158,7 +163,7 @@ std::string ur_move(const RobotModel& robot, const Waypoint& from, const Waypoin
     q += (j ? ", " : "") + number(to.q[j]);
   }
   return "  movej(" + q + "], a=" + number(kUrJointAcceleration, 2) +
-         ", v=" + number(taught_speed(change, dt, kMinJointSpeed, top)) + ")\n";
+         ", v=" + number(taught_speed(change, dt, kMinJointSpeed, top, kUrDefaultJointSpeed)) + ")\n";
 }
 
 const char* kUrHooks =
