@@ -31,17 +31,13 @@ void TeachController::feed(const hand::HandSample& sample) {
 }
 
 void TeachController::step(const hand::HandSample& sample) {
-  feed(sample);
-  if (trace_writer_)
-    trace_writer_->write(sample);
+  step(sample, std::string());
 }
 
 void TeachController::step(const hand::HandSample& sample, const std::string& line) {
-  if (line.empty() || !trace_writer_)
-    return step(sample);
   feed(sample);
-  *trace_file_ << line << '\n';
-  trace_file_->flush();
+  if (recorder_)
+    recorder_->record(hand::LiveSample{sample, line, {}});
 }
 
 void TeachController::save_session(const std::string& path) const {
@@ -60,18 +56,17 @@ void TeachController::open_session(const std::string& path) {
 
 void TeachController::start_trace(const std::string& path, const std::string& source) {
   stop_trace();
-  auto file = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
-  if (!*file)
-    throw InputError({path}, "cannot open the trace file for writing");
-  trace_file_ = std::move(file);
-  trace_writer_ = std::make_unique<hand::TraceWriter>(*trace_file_, true);
-  trace_writer_->write_header({source, scene_path_});
+  // The recorder of `vdt teach --save-trace`: PATH.partial created new, then
+  // renamed over PATH, by the output rules of core/file_rules.hpp.
+  recorder_ = std::make_unique<hand::TraceRecorder>(path, hand::TraceHeader{source, scene_path_});
   trace_path_ = path;
 }
 
 void TeachController::stop_trace() {
-  trace_writer_.reset();
-  trace_file_.reset();
+  // Closed even when its rename fails (the error then names PATH.partial).
+  const std::unique_ptr<hand::TraceRecorder> recorder = std::move(recorder_);
+  if (recorder)
+    recorder->finish();
 }
 
 void TeachController::play_trace(const std::string& path) {

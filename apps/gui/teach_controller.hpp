@@ -6,13 +6,13 @@
 /// teaching or editing logic lives here: the workspace, refine_program,
 /// verify_program and export_program do the work. Lengths [m], time [s].
 
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "vdt/hand/sample_source.hpp"
 #include "vdt/hand/trace.hpp"
 #include "vdt/physics/physics.hpp"
 #include "vdt/program/export.hpp"
@@ -78,13 +78,19 @@ class TeachController {
   /// history; trace playback and recording stop. Throws InputError.
   void open_session(const std::string& path);
 
-  /// Writes every later sample to a trace file (vdt-hand-trace, flushed per
-  /// line). Throws InputError when the file cannot be opened.
+  /// Writes every later sample to a trace file (vdt-hand-trace) as `vdt
+  /// teach --save-trace` does (hand::TraceRecorder): it grows as
+  /// PATH.partial, flushed per line, and stop_trace() renames it over PATH.
+  /// Throws InputError when PATH may not be written (core/file_rules.hpp: a
+  /// directory, FIFO or device) or a PATH.partial is there (a killed
+  /// session's, kept). A symlink at PATH is replaced, never written through.
   /// `source` goes into the header (what produced the samples).
   void start_trace(const std::string& path,
                    const std::string& source = "vdt gui (mouse and keyboard)");
+  /// Closes the trace and renames it into place; throws InputError when that
+  /// fails (the samples then stay in PATH.partial). Nothing when not tracing.
   void stop_trace();
-  bool tracing() const { return trace_writer_ != nullptr; }
+  bool tracing() const { return recorder_ != nullptr; }
   const std::string& trace_path() const { return trace_path_; }
 
   /// Starts a fresh session and queues the samples of a trace file to be fed
@@ -130,8 +136,7 @@ class TeachController {
   std::string scene_path_;
   TeachOptions options_;
   std::unique_ptr<workflow::TeachWorkspace> workspace_;
-  std::unique_ptr<std::ofstream> trace_file_;
-  std::unique_ptr<hand::TraceWriter> trace_writer_;
+  std::unique_ptr<hand::TraceRecorder> recorder_;  // the live trace, while tracing
   std::string trace_path_;
   std::vector<hand::HandSample> trace_;  // queued for playback
   size_t trace_next_ = 0;

@@ -41,7 +41,9 @@ void add_gui_commands(CLI::App& app) {
   cmd->add_option("--save-program", o->save_program, "Save the program (vdt-program) at exit");
   cmd->add_option("--trace,--save-trace", o->trace,
                   "Record the live input to this hand-sensor trace (vdt-hand-trace); with --input "
-                  "each sample's line as received, so the file teaches again the same program");
+                  "each sample's line as received, so the file teaches again the same program; "
+                  "it grows as FILE.partial (renamed at the end), and a FILE.partial left by a "
+                  "killed session is kept (the run refuses)");
   cmd->add_option("--input", o->input,
                   "Drive the hand live from a device instead of the mouse: udp://HOST:PORT,\n"
                   "trace:FILE[?rate=R], spacemouse[?translation=MM_S&rotation=DEG_S] or\n"

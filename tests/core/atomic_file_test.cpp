@@ -1,6 +1,7 @@
 #include "vdt/core/atomic_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -95,6 +96,31 @@ TEST_F(AtomicFileDir, AStreamedFileAppearsOnlyOnCommit) {
   w.commit();
   EXPECT_EQ(read_text_file(p("big.json")).substr(0, 5), "new y");
   EXPECT_EQ(count_files(), 1);
+}
+
+// A file written whole beside its target (a recording's PATH.partial) is
+// renamed over it by the output rules: a symlink at the target is replaced,
+// not written through, a replaced file keeps its permissions, and a FIFO is
+// refused (issue 27, items 1, 2 and 9).
+TEST_F(AtomicFileDir, AWrittenFileIsRenamedIntoPlaceByTheOutputRules) {
+  write_file_atomically(p("elsewhere"), "kept");
+  std::filesystem::create_symlink(p("elsewhere"), p("link"));
+  write_file_atomically(p("link.partial"), "new");
+  rename_into_place(p("link.partial"), p("link"));
+  EXPECT_FALSE(std::filesystem::is_symlink(p("link")));
+  EXPECT_EQ(read_text_file(p("link")), "new");
+  EXPECT_EQ(read_text_file(p("elsewhere")), "kept");
+
+  ASSERT_EQ(::chmod(p("elsewhere").c_str(), 0600), 0);
+  write_file_atomically(p("elsewhere.partial"), "newer");
+  rename_into_place(p("elsewhere.partial"), p("elsewhere"));
+  EXPECT_EQ(std::filesystem::status(p("elsewhere")).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+
+  ASSERT_EQ(::mkfifo(p("fifo").c_str(), 0600), 0);
+  write_file_atomically(p("fifo.partial"), "x");
+  EXPECT_THROW(rename_into_place(p("fifo.partial"), p("fifo")), InputError);
+  EXPECT_TRUE(std::filesystem::is_fifo(p("fifo")));
 }
 
 }  // namespace

@@ -5,12 +5,16 @@
 #include "teach_controller.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 
 #include "gui_test_util.hpp"
+#include "support/file_bytes.hpp"
+#include "support/input_error.hpp"
 #include "support/temp_dir.hpp"
+#include "vdt/core/atomic_file.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/program/program_io.hpp"
 
@@ -119,6 +123,52 @@ TEST_F(Controller, ALiveTraceReplaysToTheSameProgram) {
     for (int j = 0; j < kNumJoints; ++j)
       ASSERT_NEAR(a.waypoints[i].q[j], b.waypoints[i].q[j], 1e-6) << i;
   EXPECT_THROW(played.play_trace((dir_ / "missing.jsonl").string()), InputError);
+}
+
+// Issue 27, item 1: the window's trace was opened with std::ofstream, which
+// truncated the file behind a symlink and kept no rule of core/file_rules.hpp.
+// It is recorded as `--save-trace` records: PATH.partial, renamed over PATH.
+TEST_F(Controller, TheWindowsTraceFollowsTheOutputRules) {
+  // A symlink at the trace's path is replaced, the file behind it kept.
+  const std::string kept = (dir_ / "kept.jsonl").string();
+  const std::string link = (dir_ / "link.jsonl").string();
+  write_file_atomically(kept, "not a trace\n");
+  ASSERT_EQ(::chmod(kept.c_str(), 0600), 0);
+  fs::create_symlink(kept, link);
+  TeachController live(test::default_scene_path());
+  live.start_trace(link);
+  OperatorInput input;
+  for (int f = 0; f < 5; ++f)
+    live.step(input.next_sample());
+  EXPECT_TRUE(fs::exists(link + ".partial"));
+  live.stop_trace();
+  EXPECT_FALSE(live.tracing());
+  EXPECT_FALSE(fs::exists(link + ".partial"));
+  ASSERT_FALSE(fs::is_symlink(link));
+  EXPECT_EQ(hand::read_trace_file(link).size(), 5u);
+  EXPECT_EQ(test::file_bytes(kept), "not a trace\n");
+
+  // Replacing a 0600 trace keeps it 0600.
+  live.start_trace(kept);
+  live.step(input.next_sample());
+  live.stop_trace();
+  EXPECT_EQ(fs::status(kept).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+
+  // A killed session's PATH.partial is kept: the window refuses to start.
+  const std::string killed = (dir_ / "killed.jsonl").string();
+  write_file_atomically(killed + ".partial", "a killed session's samples\n");
+  EXPECT_THROW(live.start_trace(killed), InputError);
+  EXPECT_FALSE(live.tracing());
+  EXPECT_EQ(test::file_bytes(killed + ".partial"), "a killed session's samples\n");
+
+  // A FIFO or a directory is refused at once, naming it.
+  const std::string fifo = (dir_ / "fifo.jsonl").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(test::input_error_of([&] { live.start_trace(fifo); }).find("a FIFO"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_THROW(live.start_trace(dir_.string()), InputError);
 }
 
 TEST_F(Controller, StopFreezesRefineExportSaveAndLoad) {

@@ -96,6 +96,14 @@ void write_all(int fd, std::string_view data, const std::string& path) {
 
 namespace internal {
 
+void keep_permissions(int fd, const std::string& path) {
+  // A file replaced keeps its permissions (a 0600 output stays 0600).
+  struct stat old {};
+  if (::lstat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode) &&
+      ::fchmod(fd, old.st_mode & 07777) != 0)
+    fail(path, "cannot keep the permissions", errno);
+}
+
 void set_file_step_hook(FileStepHook hook) {
   g_step_hook = hook;
 }
@@ -123,11 +131,7 @@ TemporaryFile create_temporary(const std::string& path) {
 }
 
 std::string finish_temporary(TemporaryFile& file, const std::string& path) {
-  // A file replaced keeps its permissions (a 0600 output stays 0600).
-  struct stat old {};
-  if (::lstat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode) &&
-      ::fchmod(file.fd, old.st_mode & 07777) != 0)
-    fail(path, "cannot keep the permissions", errno);
+  keep_permissions(file.fd, path);
   if (::fsync(file.fd) != 0)
     fail(path, "write failed", errno);
   if (file.name.empty()) {
@@ -174,6 +178,25 @@ std::string write_temporary(const std::string& path, const std::string& contents
 }
 
 }  // namespace
+
+void rename_into_place(const std::string& written, const std::string& path) {
+  check_output_path(path);
+  // By descriptor, never through a symlink put at `written` meanwhile.
+  const int fd = ::open(written.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0)
+    fail(written, "cannot open the written file", errno);
+  try {
+    internal::keep_permissions(fd, path);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  step("rename", path);
+  if (std::rename(written.c_str(), path.c_str()) != 0)
+    fail(path, "cannot rename " + written + " over it", errno);
+  remember_output(path);
+}
 
 void write_file_atomically(const std::string& path, const std::string& contents) {
   write_files_atomically({{path, contents}});

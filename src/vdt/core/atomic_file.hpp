@@ -32,7 +32,19 @@ void write_file_atomically(const std::string& path, const std::string& contents)
 /// as stale. The next write removes the temporaries a kill left.)
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
+/// Renames `written` (a file this run has just written in full beside
+/// `path`, such as a recording's PATH.partial) over `path` by the same rules:
+/// `path` must pass check_output_path, a regular file it replaces keeps its
+/// permissions, and a symlink at `path` is replaced, not written through.
+/// Throws InputError naming the path that failed.
+void rename_into_place(const std::string& written, const std::string& path);
+
 namespace internal {
+/// Gives the file open at `fd` the permissions of the regular file at
+/// `path` that it is about to replace (none when there is none). Throws
+/// InputError naming `path` when it cannot.
+void keep_permissions(int fd, const std::string& path);
+
 /// Called with "link" or "rename" and the path about to be made, before
 /// each link(2) and rename(2) of a write: a fault-injection hook for tests
 /// that kill the process at each step. Null (the default) calls nothing.

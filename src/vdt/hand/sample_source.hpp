@@ -164,7 +164,9 @@ class TraceRecorder {
   /// Appends one sample: its line as received, or (when `line` is empty)
   /// as TraceWriter writes it. Samples come in increasing time.
   void record(const LiveSample& sample);
-  /// Closes the file and renames it into place. Throws InputError on failure.
+  /// Closes the file and renames it over PATH (core's rename_into_place: a
+  /// symlink there is replaced, a replaced file keeps its permissions).
+  /// Throws InputError on failure.
   void finish();
   /// Samples recorded.
   std::uint64_t samples() const { return samples_; }

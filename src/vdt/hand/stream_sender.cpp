@@ -3,7 +3,6 @@
 
 #include <sys/stat.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "vdt/core/atomic_file.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/file_rules.hpp"
 #include "vdt/core/json_reader.hpp"
@@ -146,10 +146,7 @@ void TraceRecorder::finish() {
   if (!written)
     throw InputError({partial_, 0, "--save-trace"},
                      "cannot write the trace file (left as " + partial_ + ")");
-  check_output_path(path_);
-  if (std::rename(partial_.c_str(), path_.c_str()) != 0)
-    throw InputError({path_, 0, "--save-trace"},
-                     std::string("cannot write the trace file: ") + std::strerror(errno));
+  rename_into_place(partial_, path_);
 }
 
 }  // namespace vdt::hand
