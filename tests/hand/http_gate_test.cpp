@@ -16,6 +16,7 @@
 #include <regex>
 #include <vector>
 
+#include "support/temp_dir.hpp"
 #include "support/web_client.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/hand/sample_source.hpp"
@@ -79,6 +80,29 @@ TEST(HttpGate, IdleConnectionsDoNotStarveTheTokenHolder) {
   EXPECT_EQ(test::http_status_line(b.port, "/?token=" + b.token), "HTTP/1.1 200 OK");
   EXPECT_EQ(test::http_status_line(b.port, "/"), "HTTP/1.1 403 Forbidden");
   EXPECT_GE(b.source->counts().drops[DropReason::Token], 1u);
+  for (int fd : idle)
+    ::close(fd);
+}
+
+// Issue 27, item 3: with --tls, 40 idle connections made the relay refuse
+// everyone. At its cap the oldest unanswered connection makes way.
+TEST(HttpGate, IdleConnectionsDoNotStarveTheTlsRelay) {
+  const test::TempDir dir;
+  const test::TlsFiles tls = test::make_self_signed_certificate(dir.path());
+  SourceOptions options;
+  options.tls_cert = tls.cert;
+  options.tls_key = tls.key;
+  std::string line;
+  options.announce = [&](const std::string& l) { line = l; };
+  const auto source = open_sample_source("browser:0", options);
+  std::smatch m;
+  const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
+  ASSERT_TRUE(std::regex_match(line, m, re)) << line;
+  const int port = std::stoi(m[1].str());
+  std::vector<int> idle;
+  for (int i = 0; i < 100; ++i)
+    idle.push_back(idle_connection(port));
+  EXPECT_EQ(test::http_status_line(port, "/?token=" + m[2].str(), true), "HTTP/1.1 200 OK");
   for (int fd : idle)
     ::close(fd);
 }
