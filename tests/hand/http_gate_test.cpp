@@ -99,9 +99,14 @@ TEST(HttpGate, IdleConnectionsDoNotStarveTheTlsRelay) {
   const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
   ASSERT_TRUE(std::regex_match(line, m, re)) << line;
   const int port = std::stoi(m[1].str());
+  // One at a time, each connected before the next (the listening queue is
+  // short): more than the relay's cap, none starting its handshake.
   std::vector<int> idle;
-  for (int i = 0; i < 100; ++i)
+  for (int i = 0; i < 40; ++i) {
     idle.push_back(idle_connection(port));
+    pollfd p{idle.back(), POLLOUT, 0};
+    ASSERT_EQ(::poll(&p, 1, 5000), 1);
+  }
   EXPECT_EQ(test::http_status_line(port, "/?token=" + m[2].str(), true), "HTTP/1.1 200 OK");
   for (int fd : idle)
     ::close(fd);
