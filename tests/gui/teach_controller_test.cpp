@@ -171,6 +171,28 @@ TEST_F(Controller, TheWindowsTraceFollowsTheOutputRules) {
   EXPECT_THROW(live.start_trace(dir_.string()), InputError);
 }
 
+// Issue 27, item 7: the window saved sessions it could not reopen (26k
+// samples made 18.5 MB, and sessions were read up to 16 MiB).
+TEST_F(Controller, ASessionOf26kSamplesSavesAndReopens) {
+  constexpr size_t kSamples = 26000;
+  TeachController controller(test::default_scene_path());
+  OperatorInput input;
+  // Taught all along (the robot's hand held, moved back and forth 20 mm),
+  // so that the session holds a waypoint for each sample, as the issue's did.
+  input.set_palm(palm_on_robot_hand(controller.session()));
+  input.set_grasp_key(true);
+  for (size_t i = 0; i < kSamples; ++i) {
+    input.move(Vector3d(i % 80 < 40 ? 0.0005 : -0.0005, 0, 0));
+    controller.step(input.next_sample());
+  }
+  const std::string path = (dir_ / "long.session.json").string();
+  controller.save_session(path);
+  EXPECT_GT(fs::file_size(path), std::uintmax_t{16} << 20);
+  TeachController reopened(test::default_scene_path());
+  reopened.open_session(path);
+  EXPECT_EQ(reopened.history().size(), kSamples);
+}
+
 TEST_F(Controller, StopFreezesRefineExportSaveAndLoad) {
   TeachController controller(test::default_scene_path());
   OperatorInput input;
