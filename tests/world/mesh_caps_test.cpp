@@ -50,6 +50,9 @@ TEST(MeshCaps, TooManyFacesAreRefusedBeforeTheyAreRead) {
     for (int i = 0; i < kMaxMeshTriangles / 2; ++i)
       out << "f 1 2 3 4\n";
     out << "f 1 2 4\n";
+    // A face assimp refuses when it reads it (index 0): refused unread, the
+    // count is what is reported (read, the file said "cannot be read").
+    out << "f 0 0 0\n";
   }
   const std::string e = load_error(path);
   EXPECT_NE(e.find("more than " + std::to_string(kMaxMeshTriangles) + " triangles"),
