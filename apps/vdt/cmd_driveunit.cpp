@@ -22,6 +22,7 @@
 #include "commands.hpp"
 #include "emulator_view.hpp"
 #include "vdt/core/error.hpp"
+#include "vdt/core/file_rules.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/driveunit/emulator.hpp"
@@ -141,12 +142,14 @@ class TcpPort : public UnitPort {
 };
 
 // The log file: created or truncated, never through a symbolic link, and
-// only a regular file (not a FIFO, a device or a directory).
+// only a regular file (not a FIFO, a device or a directory) that is not an
+// input of the run (--scene, by inode: core/file_rules.hpp).
 int open_log(const std::string& path) {
   // What is there already: nothing, or a regular file to truncate.
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
     throw InputError({path, 0, "--log"}, "is a symbolic link; vdt writes no file through one");
+  check_output_path(path);
   if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
     throw InputError({path, 0, "--log"}, "is not a regular file; the log must be one");
   // O_NOFOLLOW holds if a link appears meanwhile; O_NONBLOCK never waits on a FIFO.

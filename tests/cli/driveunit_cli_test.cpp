@@ -269,6 +269,22 @@ TEST_F(DriveUnitCli, LogThroughASymlinkIsRefused) {
   EXPECT_NE(f.err.find("regular file"), std::string::npos) << f.err;
 }
 
+// Issue 27: every output is refused when it is, by inode, an input; --log
+// opened the scene it had read and truncated it.
+TEST_F(DriveUnitCli, LogOverTheSceneIsRefused) {
+  const std::string scene = empty_scene();
+  const std::string before = read_text_file(scene);
+  emulator_ = std::make_unique<test::VdtProcess>(
+      std::vector<std::string>{"drive-unit", "--time-scale", "0", "--scene", scene, "--log", scene},
+      dir_, "drive-unit");
+  const std::optional<int> code = emulator_->wait_for(30);
+  ASSERT_TRUE(code.has_value()) << "vdt drive-unit served with its scene as its log";
+  EXPECT_EQ(*code, 2);
+  EXPECT_NE(emulator_->err().find("over the input " + scene), std::string::npos)
+      << emulator_->err();
+  EXPECT_EQ(read_text_file(scene), before);
+}
+
 // SIGTERM ends the emulator even while it is blocked writing answers that
 // nobody reads.
 TEST_F(DriveUnitCli, SigtermEndsItWhileBlockedWriting) {
