@@ -20,6 +20,7 @@
 
 #include "support/cli_runner.hpp"
 #include "support/json_vectors.hpp"
+#include "support/scene_builder.hpp"
 #include "support/temp_dir.hpp"
 #include "support/vdt_process.hpp"
 #include "vdt/core/json_reader.hpp"
@@ -269,20 +270,29 @@ TEST_F(DriveUnitCli, LogThroughASymlinkIsRefused) {
   EXPECT_NE(f.err.find("regular file"), std::string::npos) << f.err;
 }
 
-// Issue 27: every output is refused when it is, by inode, an input; --log
-// opened the scene it had read and truncated it.
-TEST_F(DriveUnitCli, LogOverTheSceneIsRefused) {
-  const std::string scene = empty_scene();
-  const std::string before = read_text_file(scene);
-  emulator_ = std::make_unique<test::VdtProcess>(
-      std::vector<std::string>{"drive-unit", "--time-scale", "0", "--scene", scene, "--log", scene},
-      dir_, "drive-unit");
-  const std::optional<int> code = emulator_->wait_for(30);
-  ASSERT_TRUE(code.has_value()) << "vdt drive-unit served with its scene as its log";
-  EXPECT_EQ(*code, 2);
-  EXPECT_NE(emulator_->err().find("over the input " + scene), std::string::npos)
-      << emulator_->err();
-  EXPECT_EQ(read_text_file(scene), before);
+// Issue 27: every output is refused when it is, by inode, an input. The
+// command line's check knows --scene; a mesh file the scene reads is known
+// only to core's check at the open, which --log did not make (it truncated
+// the mesh).
+TEST_F(DriveUnitCli, LogOverAnInputIsRefused) {
+  test::write_stl(tmp_.file("part.stl"), test::cube_triangles(20));
+  const std::string scene = write(
+      "mesh.json",
+      test::scene_json(Joints{},
+                       Json::array({test::mesh_json("part", "part.stl", {250, 0, 0}, false)}))
+          .dump());
+  const std::string mesh = tmp_.file("part.stl");
+  for (const std::string& log : {scene, mesh}) {
+    const std::string before = read_text_file(log);
+    emulator_ = std::make_unique<test::VdtProcess>(
+        std::vector<std::string>{"drive-unit", "--time-scale", "0", "--scene", scene, "--log", log},
+        dir_, "drive-unit");
+    const std::optional<int> code = emulator_->wait_for(30);
+    ASSERT_TRUE(code.has_value()) << "vdt drive-unit served with its input " << log << " as its log";
+    EXPECT_EQ(*code, 2);
+    EXPECT_NE(emulator_->err().find("over"), std::string::npos) << emulator_->err();
+    EXPECT_EQ(read_text_file(log), before);
+  }
 }
 
 // SIGTERM ends the emulator even while it is blocked writing answers that

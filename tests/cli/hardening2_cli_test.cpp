@@ -208,6 +208,16 @@ TEST_F(Hardening2Cli, AKilledSessionsRecordingIsKept) {
   EXPECT_FALSE(fs::exists(p("rec.jsonl")));
 }
 
+// Item 9: docs/gui.md said exit 2 without a display where the binary exits 4
+// (kExitEnvironment); the page and the binary now agree.
+TEST_F(Hardening2Cli, TheWindowWithoutADisplayExits4) {
+  const test::CliRun r = run_under("env -u DISPLAY -u WAYLAND_DISPLAY",
+                                   "gui --scene " + scene_ + " --frames 1");
+  EXPECT_EQ(r.code, 4) << r.err;
+  const std::string page = read_text_file(std::string(VDT_SOURCE_DATA_DIR) + "/../docs/gui.md");
+  EXPECT_NE(page.find("4 when no OpenGL 3.3 window can be opened"), std::string::npos);
+}
+
 // Item 9: the URDF's comment held "--" (from "--urdf"), which XML forbids.
 TEST_F(Hardening2Cli, TheUrdfIsWellFormedXml) {
   const std::string robot = p("my--robot-.json");

@@ -192,18 +192,11 @@ TEST(BrowserSource, ServesThreeJsAndIwerFromTheVendorFolder) {
 // --tls: https and wss through the TLS relay, with the same token rules.
 TEST(BrowserSource, TlsServesThePageAndTheWebSocketWithTheToken) {
   const test::TempDir dir;
-  const test::TlsFiles tls = test::make_self_signed_certificate(dir.path());
-  SourceOptions options;
-  options.tls_cert = tls.cert;
-  options.tls_key = tls.key;
-  std::string line;
-  options.announce = [&](const std::string& l) { line = l; };
-  const auto source = open_sample_source("browser:0", options);
-  std::smatch m;
-  const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
-  ASSERT_TRUE(std::regex_match(line, m, re)) << line;
-  const int port = std::stoi(m[1].str());
-  const std::string token = m[2].str();
+  const test::TlsBrowserSource b = test::open_tls_browser_source(dir.path());
+  ASSERT_GT(b.port, 0);
+  const auto& source = b.source;
+  const int port = b.port;
+  const std::string token = b.token;
   EXPECT_EQ(source->describe(), "browser:127.0.0.1:" + std::to_string(port));
   EXPECT_EQ(test::http_status_line(port, "/?token=" + token, true), "HTTP/1.1 200 OK");
   EXPECT_EQ(test::http_status_line(port, "/app.js?token=" + token, true), "HTTP/1.1 200 OK");

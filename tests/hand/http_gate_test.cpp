@@ -88,17 +88,9 @@ TEST(HttpGate, IdleConnectionsDoNotStarveTheTokenHolder) {
 // everyone. At its cap the oldest unanswered connection makes way.
 TEST(HttpGate, IdleConnectionsDoNotStarveTheTlsRelay) {
   const test::TempDir dir;
-  const test::TlsFiles tls = test::make_self_signed_certificate(dir.path());
-  SourceOptions options;
-  options.tls_cert = tls.cert;
-  options.tls_key = tls.key;
-  std::string line;
-  options.announce = [&](const std::string& l) { line = l; };
-  const auto source = open_sample_source("browser:0", options);
-  std::smatch m;
-  const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
-  ASSERT_TRUE(std::regex_match(line, m, re)) << line;
-  const int port = std::stoi(m[1].str());
+  const test::TlsBrowserSource b = test::open_tls_browser_source(dir.path());
+  ASSERT_GT(b.port, 0);
+  const int port = b.port;
   // One at a time, each connected before the next (the listening queue is
   // short): more than the relay's cap, none starting its handshake.
   std::vector<int> idle;
@@ -107,7 +99,7 @@ TEST(HttpGate, IdleConnectionsDoNotStarveTheTlsRelay) {
     pollfd p{idle.back(), POLLOUT, 0};
     ASSERT_EQ(::poll(&p, 1, 5000), 1);
   }
-  EXPECT_EQ(test::http_status_line(port, "/?token=" + m[2].str(), true), "HTTP/1.1 200 OK");
+  EXPECT_EQ(test::http_status_line(port, "/?token=" + b.token, true), "HTTP/1.1 200 OK");
   for (int fd : idle)
     ::close(fd);
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <regex>
 
 namespace vdt::test {
 
@@ -167,6 +168,26 @@ std::string WebSocketClient::receive_text() {
     if (opcode == 0x8)
       return "";
   }
+}
+
+TlsBrowserSource open_tls_browser_source(const std::filesystem::path& dir) {
+  const TlsFiles tls = make_self_signed_certificate(dir);
+  hand::SourceOptions options;
+  options.tls_cert = tls.cert;
+  options.tls_key = tls.key;
+  std::string line;
+  options.announce = [&](const std::string& l) { line = l; };
+  TlsBrowserSource out;
+  out.source = hand::open_sample_source("browser:0", options);
+  std::smatch m;
+  const std::regex re(R"re(^\{"url": "https://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})"\}$)re");
+  if (!std::regex_match(line, m, re)) {
+    ADD_FAILURE() << "not the URL line of a TLS browser source: " << line;
+    return out;
+  }
+  out.port = std::stoi(m[1].str());
+  out.token = m[2].str();
+  return out;
 }
 
 TlsFiles make_self_signed_certificate(const std::filesystem::path& dir, const std::string& name) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "vdt/hand/sample_source.hpp"
+
 namespace vdt::test {
 
 /// One connection to 127.0.0.1:port, plain or TLS. TLS does not check the
@@ -66,5 +68,16 @@ struct TlsFiles {
 /// returns empty names when the openssl command fails.
 TlsFiles make_self_signed_certificate(const std::filesystem::path& dir,
                                       const std::string& name = "vdt");
+
+/// A browser source (`browser:0`) served over https with a fresh self-signed
+/// certificate made in `dir`, and the port and token of the URL line it
+/// printed (0 and "", with a test failure, when the line is not as
+/// docs/hand.md gives it).
+struct TlsBrowserSource {
+  std::unique_ptr<hand::SampleSource> source;
+  int port = 0;
+  std::string token;
+};
+TlsBrowserSource open_tls_browser_source(const std::filesystem::path& dir);
 
 }  // namespace vdt::test
