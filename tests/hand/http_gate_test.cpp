@@ -16,6 +16,7 @@
 #include <regex>
 #include <vector>
 
+#include "support/temp_dir.hpp"
 #include "support/web_client.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/hand/sample_source.hpp"
@@ -79,6 +80,26 @@ TEST(HttpGate, IdleConnectionsDoNotStarveTheTokenHolder) {
   EXPECT_EQ(test::http_status_line(b.port, "/?token=" + b.token), "HTTP/1.1 200 OK");
   EXPECT_EQ(test::http_status_line(b.port, "/"), "HTTP/1.1 403 Forbidden");
   EXPECT_GE(b.source->counts().drops[DropReason::Token], 1u);
+  for (int fd : idle)
+    ::close(fd);
+}
+
+// Issue 27, item 3: with --tls, 40 idle connections made the relay refuse
+// everyone. At its cap the oldest unanswered connection makes way.
+TEST(HttpGate, IdleConnectionsDoNotStarveTheTlsRelay) {
+  const test::TempDir dir;
+  const test::TlsBrowserSource b = test::open_tls_browser_source(dir.path());
+  ASSERT_GT(b.port, 0);
+  const int port = b.port;
+  // One at a time, each connected before the next (the listening queue is
+  // short): more than the relay's cap, none starting its handshake.
+  std::vector<int> idle;
+  for (int i = 0; i < 40; ++i) {
+    idle.push_back(idle_connection(port));
+    pollfd p{idle.back(), POLLOUT, 0};
+    ASSERT_EQ(::poll(&p, 1, 5000), 1);
+  }
+  EXPECT_EQ(test::http_status_line(port, "/?token=" + b.token, true), "HTTP/1.1 200 OK");
   for (int fd : idle)
     ::close(fd);
 }
