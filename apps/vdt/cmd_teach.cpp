@@ -150,15 +150,16 @@ int run_teach_live(const TeachCliOptions& o) {
   if (o.scene.empty() || !o.input.empty())
     throw InputError({"", 0, "--live"}, "vdt teach --live needs --scene and no --input");
   SessionSetup setup = session_setup(o);
-  auto session =
-      std::make_unique<TeachSession>(std::move(setup.robot), std::move(setup.scene), setup.options);
+  // A workspace keeps the history, so that the page's undo can take back a step.
+  auto workspace = std::make_unique<workflow::TeachWorkspace>(
+      std::move(setup.scene), std::move(setup.robot), setup.options);
 
   // The source; a remote listener gets a fresh token, shown on stderr only.
   hand::SourceOptions source_options;
   source_options.allow_remote = o.allow_remote;
   if (o.allow_remote)
     source_options.token = hand::make_session_token();
-  source_options.X_WP_start = palm_on_robot_hand(*session);
+  source_options.X_WP_start = palm_on_robot_hand(workspace->session());
   if (!o.tls.empty()) {
     source_options.tls_cert = o.tls[0];
     source_options.tls_key = o.tls[1];
@@ -182,9 +183,9 @@ int run_teach_live(const TeachCliOptions& o) {
   // A page (the browser) is shown the cell from vdt's own draw lists.
   std::optional<viz::PagePublisher> publisher;
   if (hand::PageLink* page = source->page())
-    publisher.emplace(*page, *session);
+    publisher.emplace(*page, workspace->session());
   const workflow::TeachRun taught = workflow::teach_live(
-      std::move(session), *source, "vdt teach --live " + o.live,
+      std::move(workspace), *source, "vdt teach --live " + o.live,
       {journal_path(o), o.journal.empty()}, live, stop,
       [&](const hand::LiveSample& s, hand::LiveClock::time_point) {
         if (recorder)

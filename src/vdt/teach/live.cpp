@@ -32,12 +32,12 @@ std::string command_answer(hand::PageCommand command, bool ok, const std::string
 // The page's side of a live session: its commands and what it is shown.
 class PageSide {
  public:
-  PageSide(hand::SampleSource& source, TeachSession& session, const LiveShowCallback& show)
-      : page_(source.page()), session_(session), show_(show) {}
+  PageSide(hand::SampleSource& source, LiveTeacher& teacher, const LiveShowCallback& show)
+      : page_(source.page()), teacher_(teacher), show_(show) {}
   bool recording() const { return recording_; }
   void show() const {
     if (show_)
-      show_(session_, recording_);
+      show_(teacher_.session(), recording_);
   }
   // The latest of `t` and the page's last message of any kind.
   hand::LiveClock::time_point last_heard(hand::LiveClock::time_point t) const {
@@ -63,17 +63,17 @@ class PageSide {
   std::string answer(hand::PageCommand command) {
     switch (command) {
       case hand::PageCommand::Verify:
-        return verify_answer(session_);
+        return verify_answer(teacher_.session());
       case hand::PageCommand::Stop:
         recording_ = false;
         return command_answer(command, true, "stopped: the hand's motion is not taught");
       case hand::PageCommand::Record:
         recording_ = true;
         return command_answer(command, true, "recording");
-      case hand::PageCommand::Undo:
-        return command_answer(command, false,
-                              "undo is not available in a live session (vdt gui --input "
-                              "browser has it)");
+      case hand::PageCommand::Undo: {
+        const LiveUndo undone = teacher_.undo();
+        return command_answer(command, undone.ok, undone.message);
+      }
       case hand::PageCommand::Save:
         break;
     }
@@ -81,9 +81,24 @@ class PageSide {
   }
 
   hand::PageLink* page_;
-  TeachSession& session_;
+  LiveTeacher& teacher_;
   const LiveShowCallback& show_;
   bool recording_ = true;
+};
+
+// A bare session: it teaches, and keeps no history to undo with.
+class SessionTeacher final : public LiveTeacher {
+ public:
+  explicit SessionTeacher(TeachSession& session) : session_(session) {}
+  void step(const hand::HandSample& sample) override { session_.step(sample); }
+  const TeachSession& session() const override { return session_; }
+  LiveUndo undo() override {
+    return {false, "undo is not available here: this session keeps no history (vdt teach "
+                   "--live and vdt gui have it)"};
+  }
+
+ private:
+  TeachSession& session_;
 };
 
 }  // namespace
@@ -117,10 +132,18 @@ LiveTeachResult run_live_teaching(TeachSession& session, hand::SampleSource& sou
                                   const LiveTeachOptions& options, const std::atomic<bool>& stop,
                                   const LiveStepCallback& after_step,
                                   const LiveShowCallback& show) {
+  SessionTeacher teacher(session);
+  return run_live_teaching(teacher, source, options, stop, after_step, show);
+}
+
+LiveTeachResult run_live_teaching(LiveTeacher& teacher, hand::SampleSource& source,
+                                  const LiveTeachOptions& options, const std::atomic<bool>& stop,
+                                  const LiveStepCallback& after_step,
+                                  const LiveShowCallback& show) {
   const auto start = hand::LiveClock::now();
   auto last_sample = start;
   LiveTeachResult result;
-  PageSide page(source, session, show);
+  PageSide page(source, teacher, show);
   page.show();
   for (;;) {
     if (page.take_commands()) {
@@ -137,7 +160,7 @@ LiveTeachResult run_live_teaching(TeachSession& session, hand::SampleSource& sou
           break;
         if (!page.recording())
           continue;
-        session.step(sample->sample);
+        teacher.step(sample->sample);
         if (after_step)
           after_step(*sample, hand::LiveClock::now());
       }
@@ -171,7 +194,7 @@ LiveTeachResult run_live_teaching(TeachSession& session, hand::SampleSource& sou
     last_sample = hand::LiveClock::now();
     if (!page.recording())
       continue;
-    session.step(sample->sample);
+    teacher.step(sample->sample);
     last_sample = hand::LiveClock::now();
     if (after_step)
       after_step(*sample, last_sample);

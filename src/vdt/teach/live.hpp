@@ -6,11 +6,13 @@
 /// time, when no sample came for an idle timeout, or when the source ends.
 /// A source with a page (the browser) also sends commands: "save" ends the
 /// session, "verify" is answered with the session's problems, "stop" and
-/// "record" pause and resume teaching, and the idle timeout counts from the
-/// page's last message of any kind.
+/// "record" pause and resume teaching, "undo" takes back the last taught step
+/// (when the teacher keeps a history: LiveTeacher::undo), and the idle
+/// timeout counts from the page's last message of any kind.
 
 #include <atomic>
 #include <functional>
+#include <string>
 
 #include "vdt/hand/sample_source.hpp"
 #include "vdt/teach/session.hpp"
@@ -43,6 +45,29 @@ struct LiveTeachResult {
   double wall_time = 0;       ///< how long it ran [s]
 };
 
+/// What a page's "undo" did: whether a step was taken back, and in words
+/// what (or why nothing was).
+struct LiveUndo {
+  bool ok = false;
+  std::string message;
+};
+
+/// What a live session teaches: a session fed one sample at a time that may
+/// take back its last taught step. The session it shows may be another
+/// object after an undo (a history replayed into a fresh session), so it is
+/// asked for again after each call.
+class LiveTeacher {
+ public:
+  virtual ~LiveTeacher() = default;
+  /// Teaches one sample.
+  virtual void step(const hand::HandSample& sample) = 0;
+  /// The session as it stands now.
+  virtual const TeachSession& session() const = 0;
+  /// Takes back the last taught step (workflow::TeachWorkspace::undo does it
+  /// for `vdt teach --live`); a bare session cannot.
+  virtual LiveUndo undo() = 0;
+};
+
 /// Called after each step with the sample used and the wall time the step
 /// finished (for recording and latency figures).
 using LiveStepCallback =
@@ -63,6 +88,12 @@ std::string verify_answer(const TeachSession& session);
 /// The page's commands (source.page()) are taken between samples; while
 /// stopped, samples are received but not taught (nor passed to `after_step`).
 /// Exceptions of the source or the session pass through.
+LiveTeachResult run_live_teaching(LiveTeacher& teacher, hand::SampleSource& source,
+                                  const LiveTeachOptions& options, const std::atomic<bool>& stop,
+                                  const LiveStepCallback& after_step = {},
+                                  const LiveShowCallback& show = {});
+/// The same with a bare session, which keeps no history: the page's "undo"
+/// is refused with its reason.
 LiveTeachResult run_live_teaching(TeachSession& session, hand::SampleSource& source,
                                   const LiveTeachOptions& options, const std::atomic<bool>& stop,
                                   const LiveStepCallback& after_step = {},

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "vdt/core/units.hpp"
 #include "vdt/program/journal.hpp"
@@ -37,65 +39,120 @@ J events_json(const TeachSession& session) {
   return events;
 }
 
-// The journal of a run: flushed per waypoint and event while attached, so
-// a killed session can be recovered (program/journal.hpp); no journal when
-// the path is empty.
-class SessionJournal {
+// The journal of a run, following its program: after each step the
+// waypoints and events recorded since are appended, one flushed line each,
+// so a killed session can be recovered (program/journal.hpp). When the
+// program has shrunk (a live undo), the journal is written anew beside the
+// old one and renamed over it (a crash leaves the one or the other whole).
+// No journal when the path is empty.
+class ProgramJournal {
  public:
-  SessionJournal(TeachSession& session, const std::string& source, const JournalOptions& options)
-      : session_(session), enabled_(!options.path.empty()) {
-    if (!enabled_)
+  ProgramJournal(const Program& start, const std::string& source, const JournalOptions& options)
+      : path_(options.path), remove_on_failure_(options.remove_when_done) {
+    if (path_.empty())
       return;
-    Program header = session.program();
-    header.source = source;
-    journal_.open(options.path, header);
-    journal_.remove_when_done(options.remove_when_done);
-    session.on_waypoint = [this](const Waypoint& w) {
-      guarded([&] { journal_.append_waypoint(w); });
-    };
-    session.on_event = [this](const GripperEvent& e) {
-      guarded([&] { journal_.append_event(e); });
-    };
+    header_ = start;
+    header_.source = source;
+    header_.waypoints.clear();
+    header_.events.clear();
+    journal_.open(path_, header_);
+    follow(start);
   }
-  ~SessionJournal() { detach(); }
-  SessionJournal(const SessionJournal&) = delete;
-  SessionJournal& operator=(const SessionJournal&) = delete;
-  // Detaches from the session and closes the file, which stays until the
-  // caller has saved the program. A run ended by an exception instead
-  // removes it when asked to (remove_when_done), so that it does not block
-  // the next run's exclusive create.
+  // A run ended by an exception removes its journal when asked to
+  // (remove_when_done), so that it does not block the next run's exclusive
+  // create; one closed by close() stays until the caller has saved the program.
+  ~ProgramJournal() {
+    if (remove_on_failure_ && !closed_ && !path_.empty())
+      std::remove(path_.c_str());
+  }
+  ProgramJournal(const ProgramJournal&) = delete;
+  ProgramJournal& operator=(const ProgramJournal&) = delete;
+
+  // Writes what `program` has beyond the journal (or all of it, anew, when
+  // it has less than the journal holds).
+  void follow(const Program& program) {
+    if (path_.empty() || !failure_.empty())
+      return;
+    guarded([&] {
+      if (program.waypoints.size() < waypoints_ || program.events.size() < events_)
+        rewrite(program);
+      append_new(program);
+    });
+  }
   void close() {
-    detach();
-    journal_.remove_when_done(false);
+    closed_ = true;
     journal_.close();
   }
-  // Why a write failed (then the journal is detached and kept as written),
-  // or empty.
+  // Why a write failed (then the journal is closed as written), or empty.
   const std::string& failure() const { return failure_; }
 
  private:
-  // One append; a failure (a full disk) closes the journal, as written so
+  // Waypoints first: an event may only name a waypoint already written.
+  void append_new(const Program& program) {
+    for (; waypoints_ < program.waypoints.size(); ++waypoints_)
+      journal_.append_waypoint(program.waypoints[waypoints_]);
+    for (; events_ < program.events.size(); ++events_)
+      journal_.append_event(program.events[events_]);
+  }
+  void rewrite(const Program& program) {
+    const std::string next = path_ + ".undo";
+    JournalWriter fresh;
+    fresh.open(next, header_);
+    fresh.remove_when_done(true);  // until it is complete and renamed
+    journal_.close();
+    journal_ = std::move(fresh);
+    waypoints_ = events_ = 0;
+    append_new(program);
+    if (std::rename(next.c_str(), path_.c_str()) != 0)
+      throw InputError({path_}, std::string("cannot replace the journal: ") + std::strerror(errno));
+    journal_.remove_when_done(false);
+  }
+  // One write; a failure (a full disk) closes the journal, as written so
   // far, instead of ending the session in the middle of a step.
-  template <typename Append>
-  void guarded(const Append& append) {
-    if (!failure_.empty())
-      return;
+  template <typename Write>
+  void guarded(const Write& write) {
     try {
-      append();
+      write();
     } catch (const InputError& e) {
       failure_ = std::string("the journal could not be written further: ") + e.what();
+      remove_on_failure_ = false;  // kept as written
       journal_.remove_when_done(false);
       journal_.close();
     }
   }
-  void detach() {
-    session_.on_waypoint = nullptr;
-    session_.on_event = nullptr;
-  }
-  TeachSession& session_;
-  bool enabled_;
+
+  std::string path_;
+  bool remove_on_failure_ = false;
+  bool closed_ = false;
+  Program header_;  // the journal's first line (no waypoints or events)
   JournalWriter journal_;
+  size_t waypoints_ = 0, events_ = 0;  // written so far
   std::string failure_;
+};
+
+// A live run's teacher: the workspace's session, its undo (a taught segment
+// taken back by replaying the history before it), the journal following
+// the workspace's program.
+class WorkspaceTeacher final : public LiveTeacher {
+ public:
+  WorkspaceTeacher(TeachWorkspace& workspace, ProgramJournal& journal)
+      : workspace_(workspace), journal_(journal) {}
+  void step(const hand::HandSample& sample) override {
+    workspace_.step(sample);
+    journal_.follow(workspace_.program());
+  }
+  const TeachSession& session() const override { return workspace_.session(); }
+  LiveUndo undo() override {
+    const EditStep* step = workspace_.undo();
+    journal_.follow(workspace_.program());
+    if (step == nullptr)
+      return {false, "nothing to undo"};
+    return {true, "undone: " + step->description};
+  }
+
+ private:
+  TeachWorkspace& workspace_;
+  ProgramJournal& journal_;
 };
 
 }  // namespace
@@ -106,7 +163,7 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
   out.session = std::make_unique<TeachSession>(std::move(robot), std::move(scene), options);
   TeachSession& session = *out.session;
   const std::string source = "vdt teach --input " + run.trace_name;
-  SessionJournal journal(session, source, {run.journal_path, run.remove_journal});
+  ProgramJournal journal(session.program(), source, {run.journal_path, run.remove_journal});
   // Steps, sample by sample.
   hand::TraceReader reader(in, run.trace_name, run.skip_bad_lines);
   size_t reported = 0;
@@ -118,6 +175,7 @@ TeachRun teach_from_trace(RobotModel robot, Scene scene, std::istream& in,
   bool failure_reported = false;
   while (auto sample = reader.next()) {
     session.step(*sample);
+    journal.follow(session.program());
     report_skips();
     if (!journal.failure().empty() && !failure_reported && run.warn)
       run.warn(journal.failure() + "; teaching goes on without it");
@@ -152,24 +210,25 @@ TeachRun teach_from_samples(RobotModel robot, Scene scene,
   return out;
 }
 
-TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
+TeachRun teach_live(std::unique_ptr<TeachWorkspace> workspace, hand::SampleSource& source,
                     const std::string& source_name, const JournalOptions& journal_options,
                     const LiveTeachOptions& live, const std::atomic<bool>& stop,
                     const LiveStepCallback& after_step, LiveTeachResult& live_result,
                     const LiveShowCallback& show) {
-  TeachRun out;
-  out.session = std::move(session);
-  SessionJournal journal(*out.session, source_name, journal_options);
+  ProgramJournal journal(workspace->program(), source_name, journal_options);
   // A journal that fails ends the session: what is taught after is unsafe.
   LiveTeachOptions options = live;
   options.should_end = [&] {
     return !journal.failure().empty() || (live.should_end && live.should_end());
   };
-  live_result = run_live_teaching(*out.session, source, options, stop, after_step, show);
+  WorkspaceTeacher teacher(*workspace, journal);
+  live_result = run_live_teaching(teacher, source, options, stop, after_step, show);
   journal.close();
+  TeachRun out;
   out.journal_failure = journal.failure();
-  out.program = out.session->program();
+  out.program = workspace->program();
   out.program.source = source_name;
+  out.session = workspace->release_session();
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "vdt/hand/trace.hpp"
 #include "vdt/teach/live.hpp"
 #include "vdt/teach/session.hpp"
+#include "vdt/workflow/workspace.hpp"
 
 namespace vdt::workflow {
 
@@ -64,13 +65,15 @@ struct JournalOptions {
   bool remove_when_done = false;  ///< remove it when the run fails; else the caller does
 };
 
-/// Teaches live: every sample of `source` through `session` (built by the
+/// Teaches live: every sample of `source` through `workspace` (built by the
 /// caller from the scene and options, so that the source can start the palm on
 /// the robot's hand) until `stop` or a limit of `live` (teach/live.hpp), with
-/// the journal appended per waypoint and event. The program's source is
-/// `source_name`. `live_result` receives how it ended. `show` draws the
-/// session on the source's page (run_live_teaching).
-TeachRun teach_live(std::unique_ptr<TeachSession> session, hand::SampleSource& source,
+/// the journal appended per waypoint and event. The page's "undo" is the
+/// workspace's (TeachWorkspace::undo: the last taught segment taken back);
+/// the journal is then written anew. The program's source is `source_name`.
+/// `live_result` receives how it ended. `show` draws the session on the
+/// source's page (run_live_teaching).
+TeachRun teach_live(std::unique_ptr<TeachWorkspace> workspace, hand::SampleSource& source,
                     const std::string& source_name, const JournalOptions& journal,
                     const LiveTeachOptions& live, const std::atomic<bool>& stop,
                     const LiveStepCallback& after_step, LiveTeachResult& live_result,

@@ -84,6 +84,9 @@ class TeachWorkspace {
   const std::optional<Program>& frozen() const { return frozen_; }
   /// Starts over: a fresh session, no history, no program, no steps.
   void reset();
+  /// Hands the session over when teaching has ended (a live run's result);
+  /// the workspace may then only be reset() or destroyed.
+  std::unique_ptr<TeachSession> release_session() { return std::move(session_); }
 
  private:
   void feed(const hand::HandSample& sample);
