@@ -592,6 +592,9 @@ int GuiApp::run() {
     // One hand sample per frame through the session; errors go to the status line.
     try {
       make_sample();
+      // The browser's page is shown the session as the window is.
+      if (live_)
+        live_->show(controller_->session(), controller_->recording());
     } catch (const std::exception& e) {
       ui_.post_status(std::string("input: ") + e.what(), true,
                       teaching_time(*this, controller_->session().state().t));

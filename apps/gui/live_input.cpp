@@ -74,6 +74,20 @@ void LiveInput::frame_shown(hand::LiveClock::time_point shown) {
   unshown_.clear();
 }
 
+void LiveInput::show(const TeachSession& session, bool recording) {
+  hand::PageLink* page = source_->page();
+  if (page == nullptr)
+    return;
+  const Shown now{&session, session.counters().samples, session.program().waypoints.size(),
+                  session.program().events.size(), recording};
+  if (publisher_ && now == shown_)
+    return;
+  if (!publisher_)
+    publisher_.emplace(*page, session);
+  publisher_->publish(session, recording);
+  shown_ = now;
+}
+
 LiveStatus LiveInput::status() const {
   LiveStatus s;
   s.source = source_->describe();

@@ -3,16 +3,20 @@
 /// takes the samples that have arrived from a hand::SampleSource, and keeps
 /// the figures of the status panel: source, sample rate, drops by reason and
 /// latency (arrival to the session state that uses a sample, and to the end
-/// of the frame that shows it). No window or GL here, so it is tested alone.
+/// of the frame that shows it). A source with a page (the browser) is shown
+/// the session there too, as `vdt teach --live browser` shows it
+/// (viz::PagePublisher). No window or GL here, so it is tested alone.
 
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "vdt/hand/sample_source.hpp"
+#include "vdt/viz/page_messages.hpp"
 
 namespace vdt::gui {
 
@@ -46,6 +50,11 @@ class LiveInput {
   /// The frame that shows the samples polled since the last call has been
   /// drawn at `shown`.
   void frame_shown(hand::LiveClock::time_point shown);
+  /// Shows `session` on the source's page, when it has one: its scene and
+  /// state messages, sent again only when the session changed (a sample, an
+  /// undo, a new session, recording turned on or off). `recording` is shown
+  /// in the status strip.
+  void show(const TeachSession& session, bool recording);
   /// The figures now.
   LiveStatus status() const;
   const hand::SampleSource& source() const { return *source_; }
@@ -57,6 +66,15 @@ class LiveInput {
   size_t next_state_ = 0, next_frame_ = 0;
   std::vector<hand::LiveClock::time_point> unshown_;  // arrivals not yet on screen
   hand::LiveClock::time_point last_use_{};
+  // The page's publisher (made at the first show) and what it showed last.
+  std::optional<viz::PagePublisher> publisher_;
+  struct Shown {
+    const TeachSession* session = nullptr;
+    int samples = -1;
+    size_t waypoints = 0, events = 0;
+    bool recording = false;
+    bool operator==(const Shown&) const = default;
+  } shown_;
 };
 
 /// Median and 99th percentile of `values` (copied; order kept).

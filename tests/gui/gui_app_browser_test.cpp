@@ -10,6 +10,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +21,7 @@
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 #include "support/vdt_process.hpp"
+#include "support/web_client.hpp"
 #include "vdt/core/json_reader.hpp"
 
 namespace vdt::gui {
@@ -84,6 +86,66 @@ TEST(GuiBrowserInput, AReplayInThePageDrivesTheWindowsHandAndTeaches) {
   const Json taught = Json::parse(read_text_file(dir.file("taught.json")));
   EXPECT_EQ(taught["waypoints"], taught_in_window["waypoints"]);
   EXPECT_EQ(taught["events"], taught_in_window["events"]);
+}
+
+// The next message of `type` from `ws` (others skipped), or null.
+Json next_of(test::WebSocketClient& ws, const std::string& type) {
+  constexpr int kMostSkipped = 2000;  // acks and states of a replay
+  for (int i = 0; i < kMostSkipped; ++i) {
+    const std::string text = ws.receive_text();
+    if (text.empty())
+      return nullptr;
+    Json j = Json::parse(text);
+    if (j.value("type", "") == type)
+      return j;
+  }
+  return nullptr;
+}
+
+// The window's browser input shows the cell on its page, as `vdt teach
+// --live browser` does: the scene and state messages when the page
+// connects, and states that follow the window's session. Over the page's
+// WebSocket, without a browser.
+TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStates) {
+  const test::TempDir dir;
+  test::VdtProcess gui({"gui", "--scene", test::default_scene_path(), "--input", "browser:0",
+                        "--size", "320x180", "--shadow-map", "0"},
+                       dir.path(), "gui");
+  const std::string url =
+      gui.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re", 30);
+  ASSERT_FALSE(url.empty()) << gui.err();
+  const int port = std::stoi(url.substr(url.rfind(':') + 1));
+  test::WebSocketClient ws(port, "/ws?token=" + url.substr(url.find("token=") + 6), false);
+  ASSERT_TRUE(ws.ok()) << ws.status_line();
+  const Json scene = next_of(ws, "scene");
+  ASSERT_FALSE(scene.is_null()) << gui.err();
+  const Json start = next_of(ws, "state");
+  ASSERT_FALSE(start.is_null()) << gui.err();
+  EXPECT_EQ(start["poses"].size(), 7 * scene["solids"].size());
+  EXPECT_EQ(start["status"]["samples"].get<int>(), 0);
+
+  // A recorded grasp (calibration, a fist, 3 cm up): the states follow the session.
+  test::write_grasp_replay(dir.path() / "grasp.jsonl");
+  std::ifstream replay(dir.path() / "grasp.jsonl");
+  for (std::string line; std::getline(replay, line);)
+    ASSERT_TRUE(ws.send_text(line));
+  constexpr double kLastFrameT = (test::kGraspReplayFrames - 1) / 30.0;  // [s]
+  Json last;
+  while (!(last = next_of(ws, "state")).is_null())
+    if (last["status"]["t"].get<double>() >= kLastFrameT - 1e-3)
+      break;
+  ASSERT_FALSE(last.is_null()) << gui.err();
+  EXPECT_TRUE(last["status"]["bound"].get<bool>()) << last["status"].dump();
+  EXPECT_GE(last["status"]["waypoints"].get<int>(), 1) << last["status"].dump();
+  // The robot's hand lifted with the fist: some robot solid moved over 1 cm.
+  double most = 0;
+  for (int i = scene["groups"]["robot"][0]; i < scene["groups"]["robot"][1]; ++i)
+    for (int k = 0; k < 3; ++k)
+      most = std::max(most, std::abs(last["poses"][7 * i + k].get<double>() -
+                                     start["poses"][7 * i + k].get<double>()));
+  EXPECT_GT(most, 0.01);
+  gui.signal(SIGTERM);
+  EXPECT_EQ(gui.wait(), 0) << gui.err();
 }
 
 }  // namespace
