@@ -12,7 +12,9 @@
 // once connected, as the page's mapping steps send theirs), view=WxH (the 3-D
 // view's size in pixels; default 800x600), xr=emulate (an emulated headset
 // with hand tracking, IWER, served by vdt: the headset mode without one),
-// spin=DEG_S (the camera turns, every animation frame drawn: a frame-rate figure).
+// spin=DEG_S (the camera turns, every animation frame drawn: a frame-rate figure),
+// pixels=R (pixels drawn per CSS pixel in the 3-D view; default 1, 0.5 on a
+// software renderer).
 'use strict';
 
 const params = new URLSearchParams(location.search);
@@ -495,7 +497,7 @@ async function startCell() {
     canvas.style.width = view[1] + 'px'; canvas.style.height = view[2] + 'px';
     $('strip').style.width = (Number(view[1]) - 20) + 'px'; }
   const { Cell } = await import('./' + withToken('cell.js'));
-  state.cell = new Cell(canvas, showStatus);
+  state.cell = new Cell(canvas, showStatus, Number(params.get('pixels')) || null);
   if (state.pending.scene) state.cell.setScene(state.pending.scene);
   if (state.pending.state) state.cell.setState(state.pending.state);
   state.pending = {};

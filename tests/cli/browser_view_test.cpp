@@ -117,14 +117,20 @@ Cell cell_of(int port, const std::string& token, bool tls) {
   return c;
 }
 
-// Where solid `i`'s centre lands in the 3-D view [px], by vdt's camera.
-Eigen::Vector2d projected(const Cell& c, int i) {
+// The scene message's camera (vdt's).
+render::Camera camera_of(const Cell& c) {
   render::Camera camera;
   const Json& j = c.scene["camera"];
   camera.eye = test::vector3_of(j["eye"]);
   camera.target = test::vector3_of(j["target"]);
   camera.up = test::vector3_of(j["up"]);
   camera.fov_y = deg_to_rad(j["fov_y_deg"].get<double>());
+  return camera;
+}
+
+// Where solid `i`'s centre lands in the 3-D view [px], by vdt's camera.
+Eigen::Vector2d projected(const Cell& c, int i) {
+  const render::Camera camera = camera_of(c);
   const Json& p = c.state["poses"];
   const Vector3d p_W(p[7 * i].get<double>(), p[7 * i + 1].get<double>(),
                      p[7 * i + 2].get<double>());
@@ -261,6 +267,61 @@ TEST_F(BrowserView, OverHttpsToo) {
   const Cell cell = cell_of(port_of(url), token_of(url), true);
   ASSERT_TRUE(cell.scene.is_object() && cell.state.is_object());
   expect_robot_at(screenshot(url, "tls", true), cell, "https");
+  vdt.signal(SIGTERM);
+  vdt.wait();
+}
+
+// Pixels of the row through (x, y), within `reach` of x, whose colour is
+// within `tolerance` of `rgb` (8 bits) in every channel.
+int pixels_of_colour_across(const Screenshot& s, int x, int y, const int rgb[3], int reach,
+                            int tolerance) {
+  int n = 0;
+  for (int px = std::max(0, x - reach); px <= std::min(s.width - 1, x + reach); ++px) {
+    const unsigned char* p = s.at(px, y);
+    bool near = true;
+    for (int k = 0; k < 3; ++k)
+      near = near && std::abs(int(p[k]) - rgb[k]) <= tolerance;
+    n += near ? 1 : 0;
+  }
+  return n;
+}
+
+// An auxiliary line is drawn wider than WebGL's 1-pixel lines: experiment
+// 3's hole axis (3 px wide, cyan), across the row through a point of it
+// above the block (most of the axis is inside the hole).
+TEST_F(BrowserView, AuxiliaryLinesAreDrawnWiderThanOnePixel) {
+  test::VdtProcess vdt({"teach", "--scene", test::source_tree_path("scenes/experiment3.json"),
+                        "--live", "browser:0", "--duration", "300", "--out",
+                        (dir() / "live.json").string()},
+                       dir(), "vdt");
+  const std::string url =
+      vdt.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re");
+  ASSERT_FALSE(url.empty());
+  const Cell cell = cell_of(port_of(url), token_of(url), false);
+  ASSERT_TRUE(cell.state.is_object());
+  const Screenshot s = screenshot(url, "aux");
+  ASSERT_GT(s.width, 0);
+  const auto [x0, y0] = view_corner(s);
+  // The hole's line: its colour and its middle, projected by vdt's camera.
+  const Json* hole = nullptr;
+  for (const Json& l : cell.state["lines"])
+    if (l[7].get<double>() < 0.5 && l[9].get<double>() > 0.5)  // cyan, not the shaft's yellow
+      hole = &l;
+  ASSERT_NE(hole, nullptr) << cell.state["lines"].dump();
+  const Json& l = *hole;
+  const auto at = [&](int i) { return l[i].get<double>(); };
+  const Vector3d a_W(at(0), at(1), at(2)), b_W(at(3), at(4), at(5));
+  const Vector3d& top_W = a_W.z() > b_W.z() ? a_W : b_W;
+  const Vector3d& bottom_W = a_W.z() > b_W.z() ? b_W : a_W;
+  constexpr double kNearTheTop = 0.9;  // of the way from the bottom end
+  const Vector3d p_W = bottom_W + kNearTheTop * (top_W - bottom_W);
+  const auto p = camera_of(cell).project_to_pixel(p_W, kViewWidth, kViewHeight);
+  ASSERT_TRUE(p.has_value());
+  const int rgb[3] = {int(255 * at(7)), int(255 * at(8)), int(255 * at(9))};
+  constexpr int kReach = 8, kTolerance = 40;  // [px], [8-bit levels]
+  EXPECT_GE(pixels_of_colour_across(s, x0 + int(p->x()), y0 + int(p->y()), rgb, kReach, kTolerance),
+            2)
+      << "at (" << (x0 + p->x()) << ", " << (y0 + p->y()) << "), the line " << l.dump();
   vdt.signal(SIGTERM);
   vdt.wait();
 }
