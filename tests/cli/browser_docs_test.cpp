@@ -11,6 +11,7 @@
 #include <regex>
 #include <set>
 
+#include "support/browser_page.hpp"
 #include "support/bundled_files.hpp"
 #include "support/temp_dir.hpp"
 #include "support/vdt_process.hpp"
@@ -85,11 +86,9 @@ TEST(BrowserDocs, VdtsMessagesHaveTheFieldsOfTheirExamples) {
   test::VdtProcess vdt({"teach", "--scene", test::default_scene_path(), "--live", "browser:0",
                         "--duration", "30", "--out", (dir.path() / "out.json").string()},
                        dir.path(), "vdt");
-  const std::string url =
-      vdt.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re");
+  const std::string url = test::wait_for_page_url(vdt);
   ASSERT_FALSE(url.empty());
-  const int port = std::stoi(url.substr(url.rfind(':') + 1));
-  test::WebSocketClient ws(port, "/ws?token=" + url.substr(url.find("token=") + 6), false);
+  test::WebSocketClient ws(test::url_port(url), "/ws?token=" + test::url_token(url), false);
   ASSERT_TRUE(ws.ok()) << ws.status_line();
 
   // What vdt sends, by type: at opening, then the answers to the page's

@@ -24,20 +24,6 @@ constexpr double kLastFrameT = (test::kGraspReplayFrames - 1) / 30.0;
 // A robot solid back "where it started": its position within this [m].
 constexpr double kSamePosition = 1e-4;
 
-// The next message of `type` from `ws` (others are skipped), or null.
-Json next_of(test::WebSocketClient& ws, const std::string& type) {
-  constexpr int kMostSkipped = 2000;  // acks and states of the replay
-  for (int i = 0; i < kMostSkipped; ++i) {
-    const std::string text = ws.receive_text();
-    if (text.empty())
-      return nullptr;
-    Json j = Json::parse(text);
-    if (j.value("type", "") == type)
-      return j;
-  }
-  return nullptr;
-}
-
 // The largest distance between the positions of solids [begin, end) of two states [m].
 double largest_move(const Json& a, const Json& b, int begin, int end) {
   double most = 0;
@@ -54,14 +40,12 @@ TEST(BrowserUndo, UndoFromThePageTakesBackTheTaughtSegmentAndTheRobotMovesBack) 
   test::VdtProcess vdt({"teach", "--scene", test::default_scene_path(), "--live", "browser:0",
                         "--duration", "120", "--out", (dir.path() / "out.json").string()},
                        dir.path(), "vdt");
-  const std::string url =
-      vdt.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re");
+  const std::string url = test::wait_for_page_url(vdt);
   ASSERT_FALSE(url.empty());
-  const int port = std::stoi(url.substr(url.rfind(':') + 1));
-  test::WebSocketClient ws(port, "/ws?token=" + url.substr(url.find("token=") + 6), false);
+  test::WebSocketClient ws(test::url_port(url), "/ws?token=" + test::url_token(url), false);
   ASSERT_TRUE(ws.ok()) << ws.status_line();
-  const Json scene = next_of(ws, "scene");
-  const Json start = next_of(ws, "state");
+  const Json scene = test::next_message_of(ws, "scene");
+  const Json start = test::next_message_of(ws, "state");
   ASSERT_FALSE(start.is_null());
   const int robot_begin = scene["groups"]["robot"][0], robot_end = scene["groups"]["robot"][1];
 
@@ -71,7 +55,7 @@ TEST(BrowserUndo, UndoFromThePageTakesBackTheTaughtSegmentAndTheRobotMovesBack) 
   for (std::string line; std::getline(replay, line);)
     ASSERT_TRUE(ws.send_text(line));
   Json taught;
-  while (!(taught = next_of(ws, "state")).is_null())
+  while (!(taught = test::next_message_of(ws, "state")).is_null())
     if (taught["status"]["t"].get<double>() >= kLastFrameT - 1e-3)
       break;
   ASSERT_FALSE(taught.is_null()) << vdt.err();
@@ -80,12 +64,12 @@ TEST(BrowserUndo, UndoFromThePageTakesBackTheTaughtSegmentAndTheRobotMovesBack) 
 
   // Undo: answered, and the next state shows the robot back, no waypoints.
   ASSERT_TRUE(ws.send_text(R"({"type": "command", "command": "undo"})"));
-  const Json answer = next_of(ws, "answer");
+  const Json answer = test::next_message_of(ws, "answer");
   ASSERT_FALSE(answer.is_null());
   EXPECT_EQ(answer["command"], "undo");
   EXPECT_TRUE(answer["ok"].get<bool>()) << answer.dump();
   EXPECT_NE(answer["message"].get<std::string>().find("undone"), std::string::npos);
-  const Json undone = next_of(ws, "state");
+  const Json undone = test::next_message_of(ws, "state");
   ASSERT_FALSE(undone.is_null());
   EXPECT_EQ(undone["status"]["waypoints"].get<int>(), 0) << undone["status"].dump();
   EXPECT_FALSE(undone["status"]["bound"].get<bool>());
@@ -99,7 +83,7 @@ TEST(BrowserUndo, UndoFromThePageTakesBackTheTaughtSegmentAndTheRobotMovesBack) 
 
   // A second undo has nothing left to take back.
   ASSERT_TRUE(ws.send_text(R"({"type": "command", "command": "undo"})"));
-  const Json nothing = next_of(ws, "answer");
+  const Json nothing = test::next_message_of(ws, "answer");
   ASSERT_FALSE(nothing.is_null());
   EXPECT_FALSE(nothing["ok"].get<bool>()) << nothing.dump();
   vdt.signal(SIGTERM);

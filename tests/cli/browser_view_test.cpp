@@ -294,10 +294,9 @@ TEST_F(BrowserView, AuxiliaryLinesAreDrawnWiderThanOnePixel) {
                         "--live", "browser:0", "--duration", "300", "--out",
                         (dir() / "live.json").string()},
                        dir(), "vdt");
-  const std::string url =
-      vdt.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re");
+  const std::string url = test::wait_for_page_url(vdt);
   ASSERT_FALSE(url.empty());
-  const Cell cell = cell_of(port_of(url), token_of(url), false);
+  const Cell cell = cell_of(test::url_port(url), test::url_token(url), false);
   ASSERT_TRUE(cell.state.is_object());
   const Screenshot s = screenshot(url, "aux");
   ASSERT_GT(s.width, 0);

@@ -88,20 +88,6 @@ TEST(GuiBrowserInput, AReplayInThePageDrivesTheWindowsHandAndTeaches) {
   EXPECT_EQ(taught["events"], taught_in_window["events"]);
 }
 
-// The next message of `type` from `ws` (others skipped), or null.
-Json next_of(test::WebSocketClient& ws, const std::string& type) {
-  constexpr int kMostSkipped = 2000;  // acks and states of a replay
-  for (int i = 0; i < kMostSkipped; ++i) {
-    const std::string text = ws.receive_text();
-    if (text.empty())
-      return nullptr;
-    Json j = Json::parse(text);
-    if (j.value("type", "") == type)
-      return j;
-  }
-  return nullptr;
-}
-
 // The window's browser input shows the cell on its page, as `vdt teach
 // --live browser` does: the scene and state messages when the page
 // connects, and states that follow the window's session. Over the page's
@@ -111,15 +97,13 @@ TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStates) {
   test::VdtProcess gui({"gui", "--scene", test::default_scene_path(), "--input", "browser:0",
                         "--size", "320x180", "--shadow-map", "0"},
                        dir.path(), "gui");
-  const std::string url =
-      gui.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re", 30);
+  const std::string url = test::wait_for_page_url(gui, 30);
   ASSERT_FALSE(url.empty()) << gui.err();
-  const int port = std::stoi(url.substr(url.rfind(':') + 1));
-  test::WebSocketClient ws(port, "/ws?token=" + url.substr(url.find("token=") + 6), false);
+  test::WebSocketClient ws(test::url_port(url), "/ws?token=" + test::url_token(url), false);
   ASSERT_TRUE(ws.ok()) << ws.status_line();
-  const Json scene = next_of(ws, "scene");
+  const Json scene = test::next_message_of(ws, "scene");
   ASSERT_FALSE(scene.is_null()) << gui.err();
-  const Json start = next_of(ws, "state");
+  const Json start = test::next_message_of(ws, "state");
   ASSERT_FALSE(start.is_null()) << gui.err();
   EXPECT_EQ(start["poses"].size(), 7 * scene["solids"].size());
   EXPECT_EQ(start["status"]["samples"].get<int>(), 0);
@@ -131,7 +115,7 @@ TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStates) {
     ASSERT_TRUE(ws.send_text(line));
   constexpr double kLastFrameT = (test::kGraspReplayFrames - 1) / 30.0;  // [s]
   Json last;
-  while (!(last = next_of(ws, "state")).is_null())
+  while (!(last = test::next_message_of(ws, "state")).is_null())
     if (last["status"]["t"].get<double>() >= kLastFrameT - 1e-3)
       break;
   ASSERT_FALSE(last.is_null()) << gui.err();

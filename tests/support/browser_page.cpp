@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "support/landmark_builder.hpp"
+#include "support/web_client.hpp"
 #include "vdt/core/json_reader.hpp"
 
 namespace vdt::test {
@@ -92,6 +93,32 @@ PageRequests page_requests(const fs::path& netlog) {
       out.foreign.insert(url[1].str());
   }
   return out;
+}
+
+std::string wait_for_page_url(ChildProcess& vdt, double seconds) {
+  return vdt.wait_for_stderr(R"re(\{"url": "(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]{32})"\})re",
+                             seconds);
+}
+
+int url_port(const std::string& url) {
+  return std::stoi(url.substr(url.rfind(':') + 1));
+}
+
+std::string url_token(const std::string& url) {
+  return url.substr(url.find("token=") + 6);
+}
+
+nlohmann::json next_message_of(WebSocketClient& ws, const std::string& type) {
+  constexpr int kMostSkipped = 2000;
+  for (int i = 0; i < kMostSkipped; ++i) {
+    const std::string text = ws.receive_text();
+    if (text.empty())
+      return nullptr;
+    nlohmann::json j = nlohmann::json::parse(text);
+    if (j.value("type", "") == type)
+      return j;
+  }
+  return nullptr;
 }
 
 void write_grasp_replay(const fs::path& file) {

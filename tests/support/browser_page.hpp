@@ -10,9 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "support/vdt_process.hpp"
 
 namespace vdt::test {
+
+class WebSocketClient;
 
 /// Debian's chromium.
 inline const char* const kChromium = "/usr/bin/chromium";
@@ -53,6 +57,17 @@ struct PageRequests {
   std::set<std::string> urls, foreign;
 };
 PageRequests page_requests(const std::filesystem::path& netlog);
+
+/// Waits for the {"url": ...} line of a vdt serving the page over http;
+/// returns the URL (with its token), or "" after adding a test failure.
+std::string wait_for_page_url(ChildProcess& vdt, double seconds = 10);
+/// The port and the token of such a URL.
+int url_port(const std::string& url);
+std::string url_token(const std::string& url);
+
+/// The next message of `type` vdt sent over `ws` (others skipped, at most
+/// 2000: a replay's acks and states), or null when none came.
+nlohmann::json next_message_of(WebSocketClient& ws, const std::string& type);
 
 /// Frames of write_grasp_replay's file.
 inline constexpr int kGraspReplayFrames = 132;
