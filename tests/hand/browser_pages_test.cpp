@@ -1,13 +1,14 @@
 // The browser source's open pages (browser_pages.hpp): a page connecting
 // later gets the scene and the latest state first, a closed page gets
-// nothing more, and a write in progress (a page slow to take its messages)
-// does not hold the lock the server's threads and the teaching loop share.
+// nothing more, and a page slow to take its messages (a write that does not
+// return) holds up neither the teaching loop's sends nor the lock it shares
+// with the server's threads; the states it has not taken yet give way to
+// the latest.
 
 #include <gtest/gtest.h>
 
 #include <condition_variable>
 #include <map>
-#include <thread>
 
 #include "vdt/hand/browser_pages.hpp"
 
@@ -19,60 +20,107 @@ int socket_a = 0, socket_b = 0;
 mg_connection* const kPageA = reinterpret_cast<mg_connection*>(&socket_a);
 mg_connection* const kPageB = reinterpret_cast<mg_connection*>(&socket_b);
 
+// The longest a test waits for a page's thread: not a timing, the end of a hang.
+constexpr auto kDeadlockGuard = std::chrono::seconds(30);
+
+// What the pages' threads wrote, by page; a write can be made to wait.
+class Recorder {
+ public:
+  BrowserPages::Writer writer() {
+    return [this](mg_connection* c, const std::string& m) {
+      std::unique_lock lock(mutex_);
+      writing_ = m;
+      changed_.notify_all();
+      changed_.wait(lock, [&] { return !held_; });
+      got_[c].push_back(m);
+      writing_.clear();
+      changed_.notify_all();
+    };
+  }
+  // Writes wait until release().
+  void hold() {
+    std::lock_guard lock(mutex_);
+    held_ = true;
+  }
+  void release() {
+    std::lock_guard lock(mutex_);
+    held_ = false;
+    changed_.notify_all();
+  }
+  // Waits until a write of `message` has begun (true) or the guard's end.
+  bool writing(const std::string& message) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, kDeadlockGuard, [&] { return writing_ == message; });
+  }
+  // Waits until `conn` got `message`; then what it got.
+  std::vector<std::string> got_until(mg_connection* conn, const std::string& message) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, kDeadlockGuard, [&] {
+      const auto& g = got_[conn];
+      return !g.empty() && g.back() == message;
+    });
+    return got_[conn];
+  }
+  std::vector<std::string> got(mg_connection* conn) {
+    std::lock_guard lock(mutex_);
+    return got_[conn];
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool held_ = false;
+  std::string writing_;
+  std::map<mg_connection*, std::vector<std::string>> got_;
+};
+
 TEST(BrowserPages, APageOpenedLaterGetsTheSceneAndTheLatestStateFirst) {
-  std::map<mg_connection*, std::vector<std::string>> got;
-  BrowserPages pages([&](mg_connection* c, const std::string& m) { got[c].push_back(m); });
+  Recorder r;
+  BrowserPages pages(r.writer());
   pages.opened(kPageA);
   pages.set_scene("scene");
   pages.send_state("state 1");
   pages.send_state("state 2");
   pages.opened(kPageB);
   pages.send("answer");
-  EXPECT_EQ(got[kPageA], (std::vector<std::string>{"scene", "state 1", "state 2", "answer"}));
-  EXPECT_EQ(got[kPageB], (std::vector<std::string>{"scene", "state 2", "answer"}));
+  const auto a = r.got_until(kPageA, "answer");
+  // State 1 may have given way to state 2 before page A's thread took it.
+  const std::vector<std::string> all{"scene", "state 1", "state 2", "answer"};
+  const std::vector<std::string> latest{"scene", "state 2", "answer"};
+  EXPECT_TRUE(a == all || a == latest) << ::testing::PrintToString(a);
+  EXPECT_EQ(r.got_until(kPageB, "answer"), latest);
 }
 
 TEST(BrowserPages, AClosedPageGetsNothingMore) {
-  std::vector<std::string> got;
-  BrowserPages pages([&](mg_connection*, const std::string& m) { got.push_back(m); });
+  Recorder r;
+  BrowserPages pages(r.writer());
   pages.opened(kPageA);
   pages.send_state("state 1");
-  pages.closed(kPageA);
+  ASSERT_EQ(r.got_until(kPageA, "state 1"), std::vector<std::string>{"state 1"});
+  pages.closed(kPageA);  // its thread has stopped when this returns
   pages.send_state("state 2");
   pages.closed(kPageA);  // twice: nothing happens
-  EXPECT_EQ(got, std::vector<std::string>{"state 1"});
+  EXPECT_EQ(r.got(kPageA), std::vector<std::string>{"state 1"});
 }
 
-// While a state is being written, another thread notes a page message and
-// queues a command; the write waits for it (a stuck page). Were the shared
-// lock held while writing, the other thread could not go on and the write
-// would give up after the guard below, failing the test.
-TEST(BrowserPages, AWriteInProgressDoesNotHoldTheSharedLock) {
-  constexpr auto kDeadlockGuard = std::chrono::seconds(30);  // not a timing: a hang's end
-  std::mutex m;
-  std::condition_variable done_cv;
-  bool done = false, other_went_on = false;
-  std::thread other;
-  BrowserPages* shared = nullptr;
-  BrowserPages pages([&](mg_connection*, const std::string&) {
-    other = std::thread([&] {
-      shared->heard(std::chrono::steady_clock::now());
-      shared->push(PageCommand::Undo);
-      (void)shared->last_message();
-      std::lock_guard lock(m);
-      done = true;
-      done_cv.notify_one();
-    });
-    std::unique_lock lock(m);
-    other_went_on = done_cv.wait_for(lock, kDeadlockGuard, [&] { return done; });
-  });
-  shared = &pages;
+// While page A's write of state 1 does not return, the teaching loop sends
+// on and the server's threads use the shared lock; states 2 and 3, waiting,
+// leave page A only the latest.
+TEST(BrowserPages, ASlowPageHoldsUpNeitherTheSendsNorTheSharedLock) {
+  Recorder r;
+  BrowserPages pages(r.writer());
+  r.hold();
   pages.opened(kPageA);
-  pages.send_state("state");
-  other.join();
-  EXPECT_TRUE(other_went_on);
+  pages.send_state("state 1");
+  ASSERT_TRUE(r.writing("state 1"));
+  pages.send_state("state 2");
+  pages.heard(std::chrono::steady_clock::now());
+  EXPECT_TRUE(pages.push(PageCommand::Undo));
   EXPECT_EQ(pages.next_command(), PageCommand::Undo);
   EXPECT_TRUE(pages.last_message().has_value());
+  pages.send_state("state 3");
+  r.release();
+  EXPECT_EQ(r.got_until(kPageA, "state 3"), (std::vector<std::string>{"state 1", "state 3"}));
 }
 
 }  // namespace

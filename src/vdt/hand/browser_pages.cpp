@@ -1,10 +1,11 @@
 // The browser source's open pages. The lock over the pages, the latest
-// messages, the commands and the idle clock is never held while writing:
-// the teaching loop copies the open pages under it and writes after, each
-// page behind its own write lock, so a WebSocket that closes (closed(), on
-// the server's thread) waits for a write in progress and is never written to
-// afterwards; civetweb serialises writes to one connection itself, so the
-// teaching loop's broadcasts and the server's acks do not interleave.
+// messages, the commands and the idle clock is held only to queue a message
+// for each page; each page's thread writes them, so the teaching loop never
+// waits for a page's socket. A WebSocket that closes (closed(), on the
+// server's thread) stops its page's thread, waiting for a write in
+// progress, and is never written to afterwards; civetweb serialises writes
+// to one connection itself, so these writes and the server's acks do not
+// interleave.
 
 #include "vdt/hand/browser_pages.hpp"
 
@@ -22,30 +23,68 @@ void write_text(mg_connection* conn, const std::string& message) {
 
 }  // namespace
 
+BrowserPages::PageWriter::PageWriter(mg_connection* conn, const Writer& write)
+    : conn_(conn), write_(write), thread_([this] { run(); }) {}
+
+BrowserPages::PageWriter::~PageWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  posted_.notify_one();
+  thread_.join();
+}
+
+void BrowserPages::PageWriter::post(const std::string& message, bool state) {
+  {
+    std::lock_guard lock(mutex_);
+    if (state && !queue_.empty() && queue_.back().second)
+      queue_.back().first = message;
+    else
+      queue_.emplace_back(message, state);
+  }
+  posted_.notify_one();
+}
+
+void BrowserPages::PageWriter::run() {
+  for (;;) {
+    std::string message;
+    {
+      std::unique_lock lock(mutex_);
+      posted_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_)
+        return;
+      message = std::move(queue_.front().first);
+      queue_.pop_front();
+    }
+    write_(conn_, message);
+  }
+}
+
 BrowserPages::BrowserPages() : BrowserPages(&write_text) {}
 
 BrowserPages::BrowserPages(Writer write) : write_(std::move(write)) {}
 
 void BrowserPages::set_scene(std::string message) {
-  keep_and_broadcast(scene_, message);
+  keep_and_broadcast(scene_, message, false);
 }
 
 void BrowserPages::send_state(std::string message) {
-  keep_and_broadcast(state_, message);
+  keep_and_broadcast(state_, message, true);
 }
 
-void BrowserPages::keep_and_broadcast(std::string& latest, const std::string& message) {
-  std::vector<std::shared_ptr<Page>> pages;
-  {
-    std::lock_guard lock(mutex_);
-    latest = message;  // into its capacity: no allocation once grown
-    pages = open_;
-  }
-  broadcast(pages, message);
+void BrowserPages::keep_and_broadcast(std::string& latest, const std::string& message,
+                                      bool state) {
+  std::lock_guard lock(mutex_);
+  latest = message;  // into its capacity: no allocation once grown
+  for (const auto& page : open_)
+    page->post(message, state);
 }
 
 void BrowserPages::send(std::string message) {
-  broadcast(open_pages(), message);
+  std::lock_guard lock(mutex_);
+  for (const auto& page : open_)
+    page->post(message, false);
 }
 
 std::optional<PageCommand> BrowserPages::next_command() {
@@ -63,37 +102,27 @@ std::optional<std::chrono::steady_clock::time_point> BrowserPages::last_message(
 }
 
 void BrowserPages::opened(mg_connection* conn) {
-  // The page is listed with its write lock taken, so that a broadcast
-  // listing it waits until it has the scene and the state they follow.
-  auto page = std::make_shared<Page>();
-  page->conn = conn;
-  std::unique_lock write(page->write);
-  std::string scene, state;
-  {
-    std::lock_guard lock(mutex_);
-    scene = scene_;
-    state = state_;
-    open_.push_back(page);
-  }
-  if (!scene.empty())
-    write_(conn, scene);
-  if (!state.empty())
-    write_(conn, state);
+  auto page = std::make_unique<PageWriter>(conn, write_);
+  std::lock_guard lock(mutex_);
+  if (!scene_.empty())
+    page->post(scene_, false);
+  if (!state_.empty())
+    page->post(state_, true);
+  open_.push_back(std::move(page));
 }
 
 void BrowserPages::closed(const mg_connection* conn) {
-  std::shared_ptr<Page> page;
+  std::unique_ptr<PageWriter> page;
   {
     std::lock_guard lock(mutex_);
     const auto it = std::find_if(open_.begin(), open_.end(),
-                                 [&](const auto& p) { return p->conn == conn; });
+                                 [&](const auto& p) { return p->conn() == conn; });
     if (it == open_.end())
       return;
-    page = *it;
+    page = std::move(*it);
     open_.erase(it);
   }
-  std::lock_guard write(page->write);
-  page->open = false;
+  page.reset();  // its thread stops, after a write in progress
 }
 
 void BrowserPages::heard(std::chrono::steady_clock::time_point arrival) {
@@ -107,20 +136,6 @@ bool BrowserPages::push(PageCommand command) {
     return false;
   commands_.push_back(command);
   return true;
-}
-
-std::vector<std::shared_ptr<BrowserPages::Page>> BrowserPages::open_pages() const {
-  std::lock_guard lock(mutex_);
-  return open_;
-}
-
-void BrowserPages::broadcast(const std::vector<std::shared_ptr<Page>>& pages,
-                             const std::string& message) {
-  for (const std::shared_ptr<Page>& page : pages) {
-    std::lock_guard write(page->write);
-    if (page->open)
-      write_(page->conn, message);
-  }
 }
 
 }  // namespace vdt::hand::internal

@@ -2,16 +2,19 @@
 /// Shared inside vdt::hand: the open pages of the browser source (its
 /// WebSockets) as a PageLink. It keeps the latest scene and state messages so
 /// that a page connecting later is drawn at once, broadcasts the state, and
-/// queues the page's commands for the teaching loop. Messages are written
-/// outside the lock that the server's threads and the teaching loop share
-/// (the open pages are copied under it), so a page slow to take its
-/// messages never holds up the landmarks, the commands or the idle clock.
+/// queues the page's commands for the teaching loop. Each open page has a
+/// thread of its own that writes its messages, so neither the teaching loop
+/// nor the lock it shares with the server's threads ever waits for a page
+/// slow to take them; a state still waiting for its page is replaced by the
+/// next one (only the latest is worth drawing).
 
+#include <condition_variable>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vdt/hand/page_link.hpp"
@@ -50,22 +53,34 @@ class BrowserPages final : public PageLink {
   bool push(PageCommand command);
 
  private:
-  // One open page: its writes one at a time, none after it closed.
-  struct Page {
-    mg_connection* conn = nullptr;
-    std::mutex write;
-    bool open = true;
+  // One open page and the thread that writes to it, in order; destroying it
+  // waits for a write in progress and drops what still waits.
+  class PageWriter {
+   public:
+    PageWriter(mg_connection* conn, const Writer& write);
+    ~PageWriter();
+    PageWriter(const PageWriter&) = delete;
+    PageWriter& operator=(const PageWriter&) = delete;
+    mg_connection* conn() const { return conn_; }
+    // Queues `message`; a state replaces a state still waiting at the end.
+    void post(const std::string& message, bool state);
+
+   private:
+    void run();
+    mg_connection* conn_;
+    const Writer& write_;
+    std::mutex mutex_;
+    std::condition_variable posted_;
+    std::deque<std::pair<std::string, bool>> queue_;  // message, is a state
+    bool stop_ = false;
+    std::thread thread_;
   };
-  // The open pages now (copied with mutex_ held).
-  std::vector<std::shared_ptr<Page>> open_pages() const;
-  // Keeps `message` in `latest` (scene_ or state_) and writes it to every open page.
-  void keep_and_broadcast(std::string& latest, const std::string& message);
-  // Writes `message` to `pages` (without mutex_ held).
-  void broadcast(const std::vector<std::shared_ptr<Page>>& pages, const std::string& message);
+  // Keeps `message` in `latest` (scene_ or state_) and posts it to every open page.
+  void keep_and_broadcast(std::string& latest, const std::string& message, bool state);
 
   Writer write_;
-  mutable std::mutex mutex_;  // what follows, never held while writing
-  std::vector<std::shared_ptr<Page>> open_;
+  mutable std::mutex mutex_;  // what follows; held only to post, never to write
+  std::vector<std::unique_ptr<PageWriter>> open_;
   std::string scene_, state_;
   std::deque<PageCommand> commands_;
   std::optional<std::chrono::steady_clock::time_point> last_message_;
