@@ -29,6 +29,7 @@
 #include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/teach/live.hpp"
 #include "vdt/render/renderer.hpp"
 
 namespace vdt::gui {
@@ -368,6 +369,24 @@ void GuiApp::open_live_input() {
   std::fprintf(stderr, "gui: live from %s\n", live_->source().describe().c_str());
 }
 
+void GuiApp::take_page_commands() {
+  hand::PageLink* page = live_->page();
+  if (page == nullptr)
+    return;
+  while (const auto command = page->next_command()) {
+    // Save ends the run as closing the window does (--save-program, --save-trace).
+    if (*command == hand::PageCommand::Save) {
+      quit_ = true;
+      page->send(page_command_answer(*command, true, "the window closes, saving as it does"));
+      continue;
+    }
+    execute(Command(hand::page_command_name(*command)));
+    page->send(*command == hand::PageCommand::Verify
+                   ? verify_answer(controller_->session())
+                   : page_command_answer(*command, !ui_.status_error, ui_.status));
+  }
+}
+
 std::string GuiApp::trace_source() const {
   return live_ ? "vdt gui --input " + live_->source().describe() : "vdt gui (mouse and keyboard)";
 }
@@ -592,9 +611,11 @@ int GuiApp::run() {
     // One hand sample per frame through the session; errors go to the status line.
     try {
       make_sample();
-      // The browser's page is shown the session as the window is.
-      if (live_)
+      // The browser's page: its commands, then the session shown as the window is.
+      if (live_) {
+        take_page_commands();
         live_->show(controller_->session(), controller_->recording());
+      }
     } catch (const std::exception& e) {
       ui_.post_status(std::string("input: ") + e.what(), true,
                       teaching_time(*this, controller_->session().state().t));

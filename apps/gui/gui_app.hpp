@@ -182,6 +182,9 @@ class GuiApp {
   /// The robot drawn where the hand edit has it (the held part with it).
   void pose_hand_edit(viz::StaticState& state);
   void open_live_input();
+  /// The page's commands (the browser's record, stop, undo, verify, save),
+  /// done as the window's own and answered on the page.
+  void take_page_commands();
   /// What a recorded trace's header names as its source.
   std::string trace_source() const;
   /// The window's width [screen coordinates] (the option's before it opens).

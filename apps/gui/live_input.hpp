@@ -58,6 +58,8 @@ class LiveInput {
   /// The figures now.
   LiveStatus status() const;
   const hand::SampleSource& source() const { return *source_; }
+  /// The source's page (the browser's), or null.
+  hand::PageLink* page() { return source_->page(); }
 
  private:
   std::unique_ptr<hand::SampleSource> source_;

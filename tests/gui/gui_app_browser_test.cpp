@@ -90,9 +90,9 @@ TEST(GuiBrowserInput, AReplayInThePageDrivesTheWindowsHandAndTeaches) {
 
 // The window's browser input shows the cell on its page, as `vdt teach
 // --live browser` does: the scene and state messages when the page
-// connects, and states that follow the window's session. Over the page's
-// WebSocket, without a browser.
-TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStates) {
+// connects, and states that follow the window's session; the page's undo is
+// the window's. Over the page's WebSocket, without a browser.
+TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStatesAndItsUndoIsTheWindows) {
   const test::TempDir dir;
   test::VdtProcess gui({"gui", "--scene", test::default_scene_path(), "--input", "browser:0",
                         "--size", "320x180", "--shadow-map", "0"},
@@ -128,6 +128,16 @@ TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStates) {
       most = std::max(most, std::abs(last["poses"][7 * i + k].get<double>() -
                                      start["poses"][7 * i + k].get<double>()));
   EXPECT_GT(most, 0.01);
+
+  // The page's undo is the window's: the taught segment goes, and so do its waypoints.
+  ASSERT_TRUE(ws.send_text(R"({"type": "command", "command": "undo"})"));
+  const Json answer = test::next_message_of(ws, "answer");
+  ASSERT_FALSE(answer.is_null()) << gui.err();
+  EXPECT_EQ(answer["command"], "undo");
+  EXPECT_TRUE(answer["ok"].get<bool>()) << answer.dump();
+  const Json undone = test::next_message_of(ws, "state");
+  ASSERT_FALSE(undone.is_null()) << gui.err();
+  EXPECT_EQ(undone["status"]["waypoints"].get<int>(), 0) << undone["status"].dump();
   gui.signal(SIGTERM);
   EXPECT_EQ(gui.wait(), 0) << gui.err();
 }

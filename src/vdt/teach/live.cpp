@@ -20,15 +20,6 @@ double seconds_since(hand::LiveClock::time_point t) {
   return std::chrono::duration<double>(hand::LiveClock::now() - t).count();
 }
 
-// The answer to a command other than verify.
-std::string command_answer(hand::PageCommand command, bool ok, const std::string& message) {
-  return nlohmann::ordered_json{{"type", "answer"},
-                                {"command", hand::page_command_name(command)},
-                                {"ok", ok},
-                                {"message", message}}
-      .dump();
-}
-
 // The page's side of a live session: its commands and what it is shown.
 class PageSide {
  public:
@@ -50,7 +41,7 @@ class PageSide {
       return false;
     while (const auto command = page_->next_command()) {
       if (*command == hand::PageCommand::Save) {
-        page_->send(command_answer(*command, true, "saving the program; the session ends"));
+        page_->send(page_command_answer(*command, true, "saving the program; the session ends"));
         return true;
       }
       page_->send(answer(*command));
@@ -66,18 +57,18 @@ class PageSide {
         return verify_answer(teacher_.session());
       case hand::PageCommand::Stop:
         recording_ = false;
-        return command_answer(command, true, "stopped: the hand's motion is not taught");
+        return page_command_answer(command, true, "stopped: the hand's motion is not taught");
       case hand::PageCommand::Record:
         recording_ = true;
-        return command_answer(command, true, "recording");
+        return page_command_answer(command, true, "recording");
       case hand::PageCommand::Undo: {
         const LiveUndo undone = teacher_.undo();
-        return command_answer(command, undone.ok, undone.message);
+        return page_command_answer(command, undone.ok, undone.message);
       }
       case hand::PageCommand::Save:
         break;
     }
-    return command_answer(command, false, "unknown command");
+    return page_command_answer(command, false, "unknown command");
   }
 
   hand::PageLink* page_;
@@ -102,6 +93,14 @@ class SessionTeacher final : public LiveTeacher {
 };
 
 }  // namespace
+
+std::string page_command_answer(hand::PageCommand command, bool ok, const std::string& message) {
+  return nlohmann::ordered_json{{"type", "answer"},
+                                {"command", hand::page_command_name(command)},
+                                {"ok", ok},
+                                {"message", message}}
+      .dump();
+}
 
 std::string verify_answer(const TeachSession& session) {
   nlohmann::ordered_json problems = nlohmann::ordered_json::array();

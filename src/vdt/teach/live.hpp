@@ -77,6 +77,10 @@ using LiveStepCallback =
 /// each step and after each command; `recording` is false while stopped.
 using LiveShowCallback = std::function<void(const TeachSession& session, bool recording)>;
 
+/// The answer to a page's command other than verify: {"type": "answer",
+/// "command", "ok", "message"} (docs/hand.md).
+std::string page_command_answer(hand::PageCommand command, bool ok, const std::string& message);
+
 /// The answer to the page's "verify": {"type": "verify", "t", "problems":
 /// [...] in `vdt verify`'s schema} for the session's problems now.
 std::string verify_answer(const TeachSession& session);
