@@ -29,8 +29,8 @@
 #include "vdt/core/environment_error.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/teach/live.hpp"
 #include "vdt/render/renderer.hpp"
+#include "vdt/teach/live.hpp"
 
 namespace vdt::gui {
 

@@ -290,10 +290,10 @@ int pixels_of_colour_across(const Screenshot& s, int x, int y, const int rgb[3],
 // 3's hole axis (3 px wide, cyan), across the row through a point of it
 // above the block (most of the axis is inside the hole).
 TEST_F(BrowserView, AuxiliaryLinesAreDrawnWiderThanOnePixel) {
-  test::VdtProcess vdt({"teach", "--scene", test::source_tree_path("scenes/experiment3.json"),
-                        "--live", "browser:0", "--duration", "300", "--out",
-                        (dir() / "live.json").string()},
-                       dir(), "vdt");
+  test::VdtProcess vdt(
+      {"teach", "--scene", test::source_tree_path("scenes/experiment3.json"), "--live", "browser:0",
+       "--duration", "300", "--out", (dir() / "live.json").string()},
+      dir(), "vdt");
   const std::string url = test::wait_for_page_url(vdt);
   ASSERT_FALSE(url.empty());
   const Cell cell = cell_of(test::url_port(url), test::url_token(url), false);

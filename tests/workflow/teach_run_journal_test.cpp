@@ -69,13 +69,12 @@ TEST(TeachRunJournal, ALiveRunEndsWithItsProgramWhenTheJournalFails) {
         const Scene scene = load_scene(test::default_scene_path());
         auto workspace = std::make_unique<workflow::TeachWorkspace>(scene, load_scene_robot(scene),
                                                                     TeachOptions{});
-        const auto source = hand::open_sample_source("trace:" + test::default_trace_path() +
-                                                     "?rate=20");
+        const auto source =
+            hand::open_sample_source("trace:" + test::default_trace_path() + "?rate=20");
         const std::atomic<bool> stop{false};
         LiveTeachResult result;
-        const workflow::TeachRun taught =
-            workflow::teach_live(std::move(workspace), *source, "test", {journal, false}, {}, stop,
-                                 {}, result);
+        const workflow::TeachRun taught = workflow::teach_live(
+            std::move(workspace), *source, "test", {journal, false}, {}, stop, {}, result);
         if (result.end != LiveEnd::Stopped)
           std::_Exit(6);
         exit_with(taught);

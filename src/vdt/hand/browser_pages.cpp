@@ -73,8 +73,7 @@ void BrowserPages::send_state(std::string message) {
   keep_and_broadcast(state_, message, true);
 }
 
-void BrowserPages::keep_and_broadcast(std::string& latest, const std::string& message,
-                                      bool state) {
+void BrowserPages::keep_and_broadcast(std::string& latest, const std::string& message, bool state) {
   std::lock_guard lock(mutex_);
   latest = message;  // into its capacity: no allocation once grown
   for (const auto& page : open_)
@@ -115,8 +114,8 @@ void BrowserPages::closed(const mg_connection* conn) {
   std::unique_ptr<PageWriter> page;
   {
     std::lock_guard lock(mutex_);
-    const auto it = std::find_if(open_.begin(), open_.end(),
-                                 [&](const auto& p) { return p->conn() == conn; });
+    const auto it =
+        std::find_if(open_.begin(), open_.end(), [&](const auto& p) { return p->conn() == conn; });
     if (it == open_.end())
       return;
     page = std::move(*it);

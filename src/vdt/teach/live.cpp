@@ -84,8 +84,9 @@ class SessionTeacher final : public LiveTeacher {
   void step(const hand::HandSample& sample) override { session_.step(sample); }
   const TeachSession& session() const override { return session_; }
   LiveUndo undo() override {
-    return {false, "undo is not available here: this session keeps no history (vdt teach "
-                   "--live and vdt gui have it)"};
+    return {false,
+            "undo is not available here: this session keeps no history (vdt teach "
+            "--live and vdt gui have it)"};
   }
 
  private:

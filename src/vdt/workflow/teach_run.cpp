@@ -1,8 +1,8 @@
 #include "vdt/workflow/teach_run.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
