@@ -10,6 +10,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +21,7 @@
 #include "support/cli_runner.hpp"
 #include "support/temp_dir.hpp"
 #include "support/vdt_process.hpp"
+#include "support/web_client.hpp"
 #include "vdt/core/json_reader.hpp"
 
 namespace vdt::gui {
@@ -84,6 +86,60 @@ TEST(GuiBrowserInput, AReplayInThePageDrivesTheWindowsHandAndTeaches) {
   const Json taught = Json::parse(read_text_file(dir.file("taught.json")));
   EXPECT_EQ(taught["waypoints"], taught_in_window["waypoints"]);
   EXPECT_EQ(taught["events"], taught_in_window["events"]);
+}
+
+// The window's browser input shows the cell on its page, as `vdt teach
+// --live browser` does: the scene and state messages when the page
+// connects, and states that follow the window's session; the page's undo is
+// the window's. Over the page's WebSocket, without a browser.
+TEST(GuiBrowserInput, ThePageIsSentTheCellAndItsStatesAndItsUndoIsTheWindows) {
+  const test::TempDir dir;
+  test::VdtProcess gui({"gui", "--scene", test::default_scene_path(), "--input", "browser:0",
+                        "--size", "320x180", "--shadow-map", "0"},
+                       dir.path(), "gui");
+  const std::string url = test::wait_for_page_url(gui, 30);
+  ASSERT_FALSE(url.empty()) << gui.err();
+  test::WebSocketClient ws(test::url_port(url), "/ws?token=" + test::url_token(url), false);
+  ASSERT_TRUE(ws.ok()) << ws.status_line();
+  const Json scene = test::next_message_of(ws, "scene");
+  ASSERT_FALSE(scene.is_null()) << gui.err();
+  const Json start = test::next_message_of(ws, "state");
+  ASSERT_FALSE(start.is_null()) << gui.err();
+  EXPECT_EQ(start["poses"].size(), 7 * scene["solids"].size());
+  EXPECT_EQ(start["status"]["samples"].get<int>(), 0);
+
+  // A recorded grasp (calibration, a fist, 3 cm up): the states follow the session.
+  test::write_grasp_replay(dir.path() / "grasp.jsonl");
+  std::ifstream replay(dir.path() / "grasp.jsonl");
+  for (std::string line; std::getline(replay, line);)
+    ASSERT_TRUE(ws.send_text(line));
+  constexpr double kLastFrameT = (test::kGraspReplayFrames - 1) / 30.0;  // [s]
+  Json last;
+  while (!(last = test::next_message_of(ws, "state")).is_null())
+    if (last["status"]["t"].get<double>() >= kLastFrameT - 1e-3)
+      break;
+  ASSERT_FALSE(last.is_null()) << gui.err();
+  EXPECT_TRUE(last["status"]["bound"].get<bool>()) << last["status"].dump();
+  EXPECT_GE(last["status"]["waypoints"].get<int>(), 1) << last["status"].dump();
+  // The robot's hand lifted with the fist: some robot solid moved over 1 cm.
+  double most = 0;
+  for (int i = scene["groups"]["robot"][0]; i < scene["groups"]["robot"][1]; ++i)
+    for (int k = 0; k < 3; ++k)
+      most = std::max(most, std::abs(last["poses"][7 * i + k].get<double>() -
+                                     start["poses"][7 * i + k].get<double>()));
+  EXPECT_GT(most, 0.01);
+
+  // The page's undo is the window's: the taught segment goes, and so do its waypoints.
+  ASSERT_TRUE(ws.send_text(R"({"type": "command", "command": "undo"})"));
+  const Json answer = test::next_message_of(ws, "answer");
+  ASSERT_FALSE(answer.is_null()) << gui.err();
+  EXPECT_EQ(answer["command"], "undo");
+  EXPECT_TRUE(answer["ok"].get<bool>()) << answer.dump();
+  const Json undone = test::next_message_of(ws, "state");
+  ASSERT_FALSE(undone.is_null()) << gui.err();
+  EXPECT_EQ(undone["status"]["waypoints"].get<int>(), 0) << undone["status"].dump();
+  gui.signal(SIGTERM);
+  EXPECT_EQ(gui.wait(), 0) << gui.err();
 }
 
 }  // namespace
