@@ -178,12 +178,20 @@ void robot_tab(GuiApp& app) {
 
   // Joints: value and where it lies in its range.
   if (ImGui::CollapsingHeader("Joints [deg]", ImGuiTreeNodeFlags_DefaultOpen)) {
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = 0; j < robot.dof(); ++j) {
       const double lo = robot.lower[j], hi = robot.upper[j];
-      const float fraction = hi > lo ? static_cast<float>((q[j] - lo) / (hi - lo)) : 0.0f;
-      char overlay[96];
-      std::snprintf(overlay, sizeof overlay, "%s %8.2f  [%.0f, %.0f]", robot.joint_names[j].c_str(),
-                    rad_to_deg(q[j]), rad_to_deg(lo), rad_to_deg(hi));
+      const bool ranged = std::isfinite(lo) && std::isfinite(hi) && hi > lo;
+      const float fraction = ranged ? static_cast<float>((q[j] - lo) / (hi - lo)) : 0.0f;
+      // Prismatic joints in mm, continuous ones without a range.
+      const double shown = robot.joint_prismatic[j] ? m_to_mm(q[j]) : rad_to_deg(q[j]);
+      const double to_unit = robot.joint_prismatic[j] ? kMmPerM : rad_to_deg(1.0);
+      char overlay[128];
+      if (ranged)
+        std::snprintf(overlay, sizeof overlay, "%s %8.2f  [%.0f, %.0f]", robot.joint_names[j].c_str(),
+                      shown, lo * to_unit, hi * to_unit);
+      else
+        std::snprintf(overlay, sizeof overlay, "%s %8.2f  (continuous)", robot.joint_names[j].c_str(),
+                      shown);
       ImGui::ProgressBar(fraction, ImVec2(-1, 0), overlay);
     }
   }

@@ -301,11 +301,16 @@ void plot_row(const char* label, const ProgramReplay& replay, double lo, double 
 // Joints and opening against time, the joints' ranges and the gripper's drawn.
 void plots(const ProgramReplay& replay) {
   const RobotModel& robot = replay.robot();
-  for (int j = 0; j < kNumJoints; ++j) {
-    char label[64];
-    std::snprintf(label, sizeof label, "%s [%.0f, %.0f] deg", robot.joint_names[j].c_str(),
-                  rad_to_deg(robot.lower[j]), rad_to_deg(robot.upper[j]));
-    plot_row(label, replay, robot.lower[j], robot.upper[j],
+  for (int j = 0; j < robot.dof(); ++j) {
+    char label[96];
+    // A continuous joint is plotted over one turn about zero.
+    const double lo = std::isfinite(robot.lower[j]) ? robot.lower[j] : -kPi;
+    const double hi = std::isfinite(robot.upper[j]) ? robot.upper[j] : kPi;
+    std::snprintf(label, sizeof label, "%s [%.0f, %.0f] %s", robot.joint_names[j].c_str(),
+                  robot.joint_prismatic[j] ? m_to_mm(lo) : rad_to_deg(lo),
+                  robot.joint_prismatic[j] ? m_to_mm(hi) : rad_to_deg(hi),
+                  robot.joint_prismatic[j] ? "mm" : "deg");
+    plot_row(label, replay, lo, hi,
              [j](const Waypoint& w) { return w.q[j]; });
   }
   plot_row("opening [0, max] mm", replay, 0.0, robot.max_opening,
