@@ -126,6 +126,8 @@ TEST(AnyArmCli, APickAndPlaceTaughtWithEachArmVerifiesAlsoOnMujocoAndExports) {
     }
     run_json("export " + dir.file("prog.json") + " --format movemaster -o " + dir.file("out.mm"),
              dir, 2);
+    // The drive unit's emulator is the RV-M1's.
+    run_json("drive-unit --scene " + scene + " --tcp 0", dir, 2);
   }
 }
 

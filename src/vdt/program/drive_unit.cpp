@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/segment.hpp"
 
@@ -120,6 +121,11 @@ DriveUnit::DriveUnit(const RobotModel& model, ArmDriver& arm, const DriveUnitOpt
       q_(options.start),
       positions_(kPositions + 1),
       eprom_positions_(kPositions + 1) {
+  // The unit's language moves the RV-M1 only (its pose form, its closed-form IK).
+  if (!model.closed_form())
+    throw InputError({model.source_path, 0, "robot"},
+                     "the drive unit's language (MOVEMASTER) is the RV-M1's; " + model.name +
+                         " is taught, verified and exported (csv, json, urscript) without it");
   if (options.power_on_tool_length >= 0)
     model_.dims.tool_length = options.power_on_tool_length;
 }
