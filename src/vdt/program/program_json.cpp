@@ -193,7 +193,9 @@ Waypoint parse_waypoint(const Json& value, const InputLocation& where) {
     const Quaterniond read(u[0], u[1], u[2], u[3]);
     if (std::abs(read.norm() - 1) > kQuaternionNormTolerance)
       tcp.fail("quaternion", "not a unit quaternion (norm " + std::to_string(read.norm()) + ")");
-    w.pose.quaternion = read.normalized();
+    // Kept as read, as the position is: normalising it would move its last
+    // written decimal, and save -> load -> save would no longer be identical.
+    w.pose.quaternion = read;
   }
   w.pose.pitch = deg_to_rad(tcp.number("pitch"));
   w.pose.roll = deg_to_rad(tcp.number("roll"));
