@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <regex>
 #include <thread>
 
 #include "support/input_error.hpp"
@@ -60,7 +61,9 @@ TEST_F(Journal, Version1IsConverted) {
     ASSERT_NE(at, std::string::npos) << from;
     v1.replace(at, from.size(), to);
   };
-  replace("\"version\":3", "\"version\":1");
+  replace("\"version\":4", "\"version\":1");
+  // Before version 4 no quaternion was written.
+  v1 = std::regex_replace(v1, std::regex(",\"quaternion\":\\[[^\\]]*\\]"), "");
   for (int i = 3; i < 6; ++i)
     replace("\"joints\":[-45,", "\"joints\":[45,");
   replace("\"joints\":[20,", "\"joints\":[-20,");

@@ -122,7 +122,7 @@ TEST_F(ProgramIo, Version1FileIsConverted) {
     EXPECT_LT((v1.waypoints[i].pose.p_WT - now.waypoints[i].pose.p_WT).norm(), 1e-12);
   }
   EXPECT_EQ(v1.events.size(), now.events.size());
-  // Saved again it is a version-3 file with the golden bytes, apart from the
+  // Saved again it is a version-4 file with the golden bytes, apart from the
   // robot hash (the description changed with the version).
   Program resaved = v1;
   resaved.robot_hash = now.robot_hash;
@@ -168,7 +168,7 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
   const Case cases[] = {
       {mutated("\"source\"", "\"extra\":1,\"source\""), "prog.json: extra: unknown field"},
       {mutated("\"vdt-program\"", "\"vdt-scene\""), "prog.json: format: expected \"vdt-program\""},
-      {mutated("\"version\":3", "\"version\":4"), "prog.json: version: unsupported version 4"},
+      {mutated("\"version\":4", "\"version\":5"), "prog.json: version: unsupported version 5"},
       {mutated("\"grip\":{\"start\":10", "\"grip\":{\"start\":16"),
        "prog.json:1: events[0].grip.start: force level 16 outside 0..15"},
       {mutated("\"retain\":6", "\"retain\":6.5"), "prog.json:1: events[0].grip.retain"},
@@ -188,9 +188,11 @@ TEST_F(ProgramIo, MalformedProgramsNameFileAndField) {
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,1e999,0.0]"),
        "prog.json:1: invalid JSON: number overflow"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-50.0]"),
-       "prog.json:1: waypoints[0].joints: expected 5 numbers"},
+       "prog.json:1: waypoints[0].joints: 4 joint values, but rv-m1 has 5"},
       {mutated("\"joints\":[0,40,-80,-50,0]", "\"joints\":[0,40,-80,-49.0,0.0]"),
-       "prog.json:1: waypoints[0].tcp.position:"},
+       "prog.json:1: waypoints[0].tcp.quaternion: differs by 1.000000 deg"},
+      {mutated("\"position\":[0,314.078221679,", "\"position\":[0.5,314.078221679,"),
+       "prog.json:1: waypoints[0].tcp.position: [0.5000, 314.0782, 175.8509] mm is 0.5000 mm"},
       {mutated("\"pitch\":-90", "\"pitch\":-89.0"), "prog.json:1: waypoints[0].tcp.pitch:"},
       {mutated("\"t\":1,", "\"t\":-1,"), "prog.json: waypoints[1].t: time -1"},
       {mutated("\"motion\":\"joint\"", "\"motion\":\"fly\""),
