@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include "support/bundled_files.hpp"
 #include "support/input_error.hpp"
+#include "support/temp_dir.hpp"
+#include "support/test_arms.hpp"
 #include "vdt/core/units.hpp"
 
 namespace vdt {
@@ -31,7 +36,8 @@ const char* kScene = R"({"format": "vdt-scene", "version": 1,
 })";
 
 // Version 1 turned J1 the other way: its starting J1 is read negated;
-// version 2 (J1 clockwise seen from above) as written; 3 is refused.
+// version 2 (J1 clockwise seen from above) and 3 (which adds robot.urdf) as
+// written; 4 is refused.
 TEST(Scene, Version1StartingJointsAreConverted) {
   Json j = Json::parse(kScene);
   j["robot"]["joints"] = {30, 10, -20, 0, 5};
@@ -40,7 +46,10 @@ TEST(Scene, Version1StartingJointsAreConverted) {
   j["version"] = 2;
   EXPECT_NEAR(rad_to_deg(parse_scene(j, "v2.json").initial_joints[0]), 30, 1e-12);
   j["version"] = 3;
-  EXPECT_THROW(parse_scene(j, "v3.json"), InputError);
+  EXPECT_NEAR(rad_to_deg(parse_scene(j, "v3.json").initial_joints[0]), 30, 1e-12);
+  j["version"] = 4;
+  EXPECT_EQ(test::input_error_of([&] { parse_scene(j, "v4.json"); }),
+            "v4.json: version: unsupported version 4, expected 1, 2 or 3");
 }
 
 // The bundled scenes are version 2 and load.
@@ -309,6 +318,97 @@ TEST(Scene, BadMassDensityFrictionAndPartsAreRefused) {
             "\"box\", \"cylinder\", \"sphere\"");
   EXPECT_EQ(error_after([](Json& j) { j["objects"][2]["shape"] = "sphere"; }),
             "s.json: objects[2].length: unknown field");
+}
+
+// Scene version 3 (issue 26): the robot from any arm's URDF.
+
+// A version-3 scene of the UR5 at `joints` [deg], with no objects.
+Json ur5_scene_json(const Json& joints = {0, -90, 0, -90, 0, 0}) {
+  return {{"format", "vdt-scene"},
+          {"version", 3},
+          {"units", {{"length", "mm"}, {"angle", "deg"}}},
+          {"robot", {{"urdf", test::kUr5Urdf}, {"tool_link", "tool0"}, {"joints", joints}}},
+          {"objects", Json::array()}};
+}
+
+// Where the test scenes "are" (parse_scene reads the URDF relative to it).
+std::string scene_among_the_arms() {
+  return test::test_arm_path("scene.json");
+}
+
+// What loading the UR5 scene after `edit` says, after its "FILE: ".
+std::string ur5_scene_error(const std::function<void(Json&)>& edit) {
+  Json j = ur5_scene_json();
+  edit(j);
+  const std::string source = scene_among_the_arms();
+  const std::string msg = test::input_error_of([&] { load_scene_robot(parse_scene(j, source)); });
+  return msg.rfind(source + ": ", 0) == 0 ? msg.substr(source.size() + 2) : "(not at the scene) " + msg;
+}
+
+TEST(SceneUrdf, TheUr5SceneLoadsWithItsUrdfAbsoluteAndSixJointsInRad) {
+  const Scene s = parse_scene(ur5_scene_json({10, -80, 70, -60, -90, 30}), scene_among_the_arms());
+  const std::string urdf =
+      std::filesystem::absolute(test::test_arm_path(test::kUr5Urdf)).lexically_normal().string();
+  EXPECT_EQ(s.robot_urdf, urdf);
+  EXPECT_TRUE(std::filesystem::path(s.robot_urdf).is_absolute());
+  EXPECT_EQ(s.robot_tool_link, "tool0");
+  ASSERT_EQ(s.initial_joints.size(), 6u);
+  const double deg[] = {10, -80, 70, -60, -90, 30};
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(s.initial_joints[k], deg_to_rad(deg[k]), 1e-15) << k;
+  // The embedded JSON (what a program keeps) names the URDF absolutely.
+  EXPECT_EQ(s.json["robot"]["urdf"], urdf);
+  EXPECT_EQ(s.json["robot"]["tool_link"], "tool0");
+  const RobotModel robot = load_scene_robot(s);
+  EXPECT_EQ(robot.dof(), 6);
+  EXPECT_EQ(robot.joint_names[2], "elbow_joint");
+}
+
+// From a file: the URDF relative to the scene file's folder, and the
+// embedded JSON read again from anywhere gives the same robot.
+TEST(SceneUrdf, AScenesUrdfIsRelativeToTheSceneFile) {
+  const test::TempDir dir("scene_urdf");
+  const std::filesystem::path relative =
+      std::filesystem::relative(test::test_arm_path(test::kUr5Urdf), dir.path());
+  Json j = ur5_scene_json();
+  j["robot"]["urdf"] = relative.string();
+  std::ofstream(dir.file("ur5.json")) << j.dump();
+  const Scene s = load_scene(dir.file("ur5.json"));
+  EXPECT_TRUE(std::filesystem::equivalent(s.robot_urdf, test::test_arm_path(test::kUr5Urdf)));
+  EXPECT_EQ(parse_scene(s.json, "elsewhere/embedded.json").robot_urdf, s.robot_urdf);
+  EXPECT_NO_THROW(load_scene_robot(s));
+}
+
+TEST(SceneUrdf, AUrdfNeedsVersion3AndNoModelOrToolLength) {
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["version"] = 2; }),
+            "robot.urdf: a robot from a URDF needs scene version 3");
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["robot"]["model"] = "rv-m1"; }),
+            "robot.model: not with \"urdf\"");
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["robot"]["tool_length"] = 110; }),
+            "robot.tool_length: not with \"urdf\"");
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["robot"]["joint_speeds"] = 1; }),
+            "robot.joint_speeds: unknown field");
+}
+
+TEST(SceneUrdf, JointsMustBeTheArmsCountAndInItsRanges) {
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["robot"]["joints"] = {0, -90, 0, -90, 0}; }),
+            "robot.joints: expected 6 numbers, got 5");
+  EXPECT_EQ(ur5_scene_error([](Json& j) { j["robot"]["joints"][2] = 200; }),
+            "robot.joints[2]: elbow_joint = 200 deg outside the robot's range "
+            "[-180, 180] deg");
+  // The Kinova's joint 5 turns in [30, 330] deg: 0 is out, and without
+  // joints each starts at 0 brought into its range.
+  Json kinova = ur5_scene_json({275, 175, 78, 243, 0, 75});
+  kinova["robot"] = {{"urdf", "kinova/kinova.urdf"}, {"joints", {275, 175, 78, 243, 0, 75}}};
+  EXPECT_EQ(
+      test::input_error_of([&] { load_scene_robot(parse_scene(kinova, scene_among_the_arms())); }),
+      scene_among_the_arms() +
+          ": robot.joints[4]: j2s6s200_joint_5 = 0 deg outside the robot's range [30, 330] deg");
+  kinova["robot"].erase("joints");
+  const Scene rest = parse_scene(kinova, scene_among_the_arms());
+  ASSERT_EQ(rest.initial_joints.size(), 6u);
+  EXPECT_NEAR(rad_to_deg(rest.initial_joints[4]), 30, 1e-9);
+  EXPECT_NEAR(rad_to_deg(rest.initial_joints[0]), 0, 1e-12);
 }
 
 }  // namespace
