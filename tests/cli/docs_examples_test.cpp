@@ -48,8 +48,23 @@ std::vector<Json> documents(const DocExample& example) {
   return lines;
 }
 
+// A scene of any arm's URDF (version 3, robots.md): read as if it lay in
+// tests/data/robots, beside the arms' folders its "urdf" names; its robot
+// loads at its starting joints and its goal is not met at the start.
+void check_urdf_scene(const DocExample& example, const Json& json) {
+  const Scene scene = parse_scene(json, std::string(VDT_TEST_DATA_DIR) + "/robots/" + example.file);
+  EXPECT_EQ(json["version"], 3) << example.where() << ": a URDF needs version 3";
+  const RobotModel robot = load_scene_robot(scene);
+  EXPECT_EQ(robot.dof(), static_cast<int>(json["robot"]["joints"].size())) << example.where();
+  const CollisionWorld world(robot, scene.objects);
+  for (const GoalResult& goal : check_goals(scene, world))
+    EXPECT_FALSE(goal.met) << example.where() << ": met at the start";
+}
+
 // A scene loads; the scene file's example holds what its text says.
 void check_scene(const DocExample& example, const Json& json) {
+  if (json.contains("robot") && json["robot"].contains("urdf"))
+    return check_urdf_scene(example, json);
   const Scene scene = parse_scene(json, example.where());
   if (example.file != "scene.md")
     return;

@@ -1,5 +1,5 @@
 #pragma once
-/// The program file: format "vdt-program", version 3, JSON in mm, degrees and
+/// The program file: format "vdt-program", version 4, JSON in mm, degrees and
 /// seconds (docs/program.md). Writing is deterministic -- the same program
 /// gives the same bytes, and save -> load -> save is byte-identical -- and
 /// reading is strict: unknown fields, wrong types, non-finite numbers, times
