@@ -139,7 +139,9 @@ TEST_F(ProgramV4, AUr5ProgramRoundTripsByteIdentically) {
        test::joints_at_boundary(ur5, {10, -70, 75, -95, -90, 30}),
        test::joints_at_boundary(ur5, {-35.5, -80, 70, -80, -90, 12.25}),
        test::joints_at_boundary(ur5, {-35.5, -72, 77, -95, -90, 12.25}),
-       test::joints_at_boundary(ur5, {0.123456789, -90, 0, -90, 0, 0})},
+       test::joints_at_boundary(ur5, {0.123456789, -90, 0, -90, 0, 0}),
+       // tool0 straight down, where roll is ill-conditioned
+       test::joints_at_boundary(ur5, {0, -90, 90, -90, -90, 0})},
       0.03, "test: UR5 pick and place");
   const auto [first, second] = save_load_save(p, "ur5");
   EXPECT_EQ(first, second);
