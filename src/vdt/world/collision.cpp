@@ -776,7 +776,8 @@ double CollisionWorld::distance(int a, int b, Vector3d* p_a, Vector3d* p_b) cons
 
 RobotCollisionRules::RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world)
     : against_table_(world.num_robot_bodies(), false),
-      held_against_(world.num_robot_bodies(), false) {
+      held_against_(world.num_robot_bodies(), false),
+      self_pairs_(self_collision_pairs(robot, world)) {
   // Components carried by J2 or later can reach the table; those below stand on it.
   const int n = world.num_robot_bodies();
   for (int i = 0; i < n; ++i) {
@@ -862,6 +863,11 @@ void RobotCollisionRules::for_each_pair(const CollisionWorld& world, int held, d
         return;
     }
   }
+  // The arm against itself, the distal component as the moving one.
+  for (const SelfCollisionPair& p : self_pairs_)
+    if (boxes_within(world.aabb(p.distal), world.aabb(p.proximal), margin) &&
+        !visit(p.distal, p.proximal))
+      return;
   if (held_body >= 0) {
     if (!visit(held_body, kTable))
       return;

@@ -15,6 +15,7 @@
 
 #include "vdt/robot/kinematics.hpp"
 #include "vdt/world/scene.hpp"
+#include "vdt/world/self_collision.hpp"
 
 namespace fcl {
 template <typename S>
@@ -194,9 +195,12 @@ struct ContactPair {
 };
 
 /// Rules for what the moving robot must not touch: its components (except the
-/// ones fixed to the table) against the objects and the table, and a held
-/// object against everything but the hand and fingers. Self-collision of the
-/// arm is not checked (the joint ranges keep the RV-M1's links apart).
+/// ones fixed to the table) against the objects and the table, an arm's
+/// components against each other (self_collision_pairs: none for the RV-M1,
+/// whose joint ranges keep its links apart; for an arm from its URDF every
+/// pair but the adjacent, allowed and home-overlapping ones), and a held object against
+/// everything but the hand and fingers. A self pair is reported as
+/// ContactPair{distal, proximal}, both robot bodies.
 class RobotCollisionRules {
  public:
   RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world);
@@ -211,8 +215,9 @@ class RobotCollisionRules {
   /// in W that moves the moving part out, and the depth [m]. False when free.
   bool deepest_penetration(const CollisionWorld& world, int held, ContactPair* pair, Vector3d* push,
                            double* depth) const;
-  /// Smallest distance [m] between the moving set and the rest, with the pair;
-  /// only pairs whose boxes lie within `horizon` [m] are measured.
+  /// Smallest distance [m] between the moving set and the rest (and between
+  /// the self pairs), with the pair; only pairs whose boxes lie within
+  /// `horizon` [m] are measured.
   double min_distance(const CollisionWorld& world, int held, double horizon,
                       ContactPair* pair = nullptr, Vector3d* p_moving = nullptr,
                       Vector3d* p_other = nullptr) const;
@@ -224,12 +229,14 @@ class RobotCollisionRules {
 
  private:
   /// Visits the pairs the rules check whose boxes lie within `margin` [m]
-  /// (after a broad phase over the objects' boxes), component-major.
+  /// (after a broad phase over the objects' boxes): component-major, then the
+  /// self pairs, then the held part's.
   template <typename Visit>
   void for_each_pair(const CollisionWorld& world, int held, double margin, Visit&& visit) const;
 
   std::vector<bool> against_table_;
   std::vector<bool> held_against_;
+  std::vector<SelfCollisionPair> self_pairs_;  ///< self_collision_pairs(robot, world)
 };
 
 /// Refuses a scene whose objects overlap at the start: an object below the
