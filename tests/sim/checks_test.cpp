@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "support/scene_builder.hpp"
+#include "vdt/robot/arm_model.hpp"
 
 namespace vdt {
 namespace {
@@ -77,6 +81,29 @@ TEST(Checks, AnAtGoalByYawIsMetModuloThePartsSymmetry) {
   EXPECT_TRUE(met(at("bar", 100, 282)));
   // Position: 2 mm off with a 1 mm tolerance is not met.
   EXPECT_FALSE(met(at("cube", 2, 10)));
+}
+
+TEST(Checks, ASelfCollisionIsACollisionProblemNamingBothLinks) {
+  // The UR5's upper arm straight up, the forearm folded down into the shoulder.
+  const RobotModel robot = load_arm_model(
+      std::string(VDT_TEST_DATA_DIR) + "/robots/ur5_description/urdf/ur5.urdf", {"tool0", {}});
+  CollisionWorld world(robot, {});
+  RobotFrames frames;
+  frames.resize(robot);
+  forward_kinematics(robot, Joints{0.0, -M_PI / 2, 3.1, 0.0, 0.0, 0.0}, robot.max_opening, frames);
+  world.set_robot(frames);
+  const RobotCollisionRules rules(robot, world);
+  CollisionTracker tracker;
+  std::vector<Problem> problems;
+  tracker.check(world, rules, -1, kPenetrationTolerance, 1.5, 2, problems);
+  const auto it = std::find_if(problems.begin(), problems.end(), [](const Problem& p) {
+    return p.parts == std::vector<std::string>{"forearm_link", "shoulder_link"};
+  });
+  ASSERT_NE(it, problems.end());
+  EXPECT_EQ(it->kind, ProblemKind::Collision);
+  EXPECT_GT(it->value, 0.01);
+  EXPECT_EQ(it->message.rfind("forearm_link penetrates shoulder_link by up to ", 0), 0u)
+      << it->message;
 }
 
 }  // namespace
