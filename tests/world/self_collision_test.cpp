@@ -208,6 +208,10 @@ TEST(SelfCollision, PairsOverlappingAtHomeAreLeftOut) {
         load_arm_model(std::string(VDT_TEST_DATA_DIR) + "/robots/" + rel, {tool, {}});
     EXPECT_FALSE(self_collision_pairs(robot, CollisionWorld(robot, {})).empty()) << rel;
     const CollisionWorld world = posed(robot, robot.home);
+    // Not even touching at home, so that teaching's first_collision passes it.
+    for (const SelfCollisionPair& p : self_collision_pairs(robot, world))
+      EXPECT_FALSE(world.collide(p.distal, p.proximal))
+          << rel << ": " << world.name(p.distal) << " " << world.name(p.proximal);
     for (const auto& [pair, depth] : self_hits(robot, world))
       ADD_FAILURE() << rel << ": " << world.name(pair.a) << " penetrates " << world.name(pair.b)
                     << " by " << depth * 1000 << " mm";

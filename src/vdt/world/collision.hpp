@@ -198,9 +198,9 @@ struct ContactPair {
 /// ones fixed to the table) against the objects and the table, an arm's
 /// components against each other (self_collision_pairs: none for the RV-M1,
 /// whose joint ranges keep its links apart; for an arm from its URDF every
-/// pair but the adjacent, allowed and home-overlapping ones), and a held object against
-/// everything but the hand and fingers. A self pair is reported as
-/// ContactPair{distal, proximal}, both robot bodies.
+/// pair but the adjacent, allowed and home-overlapping ones), and a held
+/// object against everything but the hand and fingers. A self pair is
+/// reported as ContactPair{distal, proximal}, both robot bodies.
 class RobotCollisionRules {
  public:
   RobotCollisionRules(const RobotModel& robot, const CollisionWorld& world);

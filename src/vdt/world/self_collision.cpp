@@ -83,10 +83,9 @@ std::vector<SelfCollisionPair> self_collision_pairs(const RobotModel& robot,
   frames.resize(robot);
   forward_kinematics(robot, robot.home, robot.max_opening, frames);
   home.set_robot(frames);
-  std::erase_if(pairs, [&](const SelfCollisionPair& p) {
-    return home.collide(p.distal, p.proximal) &&
-           home.penetration(p.distal, p.proximal) > kTouchingDepth;
-  });
+  // Touching counts too, so that first_collision never stops at home.
+  std::erase_if(pairs,
+                [&](const SelfCollisionPair& p) { return home.collide(p.distal, p.proximal); });
   return pairs;
 }
 

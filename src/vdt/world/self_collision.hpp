@@ -29,8 +29,8 @@ struct SelfCollisionPair {
 /// by one movable joint (MoveIt's "Adjacent", fixed joints merged); two
 /// fingers; a finger and the tool link's group; the link pairs the
 /// description allows (ArmDescription::allowed_contacts, matched by name);
-/// and the pairs that overlap (deeper than kTouchingDepth) at the arm's home
-/// joints with the fingers open (MoveIt's "Default": meshes drawn overlapping
+/// and the pairs that overlap or touch at the arm's home joints with the
+/// fingers open (MoveIt's "Default": meshes drawn overlapping
 /// at a joint, or a home folded as the Panda's). `world` is a world of
 /// `robot`; its poses are not used.
 std::vector<SelfCollisionPair> self_collision_pairs(const RobotModel& robot,
