@@ -15,7 +15,6 @@
 #include "vdt/core/units.hpp"
 #include "vdt/hand/trace.hpp"
 #include "vdt/physics/report.hpp"
-#include "vdt/physics/schedule.hpp"
 #include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/teach/session.hpp"
@@ -296,34 +295,45 @@ TEST(PhysicsPrograms, TheBundledProgramAndExperiments1To3PassWithAndWithoutPhysi
   }
 }
 
-// Experiment 3's refined program moves the cylinder into the hole in a
-// straight line (MS), as it was taught along the auxiliary line.
-TEST(PhysicsPrograms, AnUnrefinedTaughtProgramRunsOnItsSchedulesSummedClock) {
-  // A program as taught (one waypoint per accepted sample, here the bundled
-  // pick-and-place trace: 874 waypoints; issue 24's case). Its moves' steps
-  // are counted on the schedule's summed clock, so the run lasts the
-  // schedule's time within one step, however many waypoints (before, each
-  // move rounded its own steps up, a step per waypoint). The schedule is
-  // still longer than unit_duration_s: each move from rest to rest is
-  // lengthened to the assumed 0.2 s acceleration ramp, which the unit's
-  // timing leaves out (37.7 s against 3.4 s here; docs/physics.md).
+// The unit's time of `program` in `scene` as physics runs it: the move from
+// the scene's start to the first waypoint (none when the program starts
+// there, as taught ones do), then unit_program_duration.
+double unit_time_from_start(const Program& program, const Scene& scene, const RobotModel& robot,
+                            const physics::PhysicsOptions& options) {
+  Waypoint start;
+  start.q = scene.initial_joints;
+  start.pose = tool_pose5(robot, start.q);
+  return unit_segment_time(start, program.waypoints.front(), options.unit_speed) +
+         unit_program_duration(program, options.unit_speed, options.grip_dwell);
+}
+
+// Physics runs on the unit's clock (issue 24, item 5): the program's part of
+// the run lasts its unit_duration_s and the whole run that plus the 2 s of
+// settling, within one step (each item's end is rounded to a step), for
+// the bundled programs, the three experiments' and an unrefined taught
+// program (the bundled trace: 874 waypoints, each a move from rest to rest).
+TEST(PhysicsPrograms, ProgramsRunOnTheUnitsClockPlusTheSettling) {
+  const physics::PhysicsOptions options;
   const RobotModel robot = load_robot_model("rv-m1");
   const Scene scene = load_scene(test::default_scene_path());
   TeachSession session(robot, scene);
   for (const hand::HandSample& sample : hand::read_trace_file(test::default_trace_path()))
     session.step(sample);
-  Program program = session.program();
-  ASSERT_GT(program.waypoints.size(), 100u);  // not refined
-  program.events.clear();                     // moves only: GC lasts until the jaws stall
-  const physics::PhysicsOptions options;
-  double schedule = 0;
-  for (const physics::internal::ScheduleItem& item : physics::internal::build_schedule(
-           program, robot, scene.initial_joints, options.unit_speed))
-    schedule += item.duration;
-  const physics::PhysicsResult r = physics::simulate(program, scene, robot, options);
-  EXPECT_NEAR(r.program_end, schedule, options.timestep);
-  EXPECT_NEAR(r.simulated, schedule + options.settle_time, options.timestep);
-  EXPECT_GT(schedule, unit_program_duration(program, options.unit_speed));
+  const Program unrefined = session.program();
+  ASSERT_GT(unrefined.waypoints.size(), 100u);
+  std::vector<std::pair<std::string, Task>> tasks;
+  for (const char* name : {"pick_and_place", "experiment1", "experiment2", "experiment3"})
+    tasks.emplace_back(name, load_task(std::string(VDT_TEST_DATA_DIR) + "/physics/" + name +
+                                       ".program.json"));
+  const auto check = [&](const std::string& name, const Program& program, const Scene& in) {
+    const double unit = unit_time_from_start(program, in, robot, options);
+    const physics::PhysicsResult r = physics::simulate(program, in, robot, options);
+    EXPECT_NEAR(r.program_end, unit, options.timestep) << name;
+    EXPECT_NEAR(r.simulated, unit + options.settle_time, options.timestep) << name;
+  };
+  check("unrefined trace", unrefined, scene);
+  for (const auto& [name, task] : tasks)
+    check(name, task.program, task_scene(task, name));
 }
 
 TEST(PhysicsPrograms, Experiment3sProgramEntersTheHoleByAStraightMotion) {

@@ -27,9 +27,16 @@ inline constexpr const char* kHandJoint = "robot:hand_free";
 /// the coupling's softness would carry the load and shift the centre.)
 inline constexpr const char* kJawActuator[2] = {"robot:jaw_left_drive", "robot:jaw_right_drive"};
 
-/// Jaw speed of the RV-M1's hand, each jaw [m/s]: 20 mm/s, half of the
-/// 40 mm/s of both together (sim/gripper.hpp's kFingerStep).
-inline constexpr double kJawSpeed = 0.020;
+/// Time [s] in which the jaws close from fully open to shut: 0.5 s
+/// (assumed; no jaw speed is published). Chosen so that a close, and the
+/// the 50 ms the hold takes to start (simulate.cpp), is done within the time the unit's
+/// clock gives a GC with the export's TI (kUnitCloseTime + kUnitGripDwell,
+/// 0.8 s at GP 10, 6, 3), and the arm never moves on with the jaws still
+/// closing; the replay's 40 mm/s (sim/gripper.hpp) took 0.75 s to reach a
+/// 30 mm part, and shutting in GC's 0.3 s alone (100 mm/s a jaw) knocks a
+/// centred 30 mm cube 0.65 mm aside. Each jaw moves at half the opening over
+/// this time: 60 mm/s for the RV-M1's 60 mm.
+inline constexpr double kJawCloseTime = 0.5;
 /// Position gain of the jaws' actuator [N/m]: the force saturates at GP's
 /// limit once the jaw lags its target by a millimetre or two.
 inline constexpr double kJawGain = 5000.0;

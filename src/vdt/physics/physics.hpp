@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "vdt/program/drive_unit.hpp"
 #include "vdt/sim/checks.hpp"
 #include "vdt/sim/task.hpp"
 
@@ -61,6 +62,7 @@ inline constexpr double kGripForcePerLevel = 1.2 * 9.80665 / (2 * 0.5) / 15.0;
 struct PhysicsOptions {
   double timestep = kTimestep;  ///< simulation step [s]
   int unit_speed = 5;           ///< SP level 0..9 the arm moves at (as vdt verify --speed)
+  double grip_dwell = kUnitGripDwell;  ///< the TI after each GC and GO [s] (as vdt export's)
   double settle_time = kSettleTime;                       ///< after the program [s]
   double slip_tolerance = kSlipTolerance;                 ///< [m]
   double tip_angle = kTipAngle;                           ///< [rad]

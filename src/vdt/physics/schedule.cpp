@@ -1,42 +1,12 @@
 #include "vdt/physics/schedule.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "vdt/program/drive_unit.hpp"
 #include "vdt/sim/cell.hpp"
 
 namespace vdt::physics::internal {
 
-namespace {
-
-// Peak acceleration of move_fraction's profile, in distances per T^2.
-constexpr double kProfilePeakAcceleration = 6.0;
-
-}  // namespace
-
-double move_fraction(double tau) {
-  const double s = std::clamp(tau, 0.0, 1.0);
-  return s * s * (3.0 - 2.0 * s);
-}
-
-double move_duration(const Waypoint& from, const Waypoint& to, int speed) {
-  double t = unit_segment_time(from, to, speed);
-  // Each joint's top speed at this level from the unit's own timing of a
-  // one-radian move, and the acceleration that reaches it in kUnitRampTime.
-  for (int j = 0; j < kNumJoints; ++j) {
-    Joints unit{};
-    unit[j] = 1.0;
-    const double top_speed = 1.0 / unit_joint_move_time(Joints{}, unit, speed);
-    const double acceleration = top_speed / kUnitRampTime;
-    t = std::max(t,
-                 std::sqrt(kProfilePeakAcceleration * std::abs(to.q[j] - from.q[j]) / acceleration));
-  }
-  return t;
-}
-
 std::vector<ScheduleItem> build_schedule(const Program& program, const RobotModel& robot,
-                                         const Joints& q_start, int speed) {
+                                         const Joints& q_start, int speed, double grip_dwell) {
   std::vector<ScheduleItem> items;
   const EventsByWaypoint events = index_events(program);
   // The arm's start as a waypoint, for the unit's time of the first move.
@@ -51,7 +21,7 @@ std::vector<ScheduleItem> build_schedule(const Program& program, const RobotMode
     move.q0 = from.q;
     move.q1 = w.q;
     move.motion = w.motion;
-    move.duration = move_duration(from, w, speed);
+    move.duration = unit_segment_time(from, w, speed);
     items.push_back(move);
     from = w;
     const auto [first, last] = events.equal_range(index);
@@ -62,7 +32,7 @@ std::vector<ScheduleItem> build_schedule(const Program& program, const RobotMode
       e.waypoint = index;
       e.q0 = e.q1 = w.q;
       e.grip = it->second->grip;
-      e.duration = unit_event_time(*it->second, 0);
+      e.duration = unit_event_time(*it->second, grip_dwell);
       items.push_back(e);
     }
   }

@@ -15,6 +15,7 @@
 #include "vdt/physics/mjcf.hpp"
 #include "vdt/physics/physics.hpp"
 #include "vdt/physics/schedule.hpp"
+#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/segment.hpp"
 #include "vdt/sim/cell.hpp"
 #include "vdt/world/collision.hpp"
@@ -25,14 +26,10 @@ using namespace internal;
 
 namespace {
 
-// A jaw slower than this while its target runs ahead has stalled on a part [m/s].
+// Jaws slower than this after GC have stopped on what they touch [m/s] ...
 constexpr double kStallSpeed = 0.001;
-// ... when its target is this far ahead of it [m].
-constexpr double kStallLag = 0.001;
-// ... for this long [s].
+// ... and when stopped so for this long [s], press on it: its hold starts.
 constexpr double kStallTime = 0.05;
-// A jaw this close to its closed end closed on nothing [m].
-constexpr double kClosedSlack = 1e-4;
 // Size of MuJoCo's error message buffer.
 constexpr int kErrorSize = 1024;
 // The name of the model file in the virtual file system.
@@ -135,6 +132,7 @@ class Simulation {
   void run_close(const ScheduleItem& item);
   void run_open(const ScheduleItem& item);
   int grasped_object() const;
+  void take_hold(int object);
   std::vector<int> contacts_of(int body) const;
   Isometry3d body_pose(int body) const;
   Vector3d centre_of_mass(int body) const;
@@ -166,6 +164,8 @@ class Simulation {
   Vector3d p_HC_ = Vector3d::Zero();          // its centre of mass in the hand
   int slip_problem_ = -1;                     // index of this hold's slip problem
   GripForce grip_;                            // the last GC's GP (the jaws open with it)
+  bool closing_ = false;                      // since a GC, until the GO
+  double stalled_ = 0;                        // how long the closing jaws have stood still [s]
   std::vector<Released> released_;
   PhysicsResult result_;
   double unit_time_ = 0;  // the unit's clock at the end of the items run so far [s]
@@ -269,7 +269,7 @@ void Simulation::drive_arm(const Joints& q, const Joints& q_next) {
 // One step: the arm along its path, the jaws towards their goal at their speed.
 void Simulation::step(const Joints& q, const Joints& q_next, int waypoint) {
   drive_arm(q, q_next);
-  const double dj = kJawSpeed * m_->opt.timestep;
+  const double dj = 0.5 * robot_.max_opening / kJawCloseTime * m_->opt.timestep;
   jaw_target_ = jaw_goal_ < jaw_target_ ? std::max(jaw_goal_, jaw_target_ - dj)
                                         : std::min(jaw_goal_, jaw_target_ + dj);
   for (int a : actuator_)
@@ -278,6 +278,13 @@ void Simulation::step(const Joints& q, const Joints& q_next, int waypoint) {
   ++result_.steps;
   q_ = q_next;
   track_overlap();
+  // After GC, a part both jaws have stopped on is held (also when they reach
+  // it only after GC's time, as the arm moves on).
+  if (closing_ && held_ < 0) {
+    stalled_ = std::abs(d_->qvel[jaw_dof_]) < kStallSpeed ? stalled_ + m_->opt.timestep : 0;
+    if (stalled_ >= kStallTime)
+      take_hold(grasped_object());
+  }
   if (held_ >= 0)
     watch_hold(waypoint);
 }
@@ -318,7 +325,7 @@ int Simulation::steps_for(double duration) {
 }
 
 // A move: the arm along the one motion rule (program/segment.hpp) at the
-// smooth profile's fraction of the unit's time. A straight segment the arm
+// unit's profile in the unit's time (unit_move_fraction). A straight segment the arm
 // cannot follow is verification's unreachable problem: the arm stops at
 // the last configuration it reaches, and the unit, in error mode, runs no
 // more of the program.
@@ -327,7 +334,7 @@ bool Simulation::run_move(const ScheduleItem& item) {
   const MotionSegment segment(robot_, item.q0, item.q1, item.motion);
   Joints q = q_;
   for (int k = 1; k <= n; ++k) {
-    const IkResult ik = segment.at(move_fraction(static_cast<double>(k) / n));
+    const IkResult ik = segment.at(unit_move_fraction(item.duration * k / n, item.duration));
     if (!ik.ok()) {
       result_.problems.push_back({ProblemKind::Unreachable,
                                   d_->time,
@@ -345,34 +352,31 @@ bool Simulation::run_move(const ScheduleItem& item) {
   return true;
 }
 
-// GC: the jaws close at their speed with GP's starting force, then its
-// holding force, until they stall on a part or close fully; what both touch
-// is then held.
+// GC: the jaws close at their speed with GP's starting force for its time,
+// then its holding force; the arm waits for the unit's time of GC and its TI.
+// What both jaws touch is held (now, or when the jaws reach it later).
 void Simulation::run_close(const ScheduleItem& item) {
   const double dt = m_->opt.timestep;
-  const double closed = -0.5 * robot_.max_opening;
   const GripForce& gp = item.grip;
-  const double longest = 0.5 * robot_.max_opening / kJawSpeed + gp.start_time;
   grip_ = gp;
-  jaw_goal_ = closed;
+  jaw_goal_ = -0.5 * robot_.max_opening;
   jaw_target_ = d_->qpos[jaw_qpos_];
+  closing_ = true;
+  stalled_ = 0;
+  held_ = -1;
   set_force(gp.start_level);
-  double t = 0, stalled = 0;
-  while (t < longest) {
-    if (t >= gp.start_time)
+  const int n = steps_for(item.duration);
+  for (int k = 0; k < n; ++k) {
+    if (k * dt >= gp.start_time)
       set_force(gp.retain_level);
     step(q_, q_, item.waypoint);
-    t += dt;
-    const double jaw = d_->qpos[jaw_qpos_], speed = std::abs(d_->qvel[jaw_dof_]);
-    stalled = speed < kStallSpeed && jaw - jaw_target_ > kStallLag ? stalled + dt : 0;
-    const bool done = stalled >= kStallTime || jaw <= closed + kClosedSlack;
-    if (done && t >= gp.start_time)
-      break;
   }
-  // The clock goes on from where the jaws stopped.
-  unit_time_ = static_cast<double>(result_.steps) * dt;
   set_force(gp.retain_level);
-  held_ = grasped_object();
+}
+
+// Holds `object` (-1: none) from now: where it is in the hand is where it stays.
+void Simulation::take_hold(int object) {
+  held_ = object;
   slip_problem_ = -1;
   if (held_ < 0)
     return;
@@ -381,7 +385,7 @@ void Simulation::run_close(const ScheduleItem& item) {
   const Isometry3d X_WH = body_pose(hand_body_);
   const int b = object_body_[held_];
   X_HO_ = X_WH.inverse() * body_pose(b);
-  p_HC_ = X_WH.inverse() * Vector3d(d_->xipos[3 * b], d_->xipos[3 * b + 1], d_->xipos[3 * b + 2]);
+  p_HC_ = X_WH.inverse() * centre_of_mass(b);
 }
 
 // GO: the jaws open (fully, at their speed) and the held part is let go;
@@ -389,6 +393,7 @@ void Simulation::run_close(const ScheduleItem& item) {
 void Simulation::run_open(const ScheduleItem& item) {
   jaw_goal_ = 0;
   jaw_target_ = d_->qpos[jaw_qpos_];  // the jaws start opening from where they stopped
+  closing_ = false;
   set_force(grip_.start_level);
   const int part = held_;
   held_ = -1;
@@ -586,7 +591,7 @@ PhysicsResult Simulation::run() {
   mj_forward(m_, d_);
   const double dt = m_->opt.timestep;
   for (const ScheduleItem& item :
-       build_schedule(program_, robot_, q_, options_.unit_speed)) {
+       build_schedule(program_, robot_, q_, options_.unit_speed, options_.grip_dwell)) {
     if (item.kind == ScheduleItem::Kind::Move) {
       if (!run_move(item))
         break;

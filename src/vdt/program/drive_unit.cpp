@@ -70,17 +70,39 @@ double unit_speed_fraction(int speed) {
   return (std::clamp(speed, 0, 9) + 1) / 10.0;
 }
 
+double unit_ramped_time(double distance, double top_speed) {
+  // Accelerating and braking cover top_speed * kUnitRampTime between them.
+  if (distance >= top_speed * kUnitRampTime)
+    return distance / top_speed + kUnitRampTime;
+  return 2.0 * std::sqrt(distance * kUnitRampTime / top_speed);
+}
+
+double unit_move_fraction(double t, double duration) {
+  if (t <= 0 || duration <= 0)
+    return duration <= 0 ? 1.0 : 0.0;
+  if (t >= duration)
+    return 1.0;
+  // The ramp, and the cruising rate that covers the whole move in `duration`.
+  const double ramp = std::min(kUnitRampTime, 0.5 * duration);
+  const double rate = 1.0 / (duration - ramp);
+  if (t < ramp)
+    return 0.5 * rate * t * t / ramp;
+  if (t > duration - ramp)
+    return 1.0 - 0.5 * rate * (duration - t) * (duration - t) / ramp;
+  return rate * (t - 0.5 * ramp);
+}
+
 double unit_joint_move_time(const Joints& a, const Joints& b, int speed) {
   double t = 0;
   for (int j = 0; j < kNumJoints; ++j)
-    t = std::max(
-        t, std::abs(b[j] - a[j]) / (deg_to_rad(kTopJointSpeedDeg[j]) * unit_speed_fraction(speed)));
+    t = std::max(t, unit_ramped_time(std::abs(b[j] - a[j]),
+                                     deg_to_rad(kTopJointSpeedDeg[j]) * unit_speed_fraction(speed)));
   return t;
 }
 
 double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed) {
   return std::max(unit_joint_move_time(a, b, speed),
-                  path_m / (kUnitTopPathSpeed * unit_speed_fraction(speed)));
+                  unit_ramped_time(path_m, kUnitTopPathSpeed * unit_speed_fraction(speed)));
 }
 
 double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed) {
