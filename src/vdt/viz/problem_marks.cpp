@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vdt/robot/kinematics.hpp"
+#include "vdt/sim/cell.hpp"
 #include "vdt/world/collision.hpp"
 
 namespace vdt::viz {
@@ -13,16 +13,15 @@ std::vector<ContactMark> penetrations_at(const RobotModel& robot, const Scene& s
                                          const std::array<double, 2>& finger_travel,
                                          const std::vector<Isometry3d>& X_WO, int held,
                                          double tolerance) {
-  // The cell posed as drawn: robot by forward kinematics, objects where they are.
-  CollisionWorld world(robot, scene.objects);
-  const RobotCollisionRules rules(robot, world);
-  RobotFrames frames;
-  frames.resize(robot);
-  forward_kinematics(robot, q, finger_travel, frames);
-  world.set_robot(frames);
+  // The cell posed as drawn, by the Cell's one rule for posing: the fingers
+  // at their travel, the robot at q, every object (the held one too) where
+  // it is drawn.
+  Cell cell(robot, scene);
+  cell.gripper.travel = finger_travel;
+  cell.pose(q);
   for (size_t i = 0; i < X_WO.size() && i < scene.objects.size(); ++i)
-    world.set_pose(world.object_body(static_cast<int>(i)), X_WO[i]);
-  return penetrations_in(world, rules, held, tolerance);
+    cell.world.set_pose(cell.world.object_body(static_cast<int>(i)), X_WO[i]);
+  return penetrations_in(cell.world, cell.rules, held, tolerance);
 }
 
 std::vector<ContactMark> penetrations_in(const CollisionWorld& world,

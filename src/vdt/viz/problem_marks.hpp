@@ -32,7 +32,8 @@ struct ContactMark {
 
 /// The pairs penetrating deeper than `tolerance` [m] with the robot at joints
 /// q and fingers `finger_travel` [m], the objects at X_WO (one per object)
-/// and object `held` (-1 none) riding with the gripper, by verification's rules.
+/// and object `held` (-1 none) riding with the gripper, posed as a sim::Cell
+/// and checked by verification's rules.
 std::vector<ContactMark> penetrations_at(const RobotModel& robot, const Scene& scene,
                                          const Joints& q,
                                          const std::array<double, 2>& finger_travel,
