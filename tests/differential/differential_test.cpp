@@ -7,11 +7,13 @@
 // physics finds an overlap deeper than 0.5 mm where the replay found no
 // collision, when the emulator does not stop on a collision the replay
 // found, or when the emulator's end state differs from the replay's by more
-// than 0.1 mm.
+// than 0.1 mm. The unit stopping is compared with the replay finding a
+// collision or a move out of reach (unreachable, joint_limit).
 //
 // The seeds run: VDT_DIFFERENTIAL_SEEDS (a count from seed 1; default
 // kDefaultSeeds), so that the default suite runs a few and the long test
-// (label "long", CMake option VDT_LONG_TESTS) all 300.
+// (label "long", CMake option VDT_LONG_TESTS) all 300; VDT_DIFFERENTIAL_SEED
+// runs that one seed alone (to reproduce a failure).
 
 #include <gtest/gtest.h>
 
@@ -228,6 +230,7 @@ bool has(const VerifyReport& report, ProblemKind kind) {
 // The emulator fed the program's MOVEMASTER export, line by line.
 struct Emulated {
   bool error = false;                  // the unit went into its error mode
+  std::string why;                     // the line that put it there, and the unit's message
   std::vector<Isometry3d> object_poses;  // per scene object at the end
 };
 
@@ -236,9 +239,13 @@ Emulated emulate(const Program& program, const Scene& scene, const RobotModel& r
   EXPECT_TRUE(exported.ok()) << exported.failure;
   Emulator unit(robot, scene);
   std::istringstream lines(exported.text);
-  for (std::string line; std::getline(lines, line);)
-    unit.handle_line(line, nullptr);
   Emulated e;
+  for (std::string line; std::getline(lines, line);) {
+    nlohmann::ordered_json record;
+    unit.handle_line(line, &record);
+    if (e.why.empty() && unit.error_state() != 0)
+      e.why = line + ": " + record.value("message", std::string());
+  }
   e.error = unit.error_state() != 0;
   const CollisionWorld& world = unit.arm().cell().world;
   for (size_t o = 0; o < scene.objects.size(); ++o)
@@ -262,11 +269,18 @@ int seed_count() {
   return n ? std::max(1, std::atoi(n)) : kDefaultSeeds;
 }
 
+// The first seed run: VDT_DIFFERENTIAL_SEED when given (then it alone), else 1.
+int first_seed() {
+  const char* n = std::getenv("VDT_DIFFERENTIAL_SEED");
+  return n ? std::max(1, std::atoi(n)) : 1;
+}
+
 TEST(Differential, SeededCellsAgreeInEveryReplay) {
   const RobotModel robot = load_robot_model("rv-m1", 0.110);
-  const int seeds = seed_count();
+  const bool alone = std::getenv("VDT_DIFFERENTIAL_SEED") != nullptr;
+  const int first = first_seed(), seeds = alone ? 1 : seed_count();
   int collided = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
+  for (int seed = first; seed < first + seeds; ++seed) {
     test::TempDir dir;
     const GeneratedCell cell = CellMaker(robot, dir.path().string(), seed).make();
     const Scene scene = test::build_scene(cell.scene, dir.file("scene.json"));
@@ -275,6 +289,11 @@ TEST(Differential, SeededCellsAgreeInEveryReplay) {
     const VerifyReport replay = verify_program(cell.program, scene, robot);
     const bool collision = has(replay, ProblemKind::Collision);
     collided += collision;
+    // The unit stops (error mode) on a collision, and before a move whose
+    // straight line or end leaves the reach or the joint ranges: the replay's
+    // unreachable and joint_limit (both replays apply the one motion rule).
+    const bool stops = collision || has(replay, ProblemKind::Unreachable) ||
+                       has(replay, ProblemKind::JointLimit);
     std::cout << where << (collision ? ": collision\n" : ": no collision\n");
     physics::PhysicsOptions options;
     options.settle_time = kSettleTime;
@@ -289,10 +308,11 @@ TEST(Differential, SeededCellsAgreeInEveryReplay) {
           << " s, the geometric replay no collision";
     }
     const Emulated emulated = emulate(cell.program, scene, robot);
-    EXPECT_EQ(emulated.error, collision)
-        << where << ": the replay " << (collision ? "found" : "found no")
-        << " collision, the emulator " << (emulated.error ? "stopped" : "did not stop");
-    if (collision || emulated.error)
+    EXPECT_EQ(emulated.error, stops)
+        << where << ": the replay " << (stops ? "found" : "found no")
+        << " collision or unreachable move, the emulator "
+        << (emulated.error ? "stopped at " + emulated.why : "did not stop");
+    if (stops || emulated.error)
       continue;
     for (size_t o = 0; o < scene.objects.size(); ++o) {
       const double d =

@@ -104,7 +104,8 @@ class Simulation {
  public:
   Simulation(const Program& program, const Scene& scene, const RobotModel& robot,
              const PhysicsOptions& options)
-      : program_(program), scene_(scene), robot_(robot), options_(options) {
+      : program_(program), scene_(scene), robot_(robot), options_(options),
+        world_(robot, scene.objects) {
     load(write_mjcf(scene, robot, options));
     find_ids();
     compensate_gravity();
@@ -138,6 +139,8 @@ class Simulation {
   Vector3d centre_of_mass(int body) const;
   void watch_hold(int waypoint);
   void track_overlap();
+  int scene_object(int body) const;
+  double overlap_depth(const mjContact& c);
   void check_releases();
   void check_displacements();
   void check_motion();
@@ -154,6 +157,7 @@ class Simulation {
   std::array<int, 2> actuator_{-1, -1};
   int jaw_qpos_ = -1, jaw_dof_ = -1;
   std::array<int, 2> jaw_body_{-1, -1};
+  CollisionWorld world_;  // the replay's shapes, posed where MuJoCo has the parts, for overlaps
   std::vector<int> object_body_;            // per scene object
   std::vector<std::pair<int, int>> mocap_;  // (component, mocap index)
   RobotFrames frames_now_, frames_next_;
@@ -289,16 +293,41 @@ void Simulation::step(const Joints& q, const Joints& q_next, int waypoint) {
     watch_hold(waypoint);
 }
 
-// The deepest contact of the step, unless it is the hand's or a jaw's with a movable part.
+// The scene object whose body is `body`, or -1 (the table, the robot).
+int Simulation::scene_object(int body) const {
+  const auto it = std::find(object_body_.begin(), object_body_.end(), body);
+  return it == object_body_.end() ? -1 : static_cast<int>(it - object_body_.begin());
+}
+
+// The overlap of a contact's two bodies [m]. Between two parts, or a part and
+// the table, it is measured on the replay's exact shapes (world/collision_depth)
+// where MuJoCo has put them, as the replay would measure it: MuJoCo's own
+// `dist` is its collider's estimate, and its box-box collider reports phantom
+// contacts as deep as a box's width for boxes resting face to face
+// (google-deepmind/mujoco#3476; seen here: 15 mm for a box set on a box that
+// rests on it). With the robot, MuJoCo's `dist`.
+double Simulation::overlap_depth(const mjContact& c) {
+  const int o1 = scene_object(m_->geom_bodyid[c.geom1]);
+  const int o2 = scene_object(m_->geom_bodyid[c.geom2]);
+  const bool table1 = m_->geom_bodyid[c.geom1] == 0, table2 = m_->geom_bodyid[c.geom2] == 0;
+  if ((o1 < 0 && !table1) || (o2 < 0 && !table2) || (o1 < 0 && o2 < 0))
+    return -c.dist;
+  for (int o : {o1, o2})
+    if (o >= 0)
+      world_.set_pose(world_.object_body(o), body_pose(object_body_[o]));
+  if (o1 < 0 || o2 < 0)
+    return std::max(0.0, -world_.table_clearance(world_.object_body(o1 < 0 ? o2 : o1)));
+  return world_.penetration(world_.object_body(o1), world_.object_body(o2));
+}
+
+// The deepest overlap of the step, unless it is the hand's or a jaw's with a movable part.
 void Simulation::track_overlap() {
   const auto gripping = [&](int b) {
     return b == hand_body_ || b == jaw_body_[0] || b == jaw_body_[1];
   };
   const auto movable = [&](int b) {
-    for (size_t o = 0; o < object_body_.size(); ++o)
-      if (object_body_[o] == b)
-        return scene_.objects[o].movable;
-    return false;
+    const int o = scene_object(b);
+    return o >= 0 && scene_.objects[o].movable;
   };
   const auto name = [&](int b) -> std::string {
     const char* n = b == 0 ? nullptr : mj_id2name(m_, mjOBJ_BODY, b);
@@ -306,12 +335,15 @@ void Simulation::track_overlap() {
   };
   for (int i = 0; i < d_->ncon; ++i) {
     const mjContact& c = d_->contact[i];
+    // MuJoCo's estimate bounds the measured overlap from above.
     if (-c.dist <= result_.deepest_overlap.depth)
       continue;
     const int b1 = m_->geom_bodyid[c.geom1], b2 = m_->geom_bodyid[c.geom2];
     if ((gripping(b1) && movable(b2)) || (gripping(b2) && movable(b1)))
       continue;
-    result_.deepest_overlap = {-c.dist, {name(b1), name(b2)}, d_->time};
+    const double depth = overlap_depth(c);
+    if (depth > result_.deepest_overlap.depth)
+      result_.deepest_overlap = {depth, {name(b1), name(b2)}, d_->time};
   }
 }
 
