@@ -7,7 +7,8 @@
 /// object's `mass` or `density`, `friction`, the table's friction). A mesh
 /// object collides by its convex hull in MuJoCo (its exact triangles in the
 /// replay's checks); its mass and inertia come from its triangles. Time is the simulation's own
-/// (the unit's timing of the program), never the wall clock, so a run repeats bit for bit.
+/// (the unit's timing of the program: simulated time is unit_program_duration
+/// plus the settling), never the wall clock, so a run repeats bit for bit.
 ///
 /// Problems found (sim's vocabulary): `slipped` (a held part moves more than
 /// 1 mm relative to the jaws), `tipped` (a released part turns more than 5 deg
@@ -86,7 +87,11 @@ struct ObjectEnd {
 /// jaws' and the hand's own hold on a part aside (its pads press into what
 /// they grip): for cross-checking the replay's collisions (issue 24).
 struct PhysicalOverlap {
-  double depth = 0;  ///< penetration (minus MuJoCo's contact distance) [m]; 0 when none
+  /// Penetration [m]; 0 when none. Between two parts or a part and the
+  /// table, measured on the replay's exact shapes at MuJoCo's poses (its
+  /// box-box collider reports phantom contacts, mujoco#3476); with the
+  /// robot, minus MuJoCo's contact distance.
+  double depth = 0;
   std::string parts[2];  ///< the two bodies: scene object or robot part names, or "table"
   double t = 0;          ///< simulated time of the deepest [s]
 };
