@@ -74,6 +74,17 @@ constexpr int kRimSpheres = 6;
 // Their radius [m]: 1 mm, or a quarter of the cylinder's radius or half
 // length if that is smaller.
 constexpr double kRimSphereRadius = 0.001;
+// A mesh's contact patch, for the same reason: MuJoCo 2.2 collides a mesh
+// (its convex hull, libccd) with anything but the table at one point, so a
+// mesh part set down on a fixed part lands on one point, rocks and digs a
+// corner in (0.55 mm, seen in the differential test), and so does a box
+// part set down on a mesh. Each mesh, and each movable box, therefore
+// carries a small massless sphere inside each of its eight corners (a
+// mesh's: the vertices farthest along the diagonals, +-x +-y +-z, each
+// sphere moved inwards until it is tangent to the faces at that vertex).
+constexpr int kCornerSpheres = 8;
+// Their radius [m]: 1 mm, or a quarter of the mesh's smallest half extent.
+constexpr double kCornerSphereRadius = 0.001;
 // Half size of the table plane [m]: 2 m square, beyond the arm's reach.
 constexpr double kTableHalfSize = 2.0;
 // Gravity [m/s^2].
@@ -180,6 +191,15 @@ double object_density(const SceneObject& o) {
   return volume > 0 && o.mass > 0 ? o.mass / volume : o.density;
 }
 
+// One of an object's massless contact spheres (rim or corner) at p_O.
+void write_contact_sphere(std::ostringstream& out, const SceneObject& o, const std::string& name,
+                          const Vector3d& p_O, double r) {
+  out << "      <geom name=\"" << name << "\" pos=\"" << vec(p_O) << "\" type=\"sphere\" size=\""
+      << num(r) << "\" density=\"0\" contype=\"" << kRimType << "\" conaffinity=\""
+      << kPartAffinity << "\" " << friction_attribute(o.friction) << " rgba=\"" << vec(o.color)
+      << " 1\"/>\n";
+}
+
 // The rings of rim spheres of a cylinder geom (see kRimSpheres), in O.
 void write_rim_spheres(std::ostringstream& out, const SceneObject& o, const CollisionShape& s,
                        const std::string& name) {
@@ -190,11 +210,64 @@ void write_rim_spheres(std::ostringstream& out, const SceneObject& o, const Coll
       const double a = 2 * kPi * k / kRimSpheres;
       const Vector3d p_G((radius - r) * std::cos(a), (radius - r) * std::sin(a),
                          (end ? 1 : -1) * (half_length - r));
-      out << "      <geom name=\"" << name << "/rim" << end * kRimSpheres + k << "\" pos=\""
-          << vec(s.X_BG * p_G) << "\" type=\"sphere\" size=\"" << num(r)
-          << "\" density=\"0\" contype=\"" << kRimType << "\" conaffinity=\"" << kPartAffinity
-          << "\" " << friction_attribute(o.friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
+      write_contact_sphere(out, o, name + "/rim" + std::to_string(end * kRimSpheres + k),
+                           s.X_BG * p_G, r);
     }
+}
+
+// Where the corner sphere of radius r at vertex v of `mesh` goes (in O):
+// from v towards the centroid c until it lies inside every face at v
+// (a face with normal n, through v, holds the centre at v + t u when
+// t (-n.u) >= r), at most halfway to c.
+Vector3d corner_sphere_centre(const TriangleMesh& mesh, int v, const Vector3d& c, double r) {
+  const Vector3d& p = mesh.vertices_O[v];
+  const Vector3d u = (c - p).normalized();
+  double t = r;
+  for (const Eigen::Vector3i& f : mesh.triangles) {
+    if (f[0] != v && f[1] != v && f[2] != v)
+      continue;
+    const Vector3d& a = mesh.vertices_O[f[0]];
+    const Vector3d n = (mesh.vertices_O[f[1]] - a).cross(mesh.vertices_O[f[2]] - a).normalized();
+    const double inward = -n.dot(u);
+    if (inward > 1e-9)
+      t = std::max(t, r / inward);
+  }
+  return p + std::min(t, 0.5 * (c - p).norm()) * u;
+}
+
+// The corner spheres of a mesh object (see kCornerSpheres), in O.
+void write_corner_spheres(std::ostringstream& out, const SceneObject& o, const std::string& name) {
+  const TriangleMesh& mesh = *o.mesh;
+  Vector3d lo = mesh.vertices_O.front(), hi = lo, c = Vector3d::Zero();
+  for (const Vector3d& p : mesh.vertices_O) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    c += p;
+  }
+  c /= static_cast<double>(mesh.vertices_O.size());
+  const double r = std::min(kCornerSphereRadius, 0.25 * 0.5 * (hi - lo).minCoeff());
+  for (int k = 0; k < kCornerSpheres; ++k) {
+    // The vertex farthest along this corner's diagonal.
+    const Vector3d d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    int best = 0;
+    for (size_t v = 1; v < mesh.vertices_O.size(); ++v)
+      if (mesh.vertices_O[v].dot(d) > mesh.vertices_O[best].dot(d))
+        best = static_cast<int>(v);
+    write_contact_sphere(out, o, name + "/corner" + std::to_string(k),
+                         corner_sphere_centre(mesh, best, c, r), r);
+  }
+}
+
+// The corner spheres of a box geom (see kCornerSpheres), in O: in each
+// corner, tangent to its three faces.
+void write_box_corner_spheres(std::ostringstream& out, const SceneObject& o,
+                              const CollisionShape& s, const std::string& name) {
+  const double r = std::min(kCornerSphereRadius, 0.25 * s.half_G.minCoeff());
+  for (int k = 0; k < kCornerSpheres; ++k) {
+    const Vector3d d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    const Vector3d p_G = d.cwiseProduct(s.half_G - Vector3d::Constant(r));
+    write_contact_sphere(out, o, name + "/corner" + std::to_string(k), s.X_BG * p_G, r);
+  }
 }
 
 // An object's geoms: its convex shapes in O, with its density and friction.
@@ -222,6 +295,10 @@ void write_object_geoms(std::ostringstream& out, const SceneObject& o) {
         << friction_attribute(o.friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
     if (s.kind == CollisionShape::Kind::Cylinder)
       write_rim_spheres(out, o, s, name);
+    if (s.kind == CollisionShape::Kind::Mesh && o.mesh && !o.mesh->vertices_O.empty())
+      write_corner_spheres(out, o, name);
+    if (s.kind == CollisionShape::Kind::Box && o.movable)
+      write_box_corner_spheres(out, o, s, name);
   }
 }
 
