@@ -153,6 +153,29 @@ void write_component_geoms(std::ostringstream& out, const Component& c, double f
                          friction);
 }
 
+// Whether shape `s` of object `o` goes to MuJoCo as a mesh of its corners
+// rather than as a box: a movable box. MuJoCo 2.2's box-box collider reports
+// phantom contacts a box deep for a box resting face to face on another
+// (google-deepmind/mujoco#3476, "dist = -box_width"), which throw the part
+// off (differential seed 254: a 22 mm box set on a fixed box, thrown 32 mm
+// up as the jaws opened, sank 1.1 mm into it on landing). Its twin, a
+// massless mesh of its corners, meets parts, fixtures and the table by the
+// convex collider instead, with the corner spheres for its patch; the box
+// itself meets only the jaws and the hand (whose flat faces hold it by
+// the box collider's face-to-face patch, as before).
+bool box_as_mesh(const SceneObject& o, const CollisionShape& s) {
+  return o.movable && s.kind == CollisionShape::Kind::Box;
+}
+
+// A box shape's mesh asset: its eight corners in G.
+void write_box_mesh(std::ostringstream& out, const std::string& name, const CollisionShape& s) {
+  out << "    <mesh name=\"" << escape_xml(name) << "\" vertex=\"";
+  for (int k = 0; k < 8; ++k)
+    out << vec(Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1).cwiseProduct(s.half_G))
+        << " ";
+  out << "\"/>\n";
+}
+
 // The mesh assets: the objects' convex pieces (a block's wedges) by their
 // vertices, a mesh object by its triangles (MuJoCo collides with its convex
 // hull and takes its volume and inertia from the triangles).
@@ -162,6 +185,10 @@ void write_assets(std::ostringstream& out, const Scene& scene) {
     const std::vector<CollisionShape> shapes = object_shapes(o);
     for (size_t k = 0; k < shapes.size(); ++k) {
       const CollisionShape& s = shapes[k];
+      if (box_as_mesh(o, s)) {
+        write_box_mesh(out, object_body_name(o.name) + "/" + std::to_string(k), s);
+        continue;
+      }
       if (s.kind != CollisionShape::Kind::Convex && s.kind != CollisionShape::Kind::Mesh)
         continue;
       out << "    <mesh name=\"" << escape_xml(object_body_name(o.name) + "/" + std::to_string(k))
@@ -288,16 +315,24 @@ void write_object_geoms(std::ostringstream& out, const SceneObject& o) {
     const bool wedge = s.kind == CollisionShape::Kind::Convex;
     const bool padded =
         s.kind == CollisionShape::Kind::Cylinder || s.kind == CollisionShape::Kind::Mesh;
+    // A movable box touches the jaws as a box and everything else as its
+    // mesh twin (box_as_mesh), which weighs nothing.
+    const bool twin = box_as_mesh(o, s);
     out << " density=\"" << num(object_density(o)) << "\" contype=\""
-        << (wedge ? kWedgeType : kPartType) << "\" conaffinity=\""
-        << (padded ? kPartAffinity | kPadType : kPartAffinity) << "\" "
+        << (twin ? 0 : wedge ? kWedgeType : kPartType) << "\" conaffinity=\""
+        << (twin ? kRobotType : padded ? kPartAffinity | kPadType : kPartAffinity) << "\" "
         << (s.kind == CollisionShape::Kind::Sphere ? kRollingContactDim : "")
         << friction_attribute(o.friction) << " rgba=\"" << vec(o.color) << " 1\"/>\n";
+    if (twin)
+      out << "      <geom name=\"" << name << "/twin\" " << pose_attributes(s.X_BG)
+          << " type=\"mesh\" mesh=\"" << name << "\" density=\"0\" contype=\"" << kPartType
+          << "\" conaffinity=\"" << kTableAffinity << "\" " << friction_attribute(o.friction)
+          << " rgba=\"" << vec(o.color) << " 1\"/>\n";
     if (s.kind == CollisionShape::Kind::Cylinder)
       write_rim_spheres(out, o, s, name);
     if (s.kind == CollisionShape::Kind::Mesh && o.mesh && !o.mesh->vertices_O.empty())
       write_corner_spheres(out, o, name);
-    if (s.kind == CollisionShape::Kind::Box && o.movable)
+    if (twin)
       write_box_corner_spheres(out, o, s, name);
   }
 }
