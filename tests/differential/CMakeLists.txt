@@ -1,8 +1,7 @@
 # The differential test (issue 24, item 8): seeded random cells replayed
 # geometrically, on MuJoCo and on the drive-unit emulator. The default suite
 # runs a few seeds (differential.*); with VDT_LONG_TESTS also all 300 as
-# differential.long, label "long" (not yet in CI: 10 seeds still fail, parts
-# set on a fixed part sinking 0.50-0.98 mm in MuJoCo).
+# differential.long, label "long", which CI runs (scripts/test.sh --sanitize).
 vdt_add_test(differential vdt::physics vdt::driveunit)
 add_dependencies(test_differential vdt)
 if(VDT_LONG_TESTS AND TARGET test_differential)

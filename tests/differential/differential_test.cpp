@@ -54,6 +54,15 @@ constexpr double kSettleTime = 0.5;
 constexpr double kGraspHeight = 0.012;
 constexpr double kCarryHeight = 0.15;
 constexpr double kReleaseGap = 0.0005;
+// A part let go farther than this above where the replay puts it to rest
+// falls [m]: 1 mm, twice the release gap. It lands at sqrt(2 g fall) (0.3 m/s
+// after 4.4 mm into a hole), and MuJoCo's soft contact (its 6 ms time
+// constant, three steps, physics/mjcf.cpp) sinks by about that speed times
+// the time constant over e for a step or two: 0.50 and 0.53 mm for a
+// cylinder let go 4.4 and 7.2 mm above a hole's floor (seeds 253 and 50),
+// an impact the geometric replay, which settles parts straight down, has no
+// counterpart for. As for a dropped part, physics' overlap is not compared.
+constexpr double kFallTolerance = 0.001;
 
 // Places on the table [mm] within the arm's reach pointing down at the
 // heights used (physics_test's span, y 250 to 360 mm on x = 0), 95 mm or
@@ -78,6 +87,7 @@ struct GeneratedCell {
   Json scene;
   Program program;
   std::string what;  // what the program does, for the failure message
+  double release_bottom = 0;  // height of the part's bottom where it is let go [m]
 };
 
 class CellMaker {
@@ -146,6 +156,7 @@ class CellMaker {
       cell.what = "driven " + std::to_string(m_to_mm(into)) + " mm into the target";
     }
     pick_and_place(b, on_unit_grid(grasp), on_unit_grid(release));
+    cell.release_bottom = on_unit_grid(release).z() - kGraspHeight;
     cell.program = b.program();
     cell.what += " (part kind " + std::to_string(part_kind) + ", target kind " +
                  std::to_string(target_kind) + ")";
@@ -299,9 +310,13 @@ TEST(Differential, SeededCellsAgreeInEveryReplay) {
     options.settle_time = kSettleTime;
     const physics::PhysicsResult physical = physics::simulate(cell.program, scene, robot, options);
     const physics::PhysicalOverlap& overlap = physical.deepest_overlap;
-    // A part that fell hits its support hard enough for MuJoCo's soft
-    // contacts to sink into it for a step or two: no missed collision.
-    if (!collision && !has(replay, ProblemKind::Dropped)) {
+    // A part that fell (dropped, or let go above a hole's floor) hits its
+    // support hard enough for MuJoCo's soft contacts to sink into it for a
+    // step or two: no missed collision.
+    const double fall = cell.release_bottom - replay.final_object_poses[0].translation().z();
+    if (fall > kFallTolerance)
+      std::cout << "  fell " << m_to_mm(fall) << " mm: physics' overlap not compared\n";
+    if (!collision && !has(replay, ProblemKind::Dropped) && fall <= kFallTolerance) {
       EXPECT_LE(overlap.depth, kPhysicsOverlap)
           << where << ": physics found " << overlap.parts[0] << " " << m_to_mm(overlap.depth)
           << " mm into " << overlap.parts[1] << " at " << overlap.t
