@@ -335,7 +335,10 @@ void Simulation::track_overlap() {
   };
   for (int i = 0; i < d_->ncon; ++i) {
     const mjContact& c = d_->contact[i];
-    // MuJoCo's estimate bounds the measured overlap from above.
+    // Measured only where MuJoCo's own estimate passes the deepest so far
+    // (the estimate is not a bound: 0.56 mm where the shapes overlapped
+    // 1.1 mm, seen once; a cheap filter, as measuring every contact of every
+    // step would cost more than the step).
     if (-c.dist <= result_.deepest_overlap.depth)
       continue;
     const int b1 = m_->geom_bodyid[c.geom1], b2 = m_->geom_bodyid[c.geom2];
