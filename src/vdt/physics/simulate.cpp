@@ -30,6 +30,10 @@ namespace {
 constexpr double kStallSpeed = 0.001;
 // ... and when stopped so for this long [s], press on it: its hold starts.
 constexpr double kStallTime = 0.05;
+// Contacts MuJoCo finds deeper than this are measured on the exact shapes
+// (overlap_depth) [m]: 0.05 mm, a tenth of the overlap the differential
+// test compares.
+constexpr double kMeasuredOverlap = 5e-5;
 // Size of MuJoCo's error message buffer.
 constexpr int kErrorSize = 1024;
 // The name of the model file in the virtual file system.
@@ -335,11 +339,11 @@ void Simulation::track_overlap() {
   };
   for (int i = 0; i < d_->ncon; ++i) {
     const mjContact& c = d_->contact[i];
-    // Measured only where MuJoCo's own estimate passes the deepest so far
-    // (the estimate is not a bound: 0.56 mm where the shapes overlapped
-    // 1.1 mm, seen once; a cheap filter, as measuring every contact of every
-    // step would cost more than the step).
-    if (-c.dist <= result_.deepest_overlap.depth)
+    // Measured where MuJoCo's own estimate passes the deepest so far or
+    // kMeasuredOverlap (the estimate is not a bound: 0.56 mm where the shapes
+    // overlapped 1.1 mm, seen once), as measuring every resting contact of
+    // every step would cost more than the step.
+    if (-c.dist <= std::min(result_.deepest_overlap.depth, kMeasuredOverlap))
       continue;
     const int b1 = m_->geom_bodyid[c.geom1], b2 = m_->geom_bodyid[c.geom2];
     if ((gripping(b1) && movable(b2)) || (gripping(b2) && movable(b1)))
