@@ -7,7 +7,8 @@
 /// object's `mass` or `density`, `friction`, the table's friction). A mesh
 /// object collides by its convex hull in MuJoCo (its exact triangles in the
 /// replay's checks); its mass and inertia come from its triangles. Time is the simulation's own
-/// (the unit's timing of the program), never the wall clock, so a run repeats bit for bit.
+/// (the unit's timing of the program: simulated time is unit_program_duration
+/// plus the settling), never the wall clock, so a run repeats bit for bit.
 ///
 /// Problems found (sim's vocabulary): `slipped` (a held part moves more than
 /// 1 mm relative to the jaws), `tipped` (a released part turns more than 5 deg
@@ -20,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "vdt/program/drive_unit.hpp"
 #include "vdt/sim/checks.hpp"
 #include "vdt/sim/task.hpp"
 
@@ -61,6 +63,7 @@ inline constexpr double kGripForcePerLevel = 1.2 * 9.80665 / (2 * 0.5) / 15.0;
 struct PhysicsOptions {
   double timestep = kTimestep;  ///< simulation step [s]
   int unit_speed = 5;           ///< SP level 0..9 the arm moves at (as vdt verify --speed)
+  double grip_dwell = kUnitGripDwell;  ///< the TI after each GC and GO [s] (as vdt export's)
   double settle_time = kSettleTime;                       ///< after the program [s]
   double slip_tolerance = kSlipTolerance;                 ///< [m]
   double tip_angle = kTipAngle;                           ///< [rad]
@@ -84,7 +87,11 @@ struct ObjectEnd {
 /// jaws' and the hand's own hold on a part aside (its pads press into what
 /// they grip): for cross-checking the replay's collisions (issue 24).
 struct PhysicalOverlap {
-  double depth = 0;  ///< penetration (minus MuJoCo's contact distance) [m]; 0 when none
+  /// Penetration [m]; 0 when none. Between two parts or a part and the
+  /// table, measured on the replay's exact shapes at MuJoCo's poses (its
+  /// box-box collider reports phantom contacts, mujoco#3476); with the
+  /// robot, minus MuJoCo's contact distance.
+  double depth = 0;
   std::string parts[2];  ///< the two bodies: scene object or robot part names, or "table"
   double t = 0;          ///< simulated time of the deepest [s]
 };
