@@ -20,14 +20,17 @@ namespace {
 
 struct Arm {
   const char* urdf;    // under tests/data/robots
+  const char* tool;    // the tool link named in the scene ("" for the default rule)
   const char* joints;  // the scene's start [deg]
   bool urscript;       // six revolute joints
 };
 
 constexpr Arm kArms[] = {
-    {"ur5_description/urdf/ur5.urdf", "[0, -90, 90, -90, -90, 0]", true},
-    {"panda/urdf/panda.urdf", "[0, -45, 0, -135, 0, 90, 45]", false},
-    {"kinova/kinova.urdf", "[275, 175, 78, 243, 83, 75]", true},
+    // The UR5's default tool link is ee_link, whose z is not the flange's
+    // normal; tool0 (REP 199) is, as docs/robots.md says.
+    {"ur5_description/urdf/ur5.urdf", "tool0", "[0, -90, 90, -90, -90, 0]", true},
+    {"panda/urdf/panda.urdf", "", "[0, -45, 0, -135, 0, 90, 45]", false},
+    {"kinova/kinova.urdf", "", "[275, 175, 78, 243, 83, 75]", true},
 };
 
 // A cube to put on a plate, in reach of each arm.
@@ -36,7 +39,8 @@ std::string write_scene(const test::TempDir& dir, const Arm& arm) {
   std::ofstream(path) << R"({"format": "vdt-scene", "version": 3,
     "units": {"length": "mm", "angle": "deg"},
     "robot": {"urdf": ")" << VDT_TEST_DATA_DIR << "/robots/" << arm.urdf
-                      << R"(", "joints": )" << arm.joints << R"(},
+                      << R"(", "tool_link": ")" << arm.tool << R"(", "joints": )" << arm.joints
+                      << R"(},
     "objects": [
       {"name": "cube", "shape": "box", "size": [30, 30, 30], "position": [450, 100, 0], "movable": true},
       {"name": "plate", "shape": "box", "size": [100, 100, 20], "position": [400, -200, 0]}],

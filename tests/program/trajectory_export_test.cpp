@@ -2,6 +2,7 @@
 // as CSV and JSON, timed at the arm's joint speeds, and URScript; and what
 // export_program refuses for which arm.
 
+#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/trajectory_export.hpp"
 
 #include <gtest/gtest.h>
@@ -71,12 +72,14 @@ class TrajectoryExport : public ::testing::Test {
        test::joints_at_boundary(ur5, {0, -90, 0, -90, 0, 0})},
       0.03, "test: UR5 pick and place");
 
-  // The time of a joint move from waypoint i - 1 to i at kSpeed [s].
+  // The time of a joint move from waypoint i - 1 to i at kSpeed [s]: the
+  // slowest joint from rest to rest at its speed, reached in the unit's ramp.
   double joint_move_time(size_t i) const {
     double t = 0;
     for (int j = 0; j < ur5.dof(); ++j)
-      t = std::max(t, std::abs(program.waypoints[i].q[j] - program.waypoints[i - 1].q[j]) /
-                          (ur5.joint_speed[j] * (kSpeed + 1) / 10.0));
+      t = std::max(t, unit_ramped_time(
+                          std::abs(program.waypoints[i].q[j] - program.waypoints[i - 1].q[j]),
+                          ur5.joint_speed[j] * (kSpeed + 1) / 10.0));
     return t;
   }
 };
