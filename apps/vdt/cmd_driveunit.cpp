@@ -381,9 +381,8 @@ int run_send(const SendArgs& a) {
   return kExitOk;
 }
 
-}  // namespace
-
-void add_driveunit_commands(CLI::App& app) {
+// vdt drive-unit: the emulated unit.
+void add_drive_unit_command(CLI::App& app) {
   auto d = std::make_shared<DriveUnitArgs>();
   CLI::App* du = app.add_subcommand(
       "drive-unit",
@@ -426,7 +425,10 @@ void add_driveunit_commands(CLI::App& app) {
       throw InputError({"", 0, "--log-path"}, "--log-path needs --log");
     return run_drive_unit(*d);
   });
+}
 
+// vdt send: a program to a real (or emulated) unit.
+void add_send_command(CLI::App& app) {
   auto s = std::make_shared<SendArgs>();
   CLI::App* se = app.add_subcommand(
       "send",
@@ -469,6 +471,13 @@ void add_driveunit_commands(CLI::App& app) {
       throw InputError({"", 0, "--port"}, "a serial port is required (or --dry-run)");
     return run_send(*s);
   });
+}
+
+}  // namespace
+
+void add_driveunit_commands(CLI::App& app) {
+  add_drive_unit_command(app);
+  add_send_command(app);
 }
 
 }  // namespace vdt::cli

@@ -206,6 +206,43 @@ int run_teach_live(const TeachCliOptions& o) {
   return finish_teaching(o, taught, workflow::live_summary_json(*taught.session, result));
 }
 
+// The options of teaching live from a device (--live and what goes with it).
+void add_live_options(CLI::App& cmd, TeachCliOptions& o) {
+  cmd.add_option("--live", o.live,
+                  "Teach live from a device instead of --input: udp://HOST:PORT (listen for\n"
+                  "vdt-hand-stream datagrams), trace:FILE[?rate=R] (a trace paced in real time),\n"
+                  "spacemouse[?translation=MM_S&rotation=DEG_S] or\n"
+                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM] (serve the webcam /\n"
+                  "headset hand-tracking page, default 127.0.0.1:8765; its URL with the token is\n"
+                  "printed on stderr as {\"url\": ...}; refused requests count as \"token\" drops;\n"
+                  "the page draws the cell and its save button ends the session, \"ended\": \"saved\")\n"
+                  "(docs/hand.md). SIGINT or\n"
+                  "SIGTERM, --duration or --idle-timeout end it and write the program; the\n"
+                  "summary adds \"received\", \"dropped\" (by reason) and \"ended\"");
+  cmd.add_option("--duration", o.duration_s, "With --live: end after this many seconds")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--idle-timeout", o.idle_timeout_s,
+                  "With --live: end when no sample (nor, from the browser page, any message) came "
+                  "for this many seconds (counted from the start while none has come)")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--save-trace", o.save_trace,
+                  "With --live: record the samples used as a trace file (teach it again with "
+                  "--input for the same program); it grows as FILE.partial, and a FILE.partial "
+                  "left by a killed session is kept (the run refuses)");
+  cmd.add_flag("--allow-remote", o.allow_remote,
+                "With --live udp:// or browser: allow a non-loopback address; only samples (or "
+                "page requests) carrying the token printed on stderr are then used");
+  cmd.add_option("--tls", o.tls,
+                  "With --live browser: serve the page over https (and its WebSocket over wss) "
+                  "with this certificate and key (PEM files), for a headset on the same "
+                  "network; docs/hand.md shows how to make a self-signed pair with openssl")
+      ->expected(2)
+      ->type_name("CERT KEY");
+  cmd.add_option("--replay-dir", o.replay_dir,
+                  "With --live browser: the folder of recorded landmark files the page may play "
+                  "(URL option &replay=NAME)");
+}
+
 }  // namespace
 
 void add_teach_commands(CLI::App& app) {
@@ -258,39 +295,7 @@ void add_teach_commands(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
-  cmd->add_option("--live", o->live,
-                  "Teach live from a device instead of --input: udp://HOST:PORT (listen for\n"
-                  "vdt-hand-stream datagrams), trace:FILE[?rate=R] (a trace paced in real time),\n"
-                  "spacemouse[?translation=MM_S&rotation=DEG_S] or\n"
-                  "browser[:[HOST:]PORT][?scale=S&offset=X,Y,Z&distance=MM] (serve the webcam /\n"
-                  "headset hand-tracking page, default 127.0.0.1:8765; its URL with the token is\n"
-                  "printed on stderr as {\"url\": ...}; refused requests count as \"token\" drops;\n"
-                  "the page draws the cell and its save button ends the session, \"ended\": \"saved\")\n"
-                  "(docs/hand.md). SIGINT or\n"
-                  "SIGTERM, --duration or --idle-timeout end it and write the program; the\n"
-                  "summary adds \"received\", \"dropped\" (by reason) and \"ended\"");
-  cmd->add_option("--duration", o->duration_s, "With --live: end after this many seconds")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--idle-timeout", o->idle_timeout_s,
-                  "With --live: end when no sample (nor, from the browser page, any message) came "
-                  "for this many seconds (counted from the start while none has come)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--save-trace", o->save_trace,
-                  "With --live: record the samples used as a trace file (teach it again with "
-                  "--input for the same program); it grows as FILE.partial, and a FILE.partial "
-                  "left by a killed session is kept (the run refuses)");
-  cmd->add_flag("--allow-remote", o->allow_remote,
-                "With --live udp:// or browser: allow a non-loopback address; only samples (or "
-                "page requests) carrying the token printed on stderr are then used");
-  cmd->add_option("--tls", o->tls,
-                  "With --live browser: serve the page over https (and its WebSocket over wss) "
-                  "with this certificate and key (PEM files), for a headset on the same "
-                  "network; docs/hand.md shows how to make a self-signed pair with openssl")
-      ->expected(2)
-      ->type_name("CERT KEY");
-  cmd->add_option("--replay-dir", o->replay_dir,
-                  "With --live browser: the folder of recorded landmark files the page may play "
-                  "(URL option &replay=NAME)");
+  add_live_options(*cmd, *o);
   set_action(cmd, [o]() {
     if (!o->recover.empty())
       return run_recover(*o);
