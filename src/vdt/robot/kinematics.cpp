@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "vdt/core/units.hpp"
 #include "vdt/robot/arm_kinematics.hpp"
@@ -194,12 +195,26 @@ Isometry3d chain_tool_pose(const RobotModel& model, const Joints& q) {
   return X;
 }
 
+// This thread's solver for `arm`, built once per description (teaching asks
+// at every sample, a straight segment at every step): its chain and
+// workspace are reused. The weak pointer tells a description that has gone
+// from a new one at the same address.
+ArmIkSolver& solver_for(const std::shared_ptr<const ArmDescription>& arm) {
+  thread_local std::weak_ptr<const ArmDescription> built_for;
+  thread_local std::unique_ptr<ArmIkSolver> solver;
+  if (!solver || built_for.lock() != arm) {
+    solver = std::make_unique<ArmIkSolver>(*arm);
+    built_for = arm;
+  }
+  return *solver;
+}
+
 // Numeric IK of any chain (robot/arm_kinematics.hpp) for T at X_WT.
 IkResult numeric_ik(const RobotModel& model, const Isometry3d& X_WT, const Joints& current) {
   ArmJoints seed(model.dof());
   for (int j = 0; j < model.dof(); ++j)
     seed[j] = current.size() == size_t(model.dof()) ? current[j] : model.home[j];
-  const ArmIkResult r = arm_solve_ik(*model.arm, tool_link_pose(model, X_WT), seed);
+  const ArmIkResult r = solver_for(model.arm).solve(tool_link_pose(model, X_WT), seed);
   IkResult res;
   res.q = model.zero_joints();
   for (int j = 0; j < model.dof(); ++j)
