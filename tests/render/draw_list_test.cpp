@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -86,6 +88,35 @@ TEST(DrawList, TrianglesCountInBoundsAndMustBeFinite) {
                std::invalid_argument);
   list.clear();
   EXPECT_TRUE(list.triangles.empty());
+}
+
+TEST(DrawList, AMeshSharesItsOwnersVerticesAndCountsInBoundsAtItsPose) {
+  struct Mesh {
+    std::vector<Eigen::Vector3d> vertices{{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {0, 0, 3}};
+    std::vector<Eigen::Vector3i> triangles{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  };
+  const auto mesh = std::make_shared<const Mesh>();
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  X_WG.translation() = Eigen::Vector3d(10, 0, 0);
+  DrawList list;
+  const MeshSolid& m = list.add_mesh(mesh, mesh->vertices, mesh->triangles, X_WG, Rgba{});
+  EXPECT_EQ(m.vertices_G.data(), mesh->vertices.data());
+  EXPECT_TRUE(list.bounds().max().isApprox(Eigen::Vector3d(11, 2, 3)));
+  EXPECT_TRUE(list.bounds().min().isApprox(Eigen::Vector3d(10, 0, 0)));
+  // The same geometry wherever it is; another owner's is another.
+  DrawList moved = list;
+  moved.meshes[0].X_WG = Eigen::Isometry3d::Identity();
+  EXPECT_TRUE(moved.meshes[0].same_geometry(list.meshes[0]));
+  const auto copy = std::make_shared<const Mesh>();
+  list.add_mesh(copy, copy->vertices, copy->triangles, X_WG, Rgba{});
+  EXPECT_FALSE(list.meshes[1].same_geometry(list.meshes[0]));
+  EXPECT_THROW(list.add_mesh(nullptr, mesh->vertices, mesh->triangles, X_WG, Rgba{}),
+               std::invalid_argument);
+  X_WG.translation().x() = NAN;
+  EXPECT_THROW(list.add_mesh(mesh, mesh->vertices, mesh->triangles, X_WG, Rgba{}),
+               std::invalid_argument);
+  list.clear();
+  EXPECT_TRUE(list.meshes.empty());
 }
 
 TEST(DrawList, TranslucentMeansAlphaBelowOne) {

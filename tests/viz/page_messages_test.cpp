@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "support/bundled_files.hpp"
+#include "support/trace_builder.hpp"
+#include "viz_test_util.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/hand/trace.hpp"
 #include "vdt/viz/program_state.hpp"
@@ -157,6 +159,95 @@ TEST_F(PageMessages, SameShapesComparesShapesNotPoses) {
   b = a;
   b.add_sphere(Vector3d::Zero(), 0.1, {1, 1, 1, 1});
   EXPECT_FALSE(same_shapes(a, b));
+}
+
+// `list` as draw lists were before meshes had poses of their own: every
+// mesh's triangles posed in W.
+render::DrawList with_meshes_as_triangles(const render::DrawList& list) {
+  render::DrawList out = list;
+  out.meshes.clear();
+  for (const render::MeshSolid& m : list.meshes)
+    for (const Eigen::Vector3i& t : m.triangles)
+      out.add_triangle(m.X_WG * m.vertices_G[t[0]], m.X_WG * m.vertices_G[t[1]],
+                       m.X_WG * m.vertices_G[t[2]], m.color);
+  return out;
+}
+
+// What the publisher sent for a sample before meshes had poses of their
+// own: a scene whenever a mesh's triangles in W changed, then the state.
+// `shown` is the list of the last scene.
+size_t bytes_sent_before(const TeachSession& session, render::DrawList& shown) {
+  render::DrawList list;
+  const DrawLayout layout = build_draw_list(session, {}, list);
+  const render::DrawList legacy = with_meshes_as_triangles(list);
+  size_t bytes = 0;
+  if (!same_shapes(legacy, shown)) {
+    bytes += scene_message(legacy, layout, render::Camera{}).size();
+    shown = legacy;
+  }
+  std::string state;
+  state_message(legacy, page_status(session), state);
+  return bytes + state.size();
+}
+
+// A URDF arm whose links are STL meshes (the UR5 of tests/data/robots) lifts
+// its tool 50 mm: the scene goes out once (and once more when the operator's
+// hand appears), not at every motion; each sample then costs a state only.
+// Prints the bytes a sample sends while the arm moves.
+TEST(PageMessagesOfAMeshArm, AMovingMeshLinkSendsItsPoseNotItsTriangles) {
+  const Scene scene = test::ur5_mesh_scene();
+  TeachSession session(load_scene_robot(scene), scene);
+  RecordingPage page;
+  PagePublisher publisher(page, session);
+  publisher.publish(session);
+  ASSERT_EQ(page.scenes.size(), 1u);
+  Json first = Json::parse(page.scenes[0]);
+  EXPECT_GT(first["meshes"].size(), 0u) << "the UR5's links are meshes";
+  EXPECT_TRUE(first["triangles"]["positions"].empty());
+
+  // Grasp the robot's hand, then lift the tool 50 mm in half a second.
+  test::TraceBuilder trace(session.robot(), session.state().q);
+  const Isometry3d X_WT0 = session.frames().X_WT;
+  trace.hold(0.05, 1.0);
+  const size_t grasped = trace.samples().size();
+  trace.move_to(make_pose(X_WT0.translation() + Vector3d(0, 0, 0.05), X_WT0.linear()), 0.5, 1.0);
+  size_t bytes = 0, bytes_before = 0, frames = 0;
+  render::DrawList shown_before;
+  for (size_t n = 0; n < trace.samples().size(); ++n) {
+    const size_t scenes = page.scenes.size(), states = page.states.size();
+    session.step(trace.samples()[n]);
+    publisher.publish(session);
+    const size_t before = bytes_sent_before(session, shown_before);
+    if (n < grasped)
+      continue;  // the hand appears and binds
+    bytes_before += before;
+    EXPECT_TRUE(session.state().bound) << n;
+    for (size_t i = scenes; i < page.scenes.size(); ++i)
+      bytes += page.scenes[i].size();
+    for (size_t i = states; i < page.states.size(); ++i)
+      bytes += page.states[i].size();
+    ++frames;
+  }
+  ASSERT_GT(frames, 10u);
+  EXPECT_GT((session.frames().X_WT.translation() - X_WT0.translation()).norm(), 0.04)
+      << "the arm did not move";
+  const double per_frame = static_cast<double>(bytes) / static_cast<double>(frames);
+  std::printf("mesh arm moving: %zu frames, %zu scenes in all, %.0f bytes a frame (%.0f with "
+              "the meshes' triangles posed in W)\n",
+              frames, page.scenes.size(), per_frame,
+              static_cast<double>(bytes_before) / static_cast<double>(frames));
+  EXPECT_EQ(page.scenes.size(), 2u) << "a scene at the start and when the hand appeared";
+  EXPECT_LT(per_frame, 2.5 * page.states.back().size());
+
+  // The last state poses each mesh where the draw list puts it.
+  render::DrawList list;
+  build_draw_list(session, {}, list);
+  Json state = Json::parse(page.states.back());
+  ASSERT_EQ(state["mesh_poses"].size(), 7 * list.meshes.size());
+  for (size_t i = 0; i < list.meshes.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(state["mesh_poses"][7 * i + k].get<double>(), list.meshes[i].X_WG.translation()[k],
+                  5e-6);
 }
 
 }  // namespace

@@ -131,7 +131,7 @@ TEST_F(SceneDraw, CubesSitOnTheirBottomFaces) {
 }
 
 // Issue 15's shapes: a sphere stands on its bottom point, a compound draws
-// each part in the object's frame, a mesh its triangles.
+// each part in the object's frame, a mesh at the object's pose.
 TEST_F(SceneDraw, SphereCompoundAndMeshAreDrawn) {
   const std::string dir = std::string(VDT_SOURCE_DATA_DIR) + "/../scenes/";
   for (const char* name : {"tray_and_ball", "mesh_parts"}) {
@@ -150,9 +150,12 @@ TEST_F(SceneDraw, SphereCompoundAndMeshAreDrawn) {
         EXPECT_TRUE(list.solids[1].X_WG.translation().isApprox(p_W, 1e-12)) << o.name;
       } else if (o.shape == ObjectShape::Mesh) {
         ASSERT_TRUE(o.mesh);
-        ASSERT_EQ(list.triangles.size(), o.mesh->triangles.size());
-        EXPECT_TRUE(list.triangles[0].p_WA.isApprox(
-            o.X_WO * o.mesh->vertices_O[o.mesh->triangles[0][0]], 1e-12));
+        // One mesh at the object's pose, sharing the object's triangles in O.
+        ASSERT_EQ(list.meshes.size(), 1u);
+        EXPECT_TRUE(list.triangles.empty());
+        EXPECT_EQ(list.meshes[0].triangles.data(), o.mesh->triangles.data());
+        EXPECT_EQ(list.meshes[0].vertices_G.size(), o.mesh->vertices_O.size());
+        EXPECT_TRUE(list.meshes[0].X_WG.isApprox(o.X_WO, 1e-12));
         // The bounds hold the mesh: the cube's top 30 mm above the table.
         if (o.name == "cube") {
           EXPECT_NEAR(list.bounds().max().z(), 0.030, 1e-9);

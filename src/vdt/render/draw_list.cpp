@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace vdt::render {
 namespace {
@@ -49,6 +50,17 @@ Triangle& DrawList::add_triangle(const Eigen::Vector3d& p_WA, const Eigen::Vecto
   return triangles.emplace_back(Triangle{p_WA, p_WB, p_WC, color});
 }
 
+MeshSolid& DrawList::add_mesh(std::shared_ptr<const void> owner,
+                              std::span<const Eigen::Vector3d> vertices_G,
+                              std::span<const Eigen::Vector3i> triangles,
+                              const Eigen::Isometry3d& X_WG, Rgba color) {
+  if (!owner)
+    throw std::invalid_argument("DrawList: a mesh needs the owner of its vertices");
+  if (!X_WG.matrix().allFinite())
+    throw std::invalid_argument("DrawList: a mesh's pose must be finite");
+  return meshes.emplace_back(MeshSolid{std::move(owner), vertices_G, triangles, X_WG, color});
+}
+
 Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB, float width_px,
                          Rgba color) {
   if (!std::isfinite(width_px) || width_px <= 0.0f) {
@@ -60,6 +72,7 @@ Line& DrawList::add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_W
 
 void DrawList::clear() {
   solids.clear();
+  meshes.clear();
   triangles.clear();
   lines.clear();
   table.reset();
@@ -77,6 +90,10 @@ Eigen::AlignedBox3d DrawList::bounds() const {
       box_W.extend(solid.X_WG * p_GQ);
     }
   }
+  // Each mesh: its vertices, moved into W.
+  for (const MeshSolid& mesh : meshes)
+    for (const Eigen::Vector3d& p_GV : mesh.vertices_G)
+      box_W.extend(mesh.X_WG * p_GV);
   // Each triangle: its corners.
   for (const Triangle& triangle : triangles) {
     box_W.extend(triangle.p_WA);

@@ -1,11 +1,14 @@
 #pragma once
 /// A generic list of things to draw: solids (box, cylinder, sphere) with world
-/// poses, triangles, auxiliary line segments and an optional table plane. The renderer
+/// poses, meshes in their own frames with world poses, triangles, auxiliary
+/// line segments and an optional table plane. The renderer
 /// knows nothing about robots or scenes; higher layers fill a DrawList each
 /// frame. Lengths are in metres, poses in the world frame W (Z up, see
 /// docs/notation.md).
 
+#include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -64,6 +67,29 @@ struct Triangle {
   Rgba color;                                      ///< its alpha is ignored
 };
 
+/// A triangle mesh (a CAD part) in its own frame G, drawn whole at a pose:
+/// lit flat and always opaque (drawn in the opaque pass, casting shadows;
+/// never outlined). Its vertices and triangles are not copied: they belong
+/// to `owner`, which the item keeps alive and which names the geometry, so a
+/// viewer that keeps a copy of it (the renderer's GPU buffers, the page's
+/// three.js geometry) takes it once and then only the pose.
+struct MeshSolid {
+  std::shared_ptr<const void> owner;             ///< holds the vertices and triangles
+  std::span<const Eigen::Vector3d> vertices_G;   ///< vertex positions p_GV [m]
+  std::span<const Eigen::Vector3i> triangles;    ///< vertex indices, counter-clockwise
+                                                 ///< seen from the front
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< pose of G in W [m]
+  Rgba color;                                              ///< its alpha is ignored
+
+  /// True when `other` draws the same geometry (the same vertices and
+  /// triangles of the same owner), whatever its pose and colour.
+  bool same_geometry(const MeshSolid& other) const {
+    return owner == other.owner && vertices_G.data() == other.vertices_G.data() &&
+           vertices_G.size() == other.vertices_G.size() &&
+           triangles.data() == other.triangles.data() && triangles.size() == other.triangles.size();
+  }
+};
+
 /// A line segment for auxiliary drawings (axes, paths, rays). Lit by nothing,
 /// depth-tested against the solids.
 struct Line {
@@ -87,7 +113,8 @@ struct TablePlane {
 /// through the add_* helpers, which check their arguments.
 struct DrawList {
   std::vector<Solid> solids;        ///< boxes, cylinders, spheres
-  std::vector<Triangle> triangles;  ///< triangles of meshes (back faces culled)
+  std::vector<MeshSolid> meshes;    ///< meshes at their poses (back faces culled)
+  std::vector<Triangle> triangles;  ///< single triangles in W (back faces culled)
   std::vector<Line> lines;          ///< auxiliary line segments
   std::optional<TablePlane> table;  ///< the table plane, if any
 
@@ -104,6 +131,13 @@ struct DrawList {
   /// seen from its front. Throws std::invalid_argument for a non-finite corner.
   Triangle& add_triangle(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
                          const Eigen::Vector3d& p_WC, Rgba color);
+  /// Adds the mesh of `vertices_G` and `triangles` (which `owner` holds, and
+  /// which must stay unchanged while it lives) at X_WG. Throws
+  /// std::invalid_argument for a null owner or a non-finite pose.
+  MeshSolid& add_mesh(std::shared_ptr<const void> owner,
+                      std::span<const Eigen::Vector3d> vertices_G,
+                      std::span<const Eigen::Vector3i> triangles, const Eigen::Isometry3d& X_WG,
+                      Rgba color);
   /// Adds a line segment from p_WA to p_WB [m], `width_px` pixels wide. Throws
   /// std::invalid_argument for a non-positive or non-finite width.
   Line& add_line(const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB, float width_px,
@@ -113,7 +147,7 @@ struct DrawList {
   /// list is refilled each frame with the same number of items).
   void clear();
 
-  /// Axis-aligned bounds in W [m] of the solids, triangles and lines (not the table);
+  /// Axis-aligned bounds in W [m] of the solids, meshes, triangles and lines (not the table);
   /// empty when there are none.
   Eigen::AlignedBox3d bounds() const;
 };

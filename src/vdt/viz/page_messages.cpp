@@ -120,6 +120,34 @@ J triangles_json(const std::vector<render::Triangle>& triangles) {
   return {{"positions", positions}, {"colors", colors}};
 }
 
+// Each mesh's geometry in its own frame G, once: `vertices` (3 numbers a
+// vertex [m]), `triangles` (3 vertex indices a triangle, counter-clockwise
+// seen from the front) and its colour. A state gives its pose.
+J meshes_json(const std::vector<render::MeshSolid>& meshes) {
+  J out = J::array();
+  const auto len = [](double x) { return std::round(x * 1e5) / 1e5; };
+  for (const render::MeshSolid& m : meshes) {
+    J vertices = J::array(), triangles = J::array();
+    for (const Eigen::Vector3d& p_GV : m.vertices_G)
+      for (int i = 0; i < 3; ++i)
+        vertices.push_back(len(p_GV[i]));
+    for (const Eigen::Vector3i& t : m.triangles)
+      for (int i = 0; i < 3; ++i)
+        triangles.push_back(t[i]);
+    out.push_back({{"vertices", vertices}, {"triangles", triangles}, {"color", rgba_json(m.color)}});
+  }
+  return out;
+}
+
+// Pose X as x, y, z [m], then the quaternion w, x, y, z.
+void append_pose(std::string& out, const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Vector3d& p = X.translation();
+  append_numbers(out, {p.x(), p.y(), p.z()}, kLengthDecimals);
+  out.push_back(',');
+  append_numbers(out, {q.w(), q.x(), q.y(), q.z()}, kUnitDecimals);
+}
+
 // The status strip's fields.
 void append_status(std::string& out, const PageStatus& s) {
   out += "\"status\":{\"t\":";
@@ -191,7 +219,8 @@ std::string scene_message(const render::DrawList& list, const DrawLayout& layout
                        {"grasp_zone", range_json(layout.grasp_zone)}}},
                      {"table", table_json(list.table)},
                      {"solids", solids},
-                     {"triangles", triangles_json(list.triangles)}};
+                     {"triangles", triangles_json(list.triangles)},
+                     {"meshes", meshes_json(list.meshes)}};
   return message.dump();
 }
 
@@ -201,14 +230,16 @@ void state_message(const render::DrawList& list, const PageStatus& status, std::
   // Poses: x, y, z [m], then the quaternion w, x, y, z of each solid.
   out += "\"poses\":[";
   for (size_t i = 0; i < list.solids.size(); ++i) {
-    const Eigen::Isometry3d& X = list.solids[i].X_WG;
-    const Eigen::Quaterniond q(X.linear());
-    const Eigen::Vector3d& p = X.translation();
     if (i > 0)
       out.push_back(',');
-    append_numbers(out, {p.x(), p.y(), p.z()}, kLengthDecimals);
-    out.push_back(',');
-    append_numbers(out, {q.w(), q.x(), q.y(), q.z()}, kUnitDecimals);
+    append_pose(out, list.solids[i].X_WG);
+  }
+  // The meshes' poses, likewise, in the scene message's order.
+  out += "],\"mesh_poses\":[";
+  for (size_t i = 0; i < list.meshes.size(); ++i) {
+    if (i > 0)
+      out.push_back(',');
+    append_pose(out, list.meshes[i].X_WG);
   }
   // Outlines: [index, r, g, b] of each outlined solid.
   out += "],\"outlines\":[";
@@ -241,9 +272,12 @@ void state_message(const render::DrawList& list, const PageStatus& status, std::
 }
 
 bool same_shapes(const render::DrawList& a, const render::DrawList& b) {
-  if (a.solids.size() != b.solids.size() || a.triangles.size() != b.triangles.size() ||
-      a.table.has_value() != b.table.has_value())
+  if (a.solids.size() != b.solids.size() || a.meshes.size() != b.meshes.size() ||
+      a.triangles.size() != b.triangles.size() || a.table.has_value() != b.table.has_value())
     return false;
+  for (size_t i = 0; i < a.meshes.size(); ++i)
+    if (!a.meshes[i].same_geometry(b.meshes[i]) || !same_color(a.meshes[i].color, b.meshes[i].color))
+      return false;
   for (size_t i = 0; i < a.solids.size(); ++i) {
     const render::Solid& x = a.solids[i];
     const render::Solid& y = b.solids[i];

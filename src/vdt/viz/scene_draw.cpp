@@ -195,7 +195,7 @@ int object_solid_count(const SceneObject& object, const VizOptions& options) {
   if (object.shape == ObjectShape::Compound)
     return static_cast<int>(object.parts.size());
   if (object.shape == ObjectShape::Mesh)
-    return 0;  // drawn as triangles
+    return 0;  // drawn as a mesh
   if (!object.has_hole())
     return 1;
   const bool floor = object.size.z() - object.hole_depth > 0;
@@ -211,11 +211,12 @@ render::TablePlane table_plane(const std::vector<SceneObject>& objects,
 
 namespace {
 
-// A mesh's triangles, moved into W.
-void add_mesh(const TriangleMesh& mesh, const Isometry3d& X_WO, Rgba color, DrawList& list) {
-  for (const Eigen::Vector3i& t : mesh.triangles)
-    list.add_triangle(X_WO * mesh.vertices_O[t[0]], X_WO * mesh.vertices_O[t[1]],
-                      X_WO * mesh.vertices_O[t[2]], color);
+// A mesh in its own frame at X_WO (its triangles are not copied: the list
+// shares the mesh, so a viewer takes them once and then only the pose).
+void add_mesh(std::shared_ptr<const TriangleMesh> mesh, const Isometry3d& X_WO, Rgba color,
+              DrawList& list) {
+  const TriangleMesh& m = *mesh;
+  list.add_mesh(std::move(mesh), m.vertices_O, m.triangles, X_WO, color);
 }
 
 // One shape of a robot component at X_WG.
@@ -232,7 +233,7 @@ void add_component_shape(const Component& c, const Geometry& g, const Isometry3d
       list.add_sphere(X_WG.translation(), g.radius, color).outline = outline;
       return;
     case Geometry::Shape::Mesh:
-      add_mesh(*component_mesh(c, g), X_WG, color, list);
+      add_mesh(component_mesh(c, g), X_WG, color, list);
       return;
   }
 }
@@ -295,7 +296,7 @@ void add_object(const SceneObject& o, const Isometry3d& X_WO, const VizOptions& 
       return;
     case ObjectShape::Mesh:
       if (o.mesh)
-        add_mesh(*o.mesh, X_WO, color, list);
+        add_mesh(o.mesh, X_WO, color, list);
       return;
     case ObjectShape::BlockWithHole:
       break;

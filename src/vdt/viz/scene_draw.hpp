@@ -124,8 +124,8 @@ struct StaticState {
 };
 
 /// Number of solids add_object draws for `object` (box, cylinder and sphere
-/// 1; a compound one per part; a mesh none, its triangles go to the list's
-/// triangles and are not outlined; a block with a hole 4 + 2 * hole_strips,
+/// 1; a compound one per part; a mesh none, it goes to the list's meshes
+/// (DrawList::meshes, in its own frame at its pose) and is not outlined; a block with a hole 4 + 2 * hole_strips,
 /// or 3 + 2 * hole_strips when the hole goes through).
 int object_solid_count(const SceneObject& object, const VizOptions& options);
 
@@ -143,7 +143,8 @@ void add_robot(const RobotModel& robot, const RobotFrames& frames, RobotStatus s
                const VizOptions& options, render::DrawList& list);
 
 /// Appends object `object` at pose X_WO (bottom-face centre, see scene.hpp):
-/// a sphere, a compound's parts, a mesh's triangles (DrawList::triangles).
+/// a sphere, a compound's parts, a mesh (DrawList::meshes, sharing the
+/// object's triangles).
 /// A block with a hole is its floor, two full-width slabs and per strip a box
 /// each side of the hole, so that the hole is open from above, plus a darker
 /// disc at the hole's bottom.
