@@ -413,6 +413,66 @@ TEST_F(RendererTest, RendersIntoAViewportAndLeavesTheRestOfTheFramebuffer) {
   EXPECT_THROW(renderer.render(list, camera(), Viewport{0, 0, 0, 10}), std::invalid_argument);
 }
 
+// A closed 0.2 m cube as a mesh in its own frame G (its centre), 12
+// triangles counter-clockwise seen from outside.
+struct CubeMesh {
+  std::vector<Eigen::Vector3d> vertices_G;
+  std::vector<Eigen::Vector3i> triangles;
+};
+std::shared_ptr<const CubeMesh> cube_mesh() {
+  auto m = std::make_shared<CubeMesh>();
+  for (int i = 0; i < 8; ++i)
+    m->vertices_G.emplace_back((i & 1) ? 0.1 : -0.1, (i & 2) ? 0.1 : -0.1, (i & 4) ? 0.1 : -0.1);
+  // Each face's corners counter-clockwise seen from outside.
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    m->triangles.emplace_back(f[0], f[1], f[2]);
+    m->triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  return m;
+}
+
+// The list with `mesh` at X_WG, as a mesh or as its triangles posed in W.
+DrawList mesh_on_table(const std::shared_ptr<const CubeMesh>& mesh, const Eigen::Isometry3d& X_WG,
+                       bool as_triangles) {
+  DrawList list;
+  list.table = TablePlane{};
+  if (!as_triangles) {
+    list.add_mesh(mesh, mesh->vertices_G, mesh->triangles, X_WG, kRed);
+    return list;
+  }
+  for (const Eigen::Vector3i& t : mesh->triangles)
+    list.add_triangle(X_WG * mesh->vertices_G[t[0]], X_WG * mesh->vertices_G[t[1]],
+                      X_WG * mesh->vertices_G[t[2]], kRed);
+  return list;
+}
+
+// A mesh drawn at its pose (uploaded once, moved by its model matrix) looks
+// as its triangles posed in W do, wherever it moves; and its vertices go to
+// the GPU once while frames show it, again only after a frame without it.
+TEST_F(RendererTest, AMeshIsUploadedOnceAndDrawnAtItsPose) {
+  const auto mesh = cube_mesh();
+  const long uploaded = renderer_->meshes_uploaded();
+  for (int step = 0; step < 4; ++step) {
+    const Eigen::Isometry3d X_WG =
+        make_pose(Eigen::Vector3d(0.05 * step, 0.0, 0.1 + 0.02 * step),
+                  Eigen::AngleAxisd(0.3 * step, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    const Image as_mesh = renderer_->render_to_image(mesh_on_table(mesh, X_WG, false), camera(),
+                                                     kWidth, kHeight);
+    EXPECT_EQ(renderer_->meshes_uploaded(), uploaded + 1) << "step " << step;
+    const Image as_triangles =
+        renderer_->render_to_image(mesh_on_table(mesh, X_WG, true), camera(), kWidth, kHeight);
+    // The same picture, but for rounding at the triangles' edges.
+    int differing = 0;
+    for (size_t i = 0; i < as_mesh.rgba.size(); ++i)
+      differing += std::abs(int(as_mesh.rgba[i]) - int(as_triangles.rgba[i])) > 8 ? 1 : 0;
+    EXPECT_LT(differing, 200) << "step " << step;
+    const std::uint8_t* p = pixel_at(as_mesh, X_WG.translation() + Eigen::Vector3d(0, 0, 0.1));
+    EXPECT_GT(p[0], 2 * p[2]) << "step " << step << ": the cube's top is not red";
+  }
+}
+
 TEST_F(RendererTest, RefusesBadSizesAndCameras) {
   const DrawList list = box_on_table();
   EXPECT_THROW(renderer_->render_to_image(list, camera(), 0, 10), std::invalid_argument);

@@ -33,6 +33,9 @@ enum MeshIndex : int {
   kTriangleMesh,
   kMeshCount
 };
+// Frames a mesh's GPU buffer is kept without being drawn (a list that
+// hides it for a moment does not upload it again).
+constexpr int kMeshIdleFrames = 120;
 constexpr int kCylinderSegments = 48;
 constexpr int kSphereSlices = 48;
 constexpr int kSphereStacks = 24;
@@ -72,6 +75,17 @@ struct MeshRange {
   GLsizei index_count = 0;
   std::size_t index_offset = 0;  // [bytes]
 };
+
+// Points attributes 0 and 1 (position, normal) at the bound array buffer of
+// Vertex.
+void point_vertex_attributes() {
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, normal)));
+}
 
 // Name of a GL error code.
 const char* gl_error_name(GLenum code) {
@@ -366,6 +380,7 @@ struct Renderer::Gpu {
   void create_targets(int msaa_samples);
   // One picture, in order (see Renderer::render).
   void collect_solids(const DrawList& list, const Eigen::Matrix4d& view, const Rgba& highlight);
+  void collect_meshes(const DrawList& list);
   void collect_lines(const DrawList& list);
   void upload_and_reset_state();
   void shadow_pass(const LightFrame& light);
@@ -410,6 +425,22 @@ struct Renderer::Gpu {
   std::vector<std::pair<double, int>> opaque_order;       // (distance in front of the eye, solid)
   std::vector<Range> opaque;                              // runs of one mesh, nearest first
   std::array<Range, 3> highlighted{};
+
+  // Each mesh's vertex buffer (three vertices a triangle, flat normals, in
+  // its frame G), uploaded when a list first shows it and freed after
+  // kMeshIdleFrames frames without it; this frame's mesh draws (buffer,
+  // instance).
+  struct MeshBuffer {
+    MeshSolid geometry;  // its owner, vertices and triangles (the key)
+    GLuint vao = 0, vbo = 0;
+    GLsizei vertex_count = 0;
+    int idle = 0;  // frames since one drew it
+  };
+  std::vector<MeshBuffer> mesh_buffers;
+  std::vector<std::pair<int, int>> mesh_draws;
+  long meshes_uploaded = 0;
+  int mesh_buffer_of(const MeshSolid& mesh);
+  void draw_meshes() const;
   Range table_range{}, translucent_range{};
   int opaque_lines = 0;
 
@@ -423,6 +454,10 @@ struct Renderer::Gpu {
     glDeleteBuffers(5, buffers);
     const GLuint arrays[] = {solid_vao, line_vao};
     glDeleteVertexArrays(2, arrays);
+    for (const MeshBuffer& b : mesh_buffers) {
+      glDeleteBuffers(1, &b.vbo);
+      glDeleteVertexArrays(1, &b.vao);
+    }
     glDeleteTextures(1, &shadow_texture);
     const GLuint framebuffers[] = {shadow_fbo, draw_fbo, resolve_fbo};
     glDeleteFramebuffers(3, framebuffers);
@@ -538,12 +573,7 @@ void Renderer::Gpu::build_meshes() {
   glBindBuffer(GL_ARRAY_BUFFER, gpu.mesh_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
                vertices.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                        reinterpret_cast<const void*>(offsetof(Vertex, position)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                        reinterpret_cast<const void*>(offsetof(Vertex, normal)));
+  point_vertex_attributes();
   glGenBuffers(1, &gpu.mesh_ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.mesh_ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)),
@@ -672,6 +702,10 @@ Renderer::Renderer(RenderOptions options) : options_(std::move(options)) {
 
 Renderer::~Renderer() = default;
 
+long Renderer::meshes_uploaded() const {
+  return gpu_->meshes_uploaded;
+}
+
 void Renderer::render(const DrawList& list, const Camera& camera, int width, int height) {
   render(list, camera, Viewport{0, 0, width, height});
 }
@@ -695,6 +729,11 @@ LightFrame key_light_frame(const DrawList& list, const RenderOptions& options, i
                                                       (corner & 2) ? half.y() : -half.y(),
                                                       (corner & 4) ? half.z() : -half.z()));
       }
+    }
+  }
+  for (const MeshSolid& mesh : list.meshes) {
+    for (const Eigen::Vector3d& p_GV : mesh.vertices_G) {
+      casters_W.extend(mesh.X_WG * p_GV);
     }
   }
   for (const Triangle& triangle : list.triangles) {
@@ -809,6 +848,86 @@ void Renderer::Gpu::collect_solids(const DrawList& list, const Eigen::Matrix4d& 
 }
 
 // This frame's line instances.
+// The GPU buffer of `mesh`'s geometry: the one kept, or uploaded now.
+int Renderer::Gpu::mesh_buffer_of(const MeshSolid& mesh) {
+  for (int i = 0; i < static_cast<int>(mesh_buffers.size()); ++i) {
+    if (mesh_buffers[i].geometry.same_geometry(mesh)) {
+      return i;
+    }
+  }
+  // Three vertices a triangle, each with the triangle's normal (lit flat).
+  std::vector<Vertex> vertices;
+  vertices.reserve(3 * mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices_G[t[0]];
+    const Eigen::Vector3d& b = mesh.vertices_G[t[1]];
+    const Eigen::Vector3d& c = mesh.vertices_G[t[2]];
+    const Eigen::Vector3f n = (b - a).cross(c - a).normalized().cast<float>();
+    for (const Eigen::Vector3d* p : {&a, &b, &c}) {
+      vertices.push_back({{static_cast<float>(p->x()), static_cast<float>(p->y()),
+                           static_cast<float>(p->z())},
+                          {n.x(), n.y(), n.z()}});
+    }
+  }
+  MeshBuffer& buffer = mesh_buffers.emplace_back();
+  buffer.geometry = mesh;
+  buffer.vertex_count = static_cast<GLsizei>(vertices.size());
+  glGenVertexArrays(1, &buffer.vao);
+  glBindVertexArray(buffer.vao);
+  glGenBuffers(1, &buffer.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, buffer.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+               vertices.data(), GL_STATIC_DRAW);
+  point_vertex_attributes();
+  // Its pose and colour: one instance of the frame's instance buffer.
+  for (GLuint location = 2; location <= 6; ++location) {
+    glEnableVertexAttribArray(location);
+    glVertexAttribDivisor(location, 1);
+  }
+  glBindVertexArray(solid_vao);
+  ++meshes_uploaded;
+  return static_cast<int>(mesh_buffers.size()) - 1;
+}
+
+// This frame's meshes: each an instance (its pose, its colour) of its
+// geometry's buffer, uploaded only when no earlier frame had it.
+void Renderer::Gpu::collect_meshes(const DrawList& list) {
+  Gpu& gpu = *this;
+  // Buffers no frame drew for kMeshIdleFrames are freed.
+  std::erase_if(gpu.mesh_buffers, [](const MeshBuffer& b) {
+    if (b.idle >= kMeshIdleFrames) {
+      glDeleteBuffers(1, &b.vbo);
+      glDeleteVertexArrays(1, &b.vao);
+    }
+    return b.idle >= kMeshIdleFrames;
+  });
+  for (MeshBuffer& b : gpu.mesh_buffers) {
+    ++b.idle;
+  }
+  gpu.mesh_draws.clear();
+  for (const MeshSolid& mesh : list.meshes) {
+    const int buffer = gpu.mesh_buffer_of(mesh);
+    gpu.mesh_buffers[buffer].idle = 0;
+    gpu.mesh_draws.emplace_back(buffer, static_cast<int>(gpu.instances.size()));
+    gpu.instances.push_back(make_instance(mesh.X_WG, Eigen::Vector3d::Ones(), mesh.color));
+  }
+}
+
+// Draws this frame's meshes with the bound program, then rebinds the solids'
+// vertex array.
+void Renderer::Gpu::draw_meshes() const {
+  if (mesh_draws.empty()) {
+    return;
+  }
+  for (const auto& [buffer, first] : mesh_draws) {
+    const MeshBuffer& b = mesh_buffers[buffer];
+    glBindVertexArray(b.vao);
+    bind_instances(first);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, b.vertex_count, 1);
+  }
+  glBindVertexArray(solid_vao);
+}
+
 void Renderer::Gpu::collect_lines(const DrawList& list) {
   Gpu& gpu = *this;
   // Lines: opaque ones first, then translucent ones.
@@ -874,6 +993,7 @@ void Renderer::Gpu::shadow_pass(const LightFrame& light) {
     for (const Range& range : gpu.opaque) {
       gpu.draw(range);
     }
+    gpu.draw_meshes();
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
 }
@@ -910,6 +1030,7 @@ void Renderer::Gpu::lit_pass(const DrawList& list, const Camera& camera,
   for (const Range& range : gpu.opaque) {
     gpu.draw(range);
   }
+  gpu.draw_meshes();
   // The table after the solids on it, so depth testing skips what they hide.
   if (list.table) {
     const TablePlane& table = *list.table;
@@ -1038,6 +1159,7 @@ void Renderer::render(const DrawList& list, const Camera& camera, const Viewport
   const Eigen::Matrix4d view = camera.view_matrix();
 
   gpu.collect_solids(list, view, options_.highlight_color);
+  gpu.collect_meshes(list);
   gpu.collect_lines(list);
 
   // Remember the caller's framebuffer and viewport.

@@ -104,8 +104,8 @@ struct RenderOptions {
 
 /// Draws DrawLists with Blinn-Phong lighting (key + fill + hemispheric
 /// ambient), shadow mapping of the key light with PCF, opaque items first and
-/// translucent ones sorted back to front without depth writes. Meshes and GL
-/// buffers are made once; drawing the same number of items again allocates
+/// translucent ones sorted back to front without depth writes. Unit shapes,
+/// each DrawList mesh's vertices and the GL buffers are made once; drawing the same number of items again allocates
 /// no GL buffers. The output is deterministic for a given driver.
 class Renderer {
  public:
@@ -143,6 +143,12 @@ class Renderer {
   Image render_to_image(const DrawList& list, const Camera& camera, int width, int height);
 
   const RenderOptions& options() const { return options_; }
+
+  /// Mesh geometries (DrawList::meshes) uploaded so far. A mesh's vertices
+  /// go to the GPU when a list first shows it and stay there (then each
+  /// frame sends only its pose and colour, as for a solid) until 120 frames
+  /// in a row have not shown it.
+  long meshes_uploaded() const;
 
  private:
   struct Gpu;
