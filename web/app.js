@@ -501,6 +501,7 @@ async function startCell() {
   if (state.pending.scene) state.cell.setScene(state.pending.scene);
   if (state.pending.state) state.cell.setState(state.pending.state);
   state.pending = {};
+  window.vdtCell = state.cell;  // for the tests' DevTools (poses and pixels the page draws)
   console.log('vdt-page: cell ready');
   // spin=DEG_S turns the camera at DEG_S, drawing every animation frame (the
   // frame-rate figure of docs/hand.md).

@@ -1,7 +1,8 @@
 // vdt's virtual space drawn with three.js from vdt's own draw lists: a
-// "scene" message gives every solid's shape, size and colour (and the meshes'
-// triangles, the table, the default camera), then "state" messages give every
-// solid's pose, the outlines, the auxiliary lines and the status
+// "scene" message gives every solid's shape, size and colour (and each mesh's
+// triangles in its own frame, the table, the default camera), then "state"
+// messages give every solid's and mesh's pose, the outlines, the auxiliary
+// lines and the status
 // (docs/hand.md, "Messages"). Nothing here knows what a robot is: whatever vdt
 // draws, the page draws. World W is Z up, lengths in metres, colours sRGB.
 'use strict';
@@ -205,6 +206,7 @@ export class Cell {
     this.world = new THREE.Group();  // W: the cell, placed 1:1 in a headset
     this.three.add(this.world);
     this.solids = [];     // [{solid, instances, index, mesh, outline}] in the scene message's order
+    this.meshes = [];     // a THREE.Mesh a mesh of the scene message, in its order
     this.shapes = {};     // shape name: {mesh (instanced), count} of the opaque solids
     this.lines = null;
     this.camera = new THREE.PerspectiveCamera(40, canvas.width / canvas.height, 0.01, 20);
@@ -247,6 +249,7 @@ export class Cell {
     for (const shape of Object.values(this.shapes)) shape.mesh.instanceColor.needsUpdate = true;
     if (message.table) this.addTable(message.table);
     if (message.triangles.positions.length) this.addTriangles(message.triangles);
+    this.meshes = (message.meshes || []).map((mesh) => this.addMesh(mesh));
     this.lines = new Lines(this.world);
     if (this.scenes++ === 0) this.setCamera(message.camera);
     this.changed();
@@ -307,6 +310,21 @@ export class Cell {
     this.world.add(new THREE.Mesh(geometry, lambertOf([1, 1, 1, 1], true)));
   }
 
+  // A mesh: its triangles in its own frame, built once a scene (flat
+  // normals); each state sets its matrix (setState).
+  addMesh(mesh) {
+    const indexed = new THREE.BufferGeometry();
+    indexed.setAttribute('position', new THREE.Float32BufferAttribute(mesh.vertices, 3));
+    indexed.setIndex(mesh.triangles);
+    const geometry = indexed.toNonIndexed();
+    indexed.dispose();
+    geometry.computeVertexNormals();
+    const object = new THREE.Mesh(geometry, lambertOf([...mesh.color.slice(0, 3), 1]));
+    object.matrixAutoUpdate = false;
+    this.world.add(object);
+    return object;
+  }
+
   // The default camera of the scene message (vdt render's iso view).
   setCamera(camera) {
     this.camera.fov = camera.fov_y_deg;
@@ -319,7 +337,8 @@ export class Cell {
     this.camera.updateProjectionMatrix();
   }
 
-  // A "state" message: poses, outlines, lines; then drawn at once (a
+  // A "state" message: poses (of the solids, then of the meshes), outlines,
+  // lines; then drawn at once (a
   // screenshot taken without animation frames shows it).
   setState(message) {
     const poses = message.poses;
@@ -336,6 +355,15 @@ export class Cell {
       record.outline.visible = false;
     }
     for (const shape of Object.values(this.shapes || {})) shape.mesh.instanceMatrix.needsUpdate = true;
+    const meshPoses = message.mesh_poses || [];
+    this.meshes.forEach((mesh, i) => {
+      const k = 7 * i;
+      if (k + 6 >= meshPoses.length) return;
+      p.set(meshPoses[k], meshPoses[k + 1], meshPoses[k + 2]);
+      q.set(meshPoses[k + 4], meshPoses[k + 5], meshPoses[k + 6], meshPoses[k + 3]);
+      mesh.matrix.compose(p, q, scale.set(1, 1, 1));
+      mesh.matrixWorldNeedsUpdate = true;
+    });
     for (const [i, r, g, b] of message.outlines) {
       if (!this.solids[i]) continue;
       this.solids[i].outline.visible = true;

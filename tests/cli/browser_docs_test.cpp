@@ -113,7 +113,11 @@ TEST(BrowserDocs, VdtsMessagesHaveTheFieldsOfTheirExamples) {
                                           "error",
                                           "status.refused.t",
                                           "status.refused.cause",
-                                          "status.refused.reason"};
+                                          "status.refused.reason",
+                                          // a mesh's fields (the default scene has none)
+                                          "meshes[].vertices",
+                                          "meshes[].triangles",
+                                          "meshes[].color"};
   for (const char* type : kVdtTypes) {
     ASSERT_EQ(got.count(type), 1u) << type;
     EXPECT_EQ(fields(Json::parse(examples.at(type)), optional), fields(got[type], optional))
