@@ -11,6 +11,7 @@
 #include "support/program_builder.hpp"
 #include "support/scene_builder.hpp"
 #include "support/temp_dir.hpp"
+#include "support/working_directory.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/hand/trace.hpp"
@@ -570,6 +571,31 @@ TEST_F(PhysicsScenes, ABallLetGoOnATiltedRampIsDisplacedAndOnALevelOneStays) {
   EXPECT_NE(tilted.json.find("\"distance_mm\""), std::string::npos);
   const Run level = release_on(0);
   EXPECT_EQ(displaced(level), nullptr) << level.json;
+}
+
+}  // namespace
+}  // namespace vdt
+
+namespace vdt {
+namespace {
+
+// A step far too long for the contacts blows MuJoCo's accelerations up; MuJoCo
+// then resets its data and carries on from time 0. The run must say so
+// instead of reporting that reset run, and MuJoCo must leave no
+// MUJOCO_LOG.TXT in the working directory.
+TEST(PhysicsPrograms, ADivergingSimulationIsAnErrorAndLeavesNoLogFile) {
+  const Task task = load_task(std::string(VDT_TEST_DATA_DIR) + "/physics/experiment2.program.json");
+  physics::PhysicsOptions options;
+  options.timestep = 0.2;
+  const test::TempDir dir("diverge");
+  const test::ScopedWorkingDirectory cwd(dir.path());
+  try {
+    physics::simulate(task, options);
+    FAIL() << "a 0.2 s step ran to the end";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "MUJOCO_LOG.TXT"));
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <string>
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
@@ -38,6 +40,19 @@ constexpr double kMeasuredOverlap = 5e-5;
 constexpr int kErrorSize = 1024;
 // The name of the model file in the virtual file system.
 constexpr const char* kModelFile = "vdt-cell.xml";
+
+// MuJoCo's last warning on this thread. MuJoCo would otherwise print its
+// warnings and append them to MUJOCO_LOG.TXT in the working directory; vdt
+// reads its warning counters after each step and names the text in its error.
+thread_local std::string t_mujoco_warning;
+
+void keep_mujoco_warning(const char* message) { t_mujoco_warning = message; }
+
+// Routes MuJoCo's warnings to keep_mujoco_warning, once for the process.
+void route_mujoco_warnings() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = keep_mujoco_warning; });
+}
 
 std::string mm(double m) {
   char buf[32];
@@ -180,6 +195,8 @@ class Simulation {
 };
 
 void Simulation::load(const std::string& xml) {
+  route_mujoco_warnings();
+  t_mujoco_warning.clear();
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), kModelFile, static_cast<int>(xml.size())) != 0)
@@ -282,7 +299,14 @@ void Simulation::step(const Joints& q, const Joints& q_next, int waypoint) {
                                         : std::min(jaw_goal_, jaw_target_ + dj);
   for (int a : actuator_)
     d_->ctrl[a] = jaw_target_;
+  const double t = d_->time;
   mj_step(m_, d_);
+  // MuJoCo resets a simulation whose accelerations blew up and carries on
+  // from time 0: a result after that would be of another run.
+  if (d_->warning[mjWARN_BADQACC].number > 0)
+    throw std::runtime_error("MuJoCo's simulation diverged at t = " + std::to_string(t) +
+                             " s (" + t_mujoco_warning +
+                             "): the physical check cannot be trusted");
   ++result_.steps;
   q_ = q_next;
   track_overlap();
