@@ -1,9 +1,17 @@
-// The URDF written for other tools, read back with urdfdom's parser.
+// The URDF written for other tools, read back with urdfdom's parser and with
+// vdt's own URDF reader: the same arm, link by link.
 
 #include "vdt/robot/urdf.hpp"
 
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <random>
+
+#include "support/test_arms.hpp"
+#include "vdt/robot/arm_model.hpp"
+#include "vdt/robot/kinematics.hpp"
+#include "vdt/robot/urdf_reader.hpp"
 
 namespace vdt {
 namespace {
@@ -11,8 +19,9 @@ namespace {
 // Links, joints, ranges, axes and shapes as the robot description has them.
 void expect_urdf_matches(const RobotModel& robot, const urdf::ModelInterface& model) {
   EXPECT_EQ(model.getName(), robot.name);
-  ASSERT_EQ(model.links_.size(), robot.components.size());
-  ASSERT_EQ(model.joints_.size(), robot.components.size() - 1);  // one root: base
+  // One link a component, and tool0 at the flange; one root: base.
+  ASSERT_EQ(model.links_.size(), robot.components.size() + 1);
+  ASSERT_EQ(model.joints_.size(), robot.components.size());
   EXPECT_EQ(model.getRoot()->name, "base");
   int revolute = 0;
   for (const Component& c : robot.components) {
@@ -55,6 +64,113 @@ void expect_urdf_matches(const RobotModel& robot, const urdf::ModelInterface& mo
   ASSERT_EQ(hand->collision_array[0]->geometry->type, urdf::Geometry::BOX);
   const auto& box = static_cast<const urdf::Box&>(*hand->collision_array[0]->geometry);
   EXPECT_NEAR(box.dim.x, robot.components[robot.hand_index].geometry[0].size.x(), 1e-12);
+  // Top speeds as the description has them.
+  EXPECT_DOUBLE_EQ(model.getJoint("J1")->limits->velocity, robot.joint_speed[0]);
+  EXPECT_DOUBLE_EQ(model.getJoint(robot.components[robot.finger_index[0]].name + "_slide")
+                       ->limits->velocity,
+                   0.5 * robot.finger_speed);
+}
+
+// `robot` written as URDF and read back by vdt's reader, with its default
+// tool link.
+RobotModel read_back(const RobotModel& robot) {
+  return robot_model_from_arm(std::make_shared<const ArmDescription>(
+      parse_urdf_arm(robot_to_urdf(robot), robot.source_path, UrdfOptions{})));
+}
+
+// Joints drawn uniformly within the ranges of `robot`.
+Joints random_joints(const RobotModel& robot, std::mt19937& rng) {
+  Joints q = robot.zero_joints();
+  for (int j = 0; j < robot.dof(); ++j)
+    q[j] = std::uniform_real_distribution<double>(robot.lower[j], robot.upper[j])(rng);
+  return q;
+}
+
+// Every component of `a` is where the component of the same name of `b` is,
+// over 200 random configurations [m].
+void expect_same_links(const RobotModel& a, const RobotModel& b) {
+  ASSERT_EQ(a.dof(), b.dof());
+  RobotFrames fa, fb;
+  fa.resize(a);
+  fb.resize(b);
+  std::mt19937 rng(26);
+  for (int n = 0; n < 200; ++n) {
+    const Joints q = random_joints(a, rng);
+    forward_kinematics(a, q, 0.5 * a.max_opening, fa);
+    forward_kinematics(b, q, 0.5 * a.max_opening, fb);
+    for (size_t i = 0; i < a.components.size(); ++i) {
+      const int k = b.find(a.components[i].name);
+      ASSERT_GE(k, 0) << a.components[i].name;
+      EXPECT_TRUE(fa.X_WL[i].isApprox(fb.X_WL[k], 1e-9)) << a.components[i].name << " at " << n;
+    }
+  }
+}
+
+// The RV-M1 is one description among others: its URDF, read as any arm's,
+// moves every link as the closed form does, names J1..J5 with their ranges and
+// speeds, and takes the flange's tool0 for its tool, z along the approach.
+TEST(Urdf, TheRvM1sUrdfReadBackAsAnyArmMovesEveryLinkAsTheClosedFormDoes) {
+  const RobotModel rv = load_robot_model("rv-m1");
+  const RobotModel arm = read_back(rv);
+  EXPECT_FALSE(arm.closed_form());
+  expect_same_links(rv, arm);
+  EXPECT_EQ(arm.joint_names, rv.joint_names);
+  for (int j = 0; j < rv.dof(); ++j) {
+    EXPECT_DOUBLE_EQ(arm.lower[j], rv.lower[j]);
+    EXPECT_DOUBLE_EQ(arm.upper[j], rv.upper[j]);
+    EXPECT_DOUBLE_EQ(arm.joint_speed[j], rv.joint_speed[j]);
+  }
+  ASSERT_EQ(arm.components[arm.hand_index].name, kUrdfFlangeLink);
+  const Joints q = test::joints_at_boundary(rv, {30, 20, -40, 10, 50});
+  const Isometry3d X_WF = tool_pose(rv, q) * rv.X_FT().inverse();
+  RobotFrames frames;
+  frames.resize(arm);
+  forward_kinematics(arm, q, 0, frames);
+  const Isometry3d& X_W_tool0 = frames.X_WL[arm.hand_index];
+  EXPECT_TRUE(X_W_tool0.translation().isApprox(X_WF.translation(), 1e-9));
+  EXPECT_TRUE(X_W_tool0.linear().col(2).isApprox(X_WF.linear().col(0), 1e-9));
+}
+
+// Any arm written back: its meshes, its joints and its fingers (the Panda's
+// own; the UR5 has none and gets the default ones again).
+TEST(Urdf, AnArmsUrdfWrittenBackKeepsItsLinksMeshesAndJoints) {
+  for (const char* urdf : {test::kPandaUrdf, test::kUr5Urdf}) {
+    SCOPED_TRACE(urdf);
+    const RobotModel arm = test::load_test_arm(urdf);
+    const RobotModel back = read_back(arm);
+    expect_same_links(arm, back);
+    EXPECT_EQ(back.joint_names, arm.joint_names);
+    EXPECT_EQ(back.components.size(), arm.components.size());
+    int meshes = 0;
+    for (const Component& c : back.components)
+      for (const Geometry& g : c.geometry)
+        meshes += g.shape == Geometry::Shape::Mesh && !g.mesh_path.empty();
+    EXPECT_GT(meshes, 0);
+  }
+}
+
+// A prismatic chain joint stays prismatic, with its range and speed.
+TEST(Urdf, APrismaticChainJointIsWrittenAsOne) {
+  const std::string text = R"(<robot name="slider">
+  <link name="base"/><link name="carriage"/><link name="arm"/><link name="tool0"/>
+  <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/>
+    <axis xyz="1 0 0"/><limit lower="-0.2" upper="0.3" effort="1" velocity="0.25"/></joint>
+  <joint name="turn" type="revolute"><parent link="carriage"/><child link="arm"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="flange" type="fixed"><parent link="arm"/><child link="tool0"/><origin xyz="0.2 0 0"/></joint>
+</robot>)";
+  const RobotModel slider = robot_model_from_arm(
+      std::make_shared<const ArmDescription>(parse_urdf_arm(text, "slider.urdf", UrdfOptions{})));
+  ASSERT_EQ(slider.dof(), 2);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(robot_to_urdf(slider));
+  ASSERT_TRUE(model);
+  const auto slide = model->getJoint("slide");
+  ASSERT_TRUE(slide && slide->limits);
+  EXPECT_EQ(slide->type, urdf::Joint::PRISMATIC);
+  EXPECT_DOUBLE_EQ(slide->limits->lower, -0.2);
+  EXPECT_DOUBLE_EQ(slide->limits->upper, 0.3);
+  EXPECT_DOUBLE_EQ(slide->limits->velocity, 0.25);
+  expect_same_links(slider, read_back(slider));
 }
 
 TEST(Urdf, TheRvM1ParsesWithUrdfdomAndMatchesItsDescription) {

@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "vdt/core/units.hpp"
+#include "vdt/robot/arm.hpp"
+#include "vdt/robot/arm_model.hpp"
 
 namespace vdt {
 
@@ -55,12 +57,22 @@ std::string origin(const Isometry3d& X) {
          num(rpy.x()) + " " + num(rpy.y()) + " " + num(rpy.z()) + "\"/>";
 }
 
+std::string xyz(const Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
 std::string geometry(const Geometry& g) {
-  if (g.shape == Geometry::Shape::Box)
-    return "<geometry><box size=\"" + num(g.size.x()) + " " + num(g.size.y()) + " " +
-           num(g.size.z()) + "\"/></geometry>";
-  return "<geometry><cylinder radius=\"" + num(g.radius) + "\" length=\"" + num(g.length) +
-         "\"/></geometry>";
+  switch (g.shape) {
+    case Geometry::Shape::Box:
+      return "<geometry><box size=\"" + xyz(g.size) + "\"/></geometry>";
+    case Geometry::Shape::Cylinder:
+      return "<geometry><cylinder radius=\"" + num(g.radius) + "\" length=\"" + num(g.length) +
+             "\"/></geometry>";
+    case Geometry::Shape::Sphere:
+      return "<geometry><sphere radius=\"" + num(g.radius) + "\"/></geometry>";
+    case Geometry::Shape::Mesh:
+      return "<geometry><mesh filename=\"" + xml_escape(g.mesh_path) + "\" scale=\"" +
+             xyz(g.mesh_scale) + "\"/></geometry>";
+  }
+  return "";
 }
 
 void write_link(const Component& c, std::ostringstream& out) {
@@ -79,18 +91,18 @@ void write_joint(const RobotModel& robot, int i, const std::string& parent_name,
                  std::ostringstream& out) {
   const Component& c = robot.components[i];
   std::string name = c.name + "_fixed", type = "fixed", extra;
-  if (c.joint == JointType::Revolute) {
+  if (c.joint == JointType::Revolute || c.joint == JointType::Prismatic) {
     const int k = c.joint_index;
     name = robot.joint_names[k];
-    type = "revolute";
-    // Effort: no source gives the RV-M1's joint torques; URDF requires the field.
+    type = c.joint == JointType::Revolute ? "revolute" : "prismatic";
+    // Effort: vdt knows no joint torques; URDF requires the field.
     extra = "<limit lower=\"" + num(robot.lower[k]) + "\" upper=\"" + num(robot.upper[k]) +
-            "\" effort=\"0\" velocity=\"" + num(deg_to_rad(kUrdfJointSpeedDegS[k])) + "\"/>";
+            "\" effort=\"0\" velocity=\"" + num(robot.joint_speed[k]) + "\"/>";
   } else if (c.joint == JointType::Finger) {
     name = c.name + "_slide";
     type = "prismatic";
     extra = "<limit lower=\"0\" upper=\"" + num(0.5 * robot.max_opening) +
-            "\" effort=\"0\" velocity=\"" + num(kUrdfFingerSpeed) + "\"/>";
+            "\" effort=\"0\" velocity=\"" + num(0.5 * robot.finger_speed) + "\"/>";
     // The coupled jaws: the second finger follows the first.
     if (i == robot.finger_index[1] && robot.finger_index[0] >= 0)
       extra += "<mimic joint=\"" + xml_escape(robot.components[robot.finger_index[0]].name) +
@@ -103,6 +115,23 @@ void write_joint(const RobotModel& robot, int i, const std::string& parent_name,
     out << "<axis xyz=\"" << num(c.axis.x()) << " " << num(c.axis.y()) << " " << num(c.axis.z())
         << "\"/>";
   out << extra << "</joint>\n";
+}
+
+// Whether component i is a finger of the default gripper vdt gave an arm
+// whose URDF has none: not written, so that read back the arm is as given.
+bool added_finger(const RobotModel& robot, int i) {
+  return robot.arm && !robot.arm->gripper.modelled && robot.components[i].joint == JointType::Finger;
+}
+
+// The RV-M1's flange as REP-199's tool0: at F, z along the approach (F's x),
+// turned as vdt's reader turns a tool link into T (R_tool_link_T), so that
+// read back the tool frame is F's again.
+void write_flange_link(const RobotModel& robot, std::ostringstream& out) {
+  const std::string hand = xml_escape(robot.components[robot.hand_index].name);
+  out << "  <link name=\"" << kUrdfFlangeLink << "\"/>\n"
+      << "  <joint name=\"" << hand << "_" << kUrdfFlangeLink << "\" type=\"fixed\"><parent link=\""
+      << hand << "\"/><child link=\"" << kUrdfFlangeLink << "\"/>"
+      << origin(make_pose(Vector3d::Zero(), R_tool_link_T().transpose())) << "</joint>\n";
 }
 
 }  // namespace
@@ -119,15 +148,20 @@ std::string robot_to_urdf(const RobotModel& robot) {
     roots += c.parent < 0;
   if (roots > 1)
     out << "  <link name=\"world\"/>\n";
-  for (const Component& c : robot.components)
-    write_link(c, out);
+  for (int i = 0; i < static_cast<int>(robot.components.size()); ++i)
+    if (!added_finger(robot, i))
+      write_link(robot.components[i], out);
   for (int i = 0; i < static_cast<int>(robot.components.size()); ++i) {
     const Component& c = robot.components[i];
+    if (added_finger(robot, i))
+      continue;
     if (c.parent >= 0)
       write_joint(robot, i, robot.components[c.parent].name, out);
     else if (roots > 1)
       write_joint(robot, i, "world", out);
   }
+  if (robot.closed_form() && robot.find(kUrdfFlangeLink) < 0)
+    write_flange_link(robot, out);
   out << "</robot>\n";
   return out.str();
 }

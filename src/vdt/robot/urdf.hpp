@@ -2,9 +2,13 @@
 /// The robot description as URDF (ROS's Unified Robot Description Format),
 /// so that RViz, MoveIt or any URDF tool loads the same arm: one link per
 /// component with its shapes (collision and visual, the component's colour),
-/// one joint per parent-child pair: J1..J5 revolute with their ranges, the
-/// fingers prismatic (the second mimics the first: the coupled jaws), the
-/// rest fixed. SI units (metres, radians) as URDF requires.
+/// one joint per parent-child pair: the chain joints revolute or prismatic
+/// with their ranges and top speeds, the fingers prismatic at half the
+/// gripper's speed each (the second mimics the first: the coupled jaws), the
+/// rest fixed; boxes, cylinders, spheres and meshes (the resolved file). The
+/// RV-M1 gains a fixed `tool0` at its flange; the default fingers vdt gives an
+/// arm without any are left out (read back, it gets them again). SI units (metres, radians) as
+/// URDF requires.
 
 #include <string>
 
@@ -12,13 +16,10 @@
 
 namespace vdt {
 
-/// Top joint speeds J1..J5 [rad/s]: 120, 72, 109, 100, 163 deg/s (the
-/// RV-M1's manual as quoted by tompa-lab/FORTRONIQ ar/rv-m1/rvm1_podaci.js,
-/// see program/drive_unit.hpp).
-inline constexpr double kUrdfJointSpeedDegS[kNumJoints] = {120, 72, 109, 100, 163};
-/// The fingers' speed [m/s]: half of the hand's 40 mm/s closing speed each
-/// (sim/gripper.hpp's kFingerStep).
-inline constexpr double kUrdfFingerSpeed = 0.020;
+/// The link written at the RV-M1's flange F, as ROS's REP-199 names it: z
+/// out of the flange (the approach, F's x), so that vdt's URDF reader takes
+/// it for the tool link (robot/urdf_reader.hpp).
+inline constexpr const char* kUrdfFlangeLink = "tool0";
 
 /// The URDF text of `robot` (a robot named robot.name). A description with
 /// several root components gets a "world" link they are fixed to.
