@@ -11,16 +11,12 @@ namespace vdt {
 
 namespace {
 
-/// Top joint speeds J1..J5 [deg/s]: the description's (robot/robot_model.hpp).
-constexpr const double (&kTopJointSpeedDeg)[kNumJoints] = kRvM1JointSpeedDegS;
 /// Positions the unit holds.
 constexpr int kPositions = 629;
 /// Nesting of GS and RC (FORTRONIQ assumes 9 levels; no source gives a number).
 constexpr size_t kMaxNesting = 9;
 /// Largest tool length TL accepts [mm] (FORTRONIQ's assumption: 0..300).
 constexpr double kMaxToolLengthMm = 300;
-/// Times GO and GC take [s] (drive_unit.hpp).
-constexpr double kOpenTime = kUnitOpenTime;
 // GP's time counts in 0.1 s (shared/reference/rv-m1.md: GP s, h, t, t 0..99):
 // ten a second (divided, so that t = 3 gives the double nearest 0.3 s).
 constexpr double kGpTicksPerSecond = 10.0;
@@ -66,6 +62,10 @@ bool is_read(const std::string& n) {
 
 }  // namespace
 
+double unit_open_time() {
+  return bundled_rv_m1_model().go_time;
+}
+
 double unit_speed_fraction(int speed) {
   return (std::clamp(speed, 0, 9) + 1) / 10.0;
 }
@@ -95,7 +95,7 @@ double unit_move_fraction(double t, double duration) {
 double unit_joint_move_time(const Joints& a, const Joints& b, int speed, const Joints* top_speed) {
   double t = 0;
   for (size_t j = 0; j < a.size(); ++j) {
-    const double top = top_speed ? (*top_speed)[j] : deg_to_rad(kTopJointSpeedDeg[j]);
+    const double top = top_speed ? (*top_speed)[j] : bundled_rv_m1_model().joint_speed[j];
     t = std::max(t, unit_ramped_time(std::abs(b[j] - a[j]), top * unit_speed_fraction(speed)));
   }
   return t;
@@ -116,7 +116,8 @@ double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed,
 }
 
 double unit_event_time(const GripperEvent& event, double grip_dwell) {
-  return (event.action == GripperAction::Close ? event.grip.start_time : kOpenTime) + grip_dwell;
+  return (event.action == GripperAction::Close ? event.grip.start_time : unit_open_time()) +
+         grip_dwell;
 }
 
 const Joints* program_top_speed(const Program& program) {
@@ -258,7 +259,7 @@ UnitReply DriveUnit::move_to_joints(const UnitCommand& c, const Joints& q) {
   m.from = q_;
   m.to = q;
   m.motion = Motion::Joint;
-  m.duration = unit_joint_move_time(q_, q, speed_);
+  m.duration = unit_joint_move_time(q_, q, speed_, &model_.joint_speed);
   m.file_line = c.file_line;
   m.command = c.name;
   const std::string why = arm_.move(m);
@@ -287,7 +288,7 @@ std::optional<UnitMove> DriveUnit::plan_pose_move(const UnitCommand& c, const Jo
   m.motion = motion;
   m.file_line = c.file_line;
   m.command = c.name;
-  m.duration = unit_joint_move_time(from, ik.q, speed_);
+  m.duration = unit_joint_move_time(from, ik.q, speed_, &model_.joint_speed);
   if (motion == Motion::Straight) {
     // The unit computes `points` intermediate points on the line (the one
     // motion rule, program/segment.hpp) and refuses the move when one of
@@ -303,7 +304,8 @@ std::optional<UnitMove> DriveUnit::plan_pose_move(const UnitCommand& c, const Jo
       m.via.push_back(mid.q);
     }
     m.duration = unit_straight_move_time(
-        from, ik.q, (target.p_WT - line.start_pose().p_WT).norm(), speed_);
+        from, ik.q, (target.p_WT - line.start_pose().p_WT).norm(), speed_,
+        &model_.joint_speed);
   }
   return m;
 }
@@ -335,7 +337,7 @@ UnitReply DriveUnit::apply_hand_flag(const UnitCommand& c) {
     return {};
   const bool first = !hand_closed_;
   hand_closed_ = close;
-  arm_.grip(close, close ? grip_.start_time : kOpenTime, first);
+  arm_.grip(close, close ? grip_.start_time : model_.go_time, first);
   return {};
 }
 
@@ -472,7 +474,7 @@ UnitReply DriveUnit::run_position(const UnitCommand& c) {
 UnitReply DriveUnit::run_hand_and_setup(const UnitCommand& c) {
   if (c.name == "GO" || c.name == "GC") {
     hand_closed_ = c.name == "GC";
-    arm_.grip(*hand_closed_, *hand_closed_ ? grip_.start_time : kOpenTime, false);
+    arm_.grip(*hand_closed_, *hand_closed_ ? grip_.start_time : model_.go_time, false);
   } else if (c.name == "GP") {
     grip_.start_level = static_cast<int>(c.values[0]);
     grip_.retain_level = static_cast<int>(c.values[1]);

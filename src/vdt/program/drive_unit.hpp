@@ -50,7 +50,7 @@ double unit_move_fraction(double t, double duration);
 /// Time [s] the unit takes for a joint-interpolated move between a and b at
 /// SP `speed`: the slowest joint's unit_ramped_time.
 /// `top_speed` [rad/s or m/s per joint]: any arm's (RobotModel::joint_speed);
-/// null for the RV-M1's.
+/// null for the RV-M1's (bundled_rv_m1_model's).
 double unit_joint_move_time(const Joints& a, const Joints& b, int speed,
                             const Joints* top_speed = nullptr);
 
@@ -59,8 +59,9 @@ double unit_joint_move_time(const Joints& a, const Joints& b, int speed,
 double unit_straight_move_time(const Joints& a, const Joints& b, double path_m, int speed,
                                const Joints* top_speed = nullptr);
 
-/// Time GO takes [s] (FORTRONIQ's assumption: 0.4 s; robot/robot_model.hpp).
-inline constexpr double kUnitOpenTime = kRvM1GoTime;
+/// Time GO takes on the unit [s]: the bundled RV-M1 description's go_time
+/// (data/robots/rv-m1.json: 0.4 s, FORTRONIQ's assumption).
+double unit_open_time();
 /// Time GC takes until GP sets another [s] (FORTRONIQ's GP 10, 6, 3 at power-on: 0.3 s).
 inline constexpr double kUnitCloseTime = 0.3;
 

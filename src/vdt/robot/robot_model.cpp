@@ -1,5 +1,6 @@
 #include "vdt/robot/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include "vdt/core/data_path.hpp"
 #include "vdt/core/hash.hpp"
 #include "vdt/core/json_reader.hpp"
+#include "vdt/core/json_stream.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/robot/arm_model.hpp"
 
@@ -39,6 +41,12 @@ Isometry3d RobotModel::X_FT() const {
   return make_pose(Vector3d(dims.tool_length, 0, 0));
 }
 
+bool RobotModel::same_description(const std::string& hash) const {
+  return hash == content_hash ||
+         std::find(equivalent_hashes.begin(), equivalent_hashes.end(), hash) !=
+             equivalent_hashes.end();
+}
+
 bool RobotModel::within_limits(const Joints& q, double slack) const {
   for (int j = 0; j < dof(); ++j)
     if (q[j] < lower[j] - slack || q[j] > upper[j] + slack)
@@ -47,6 +55,22 @@ bool RobotModel::within_limits(const Joints& q, double slack) const {
 }
 
 namespace {
+
+// The converter's table: what versions 1 and 2 of the format meant without
+// writing it down, the values the code held for every such file until
+// version 3 put them into the file. In the file's units. They are the
+// RV-M1's: its top joint speeds (tompa-lab/FORTRONIQ ar/rv-m1/rvm1_podaci.js
+// VMAX, its reading of the manual; shared/reference/rv-m1.md lists them as
+// unverified), its hand's 40 mm/s and GO's 0.4 s (FORTRONIQ's assumption).
+struct ImpliedBeforeVersion3 {
+  double joint_speed_deg_s[kNumJoints];  // J1..J5 [deg/s]
+  double finger_speed_mm_s;              // the opening, both fingers together [mm/s]
+  double go_time_s;                      // GO [s]
+};
+constexpr ImpliedBeforeVersion3 kImpliedBeforeVersion3 = {{120, 72, 109, 100, 163}, 40.0, 0.4};
+
+// The first version that writes the speeds and GO's time into the file.
+constexpr int kVersionWithSpeeds = 3;
 
 Isometry3d read_origin(const JsonReader& r) {
   const Vector3d xyz = r.has("xyz") ? Vector3d(r.vec3("xyz") / kMmPerM) : Vector3d::Zero();
@@ -175,8 +199,8 @@ int read_robot_header(const JsonReader& r, RobotModel& model) {
   if (r.string("format") != "vdt-robot")
     r.fail("format", "expected \"vdt-robot\"");
   const int version = r.integer("version");
-  if (version != kRobotFormatVersion && version != 1)
-    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 or " +
+  if (version < 1 || version > kRobotFormatVersion)
+    r.fail("version", "unsupported version " + std::to_string(version) + ", expected 1 to " +
                           std::to_string(kRobotFormatVersion));
   check_units(r, "mm", "deg");
   model.name = r.string("name");
@@ -187,14 +211,31 @@ int read_robot_header(const JsonReader& r, RobotModel& model) {
   return version;
 }
 
+// Version 3's "same_model_as": the hashes of earlier files of this
+// description that read as this same model.
+void read_equivalent_hashes(const JsonReader& r, int version, RobotModel& model) {
+  if (version < kVersionWithSpeeds || !r.has("same_model_as"))
+    return;
+  const Json& list = r.raw("same_model_as");
+  if (!list.is_array())
+    r.fail("same_model_as", "expected an array of content hashes");
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_string() || list[i].get<std::string>().rfind("fnv1a64:", 0) != 0)
+      throw InputError(element_location(r.where(), "same_model_as", i),
+                       "expected a content hash \"fnv1a64:...\", got " + describe_json(list[i]));
+    model.equivalent_hashes.push_back(list[i].get<std::string>());
+  }
+}
+
 // The tool as the file gives it: its length [m] and the components that move with it.
 struct FileTool {
   double length = 0;
   std::vector<std::string> moves_with_tool;
 };
 
-// The "tool" and "gripper" objects.
-FileTool read_tool_and_gripper(const JsonReader& r, RobotModel& model) {
+// The "tool" and "gripper" objects: the gripper's speed and GO's time from
+// version 3 on, before it the converter's table.
+FileTool read_tool_and_gripper(const JsonReader& r, int version, RobotModel& model) {
   FileTool out;
   const JsonReader tool = r.object("tool");
   out.length = tool.positive("length") / kMmPerM;
@@ -212,6 +253,11 @@ FileTool read_tool_and_gripper(const JsonReader& r, RobotModel& model) {
   tool.finish();
   const JsonReader gripper = r.object("gripper");
   model.max_opening = gripper.positive("max_opening") / kMmPerM;
+  const bool written = version >= kVersionWithSpeeds;
+  model.finger_speed = (written ? gripper.positive("speed")
+                                : kImpliedBeforeVersion3.finger_speed_mm_s) /
+                       kMmPerM;
+  model.go_time = written ? gripper.positive("go_time") : kImpliedBeforeVersion3.go_time_s;
   gripper.finish();
   return out;
 }
@@ -236,6 +282,10 @@ void read_revolute_joint(const JsonReader& j, int version, RobotModel& model, Co
                         std::to_string(range[1]));
   model.lower[ji] = deg_to_rad(range[0]);
   model.upper[ji] = deg_to_rad(range[1]);
+  // Its top speed [deg/s]: the file's from version 3 on, before it the converter's table.
+  model.joint_speed[ji] = deg_to_rad(version >= kVersionWithSpeeds
+                                         ? j.positive("max_speed")
+                                         : kImpliedBeforeVersion3.joint_speed_deg_s[ji]);
   model.joint_names[ji] = jn;
 }
 
@@ -279,15 +329,18 @@ void read_looks(const JsonReader& c, Component& comp) {
 }
 
 // The "components" array, parents before children; exactly two fingers.
+// `lines[i]`: the line component i ends on (0 when unknown).
 void read_components(const JsonReader& r, const InputLocation& where, int version,
-                     RobotModel& model) {
+                     const std::vector<int>& lines, RobotModel& model) {
   const Json& comps = r.raw("components");
   if (!comps.is_array() || comps.empty())
     r.fail("components", "expected a non-empty array of components");
   std::map<std::string, int> index;
   int fingers = 0;
   for (size_t i = 0; i < comps.size(); ++i) {
-    const JsonReader c(comps[i], element_location(where, "components", i));
+    InputLocation at = element_location(where, "components", i);
+    at.line = i < lines.size() ? lines[i] : 0;
+    const JsonReader c(comps[i], at);
     Component comp;
     comp.name = c.string("name");
     if (comp.name.empty() || comp.name == "world")
@@ -341,20 +394,25 @@ void apply_tool_length(const FileTool& file_tool, double tool_length, const Inpu
 RobotModel parse_robot_model(const std::string& text, const std::string& where_name,
                              double tool_length) {
   const InputLocation where{where_name, 0, ""};
-  const Json doc = parse_json(text, where);
+  // The line each component ends on, for messages (the components stay in the document).
+  std::vector<int> component_lines;
+  const Json doc = parse_json_streaming(
+      text, where, [&](const std::string& key, size_t, const Json&, int line) {
+        if (key == "components")
+          component_lines.push_back(line);
+        return false;
+      });
   const JsonReader r(doc, where);
   RobotModel model;
   model.source_path = where_name;
   model.content_hash = content_hash(text);
   model.joint_names.assign(kNumJoints, "");
   model.joint_prismatic.assign(kNumJoints, false);
-  for (int j = 0; j < kNumJoints; ++j)
-    model.joint_speed[j] = deg_to_rad(kRvM1JointSpeedDegS[j]);
-  model.finger_speed = kRvM1FingerSpeed;
-  model.go_time = kRvM1GoTime;
+  model.joint_speed = Joints(kNumJoints);
   const int version = read_robot_header(r, model);
-  const FileTool file_tool = read_tool_and_gripper(r, model);
-  read_components(r, where, version, model);
+  read_equivalent_hashes(r, version, model);
+  const FileTool file_tool = read_tool_and_gripper(r, version, model);
+  read_components(r, where, version, component_lines, model);
   r.finish();
   derive_arm_dimensions(model, where);
   apply_tool_length(file_tool, tool_length, where, model);
@@ -371,6 +429,11 @@ RobotModel load_robot_model(const std::string& name_or_path, double tool_length)
 RobotModel load_bundled_robot_model(const std::string& name, double tool_length) {
   const std::string path = bundled_robot_path(name);
   return parse_robot_model(read_text_file(path, kMaxRobotFileBytes), path, tool_length);
+}
+
+const RobotModel& bundled_rv_m1_model() {
+  static const RobotModel model = load_bundled_robot_model("rv-m1");
+  return model;
 }
 
 }  // namespace vdt

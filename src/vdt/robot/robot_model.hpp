@@ -3,8 +3,9 @@
 /// nine components (paper section 2.1, Fig. 3), each with its transform to its
 /// parent, its joint and its geometry, plus the arm dimensions that the
 /// closed-form kinematics use. Loaded from a robot description file
-/// (data/robots/rv-m1.json, format "vdt-robot" version 2; version 1, whose J1
-/// turned the other way, is read by reversing J1's axis).
+/// (data/robots/rv-m1.json, format "vdt-robot" version 3, which gives the
+/// joints' top speeds, the hand's speed and GO's time; versions 1 and 2 are
+/// converted on reading, robot_model.cpp).
 
 #include <array>
 #include <memory>
@@ -17,17 +18,10 @@
 namespace vdt {
 
 /// Version of the "vdt-robot" format: 2 since J1 turns as on the drive unit
-/// (positive clockwise seen from above).
-inline constexpr int kRobotFormatVersion = 2;
-
-/// Top joint speeds of the RV-M1's J1..J5 [deg/s] (tompa-lab/FORTRONIQ
-/// ar/rv-m1/rvm1_podaci.js VMAX, its reading of the manual;
-/// shared/reference/rv-m1.md lists them as unverified).
-inline constexpr double kRvM1JointSpeedDegS[kNumJoints] = {120, 72, 109, 100, 163};
-/// The RV-M1 hand's opening speed, both fingers together [m/s]: 40 mm/s.
-inline constexpr double kRvM1FingerSpeed = 0.040;
-/// Time the RV-M1's GO takes [s] (FORTRONIQ's assumption: 0.4 s).
-inline constexpr double kRvM1GoTime = 0.4;
+/// (positive clockwise seen from above); 3 since the file gives each joint's
+/// top speed ("max_speed") and the gripper's speed and GO time (versions 1
+/// and 2 meant the values robot_model.cpp's converter fills in).
+inline constexpr int kRobotFormatVersion = 3;
 
 /// A shape attached to a component (an object's shapes are world/scene.hpp's).
 struct Geometry {
@@ -92,6 +86,9 @@ struct RobotModel {
   std::string name;          ///< e.g. "rv-m1", or the URDF's robot name
   std::string source_path;   ///< the file it was loaded from
   std::string content_hash;  ///< hash of the file's bytes (vdt::content_hash)
+  /// Hashes of earlier files of this description that read as this same
+  /// model (the file's "same_model_as"; tests/robot checks each claim).
+  std::vector<std::string> equivalent_hashes;
   std::vector<Component> components;
   ArmDimensions dims;        ///< ClosedFormRvM1 only
   IkKind ik = IkKind::ClosedFormRvM1;
@@ -120,6 +117,9 @@ struct RobotModel {
   int find(const std::string& name) const;
   /// Pose of T in the hand frame F.
   Isometry3d X_FT() const;
+  /// Whether a program recorded with robot description `hash` was taught
+  /// with this model: the file's own hash or one of equivalent_hashes.
+  bool same_description(const std::string& hash) const;
   /// Whether q lies inside all joint ranges (with `slack` [rad or m] allowed).
   bool within_limits(const Joints& q, double slack = 0) const;
 };
@@ -139,6 +139,11 @@ inline constexpr size_t kMaxRobotFileBytes = size_t{1} << 20;
 /// from files, which must never be paths. Throws InputError when the name is
 /// not a bundled description.
 RobotModel load_bundled_robot_model(const std::string& name, double tool_length = -1);
+
+/// The bundled RV-M1 description ("rv-m1", its own tool length), loaded once:
+/// the drive unit's clock for a program that names no other arm's speeds.
+/// Throws InputError when the bundled file cannot be read.
+const RobotModel& bundled_rv_m1_model();
 
 /// Parses a description from text; `where` names it in messages.
 RobotModel parse_robot_model(const std::string& text, const std::string& where,

@@ -85,12 +85,13 @@ void write_joint(const RobotModel& robot, int i, const std::string& parent_name,
     type = "revolute";
     // Effort: no source gives the RV-M1's joint torques; URDF requires the field.
     extra = "<limit lower=\"" + num(robot.lower[k]) + "\" upper=\"" + num(robot.upper[k]) +
-            "\" effort=\"0\" velocity=\"" + num(deg_to_rad(kUrdfJointSpeedDegS[k])) + "\"/>";
+            "\" effort=\"0\" velocity=\"" + num(robot.joint_speed[k]) + "\"/>";
   } else if (c.joint == JointType::Finger) {
     name = c.name + "_slide";
+    // Each finger moves at half the opening's speed.
     type = "prismatic";
     extra = "<limit lower=\"0\" upper=\"" + num(0.5 * robot.max_opening) +
-            "\" effort=\"0\" velocity=\"" + num(kUrdfFingerSpeed) + "\"/>";
+            "\" effort=\"0\" velocity=\"" + num(0.5 * robot.finger_speed) + "\"/>";
     // The coupled jaws: the second finger follows the first.
     if (i == robot.finger_index[1] && robot.finger_index[0] >= 0)
       extra += "<mimic joint=\"" + xml_escape(robot.components[robot.finger_index[0]].name) +

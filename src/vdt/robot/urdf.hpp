@@ -12,16 +12,10 @@
 
 namespace vdt {
 
-/// Top joint speeds J1..J5 [rad/s]: 120, 72, 109, 100, 163 deg/s (the
-/// RV-M1's manual as quoted by tompa-lab/FORTRONIQ ar/rv-m1/rvm1_podaci.js,
-/// see program/drive_unit.hpp).
-inline constexpr double kUrdfJointSpeedDegS[kNumJoints] = {120, 72, 109, 100, 163};
-/// The fingers' speed [m/s]: half of the hand's 40 mm/s closing speed each
-/// (sim/gripper.hpp's kFingerStep).
-inline constexpr double kUrdfFingerSpeed = 0.020;
-
 /// The URDF text of `robot` (a robot named robot.name). A description with
-/// several root components gets a "world" link they are fixed to.
+/// several root components gets a "world" link they are fixed to. Each joint's
+/// velocity limit is the description's top speed (RobotModel::joint_speed),
+/// each finger's half the opening's speed (RobotModel::finger_speed).
 std::string robot_to_urdf(const RobotModel& robot);
 
 }  // namespace vdt

@@ -23,8 +23,10 @@ inline constexpr size_t kMaxUrdfFileBytes = size_t{8} << 20;
 inline constexpr double kDefaultAngularSpeed = 1.0;   // [rad/s], about 57 deg/s
 inline constexpr double kDefaultLinearSpeed = 0.25;   // [m/s]
 
-/// The default parallel gripper of an arm without fingers (docs/robots.md):
-/// the RV-M1's hand (rv-m1.md: 60 mm opening), closing at 40 mm/s.
+/// The default parallel gripper of an arm without fingers (docs/robots.md),
+/// for URDF arms only: shaped after the RV-M1's hand (rv-m1.md: 60 mm
+/// opening), closing at 40 mm/s. The RV-M1's own values are in its
+/// description, data/robots/rv-m1.json.
 inline constexpr double kDefaultGripperStroke = 0.060;  // [m]
 inline constexpr double kDefaultGripperSpeed = 0.040;   // [m/s]
 inline constexpr double kDefaultGripperForce = 11.8;    // [N] per finger (GP 15 on the RV-M1)
