@@ -30,5 +30,21 @@ TEST(Task, LoadsTheEmbeddedSceneAndWarnsOfAChangedRobot) {
   EXPECT_THROW(task_scene(changed, "q.json"), InputError);
 }
 
+// A program taught with an earlier file of rv-m1.json (versions 1 and 2,
+// which read as the same model, tests/data/robot) does not warn.
+TEST(Task, AnEarlierFileOfTheSameDescriptionDoesNotWarn) {
+  const test::TempDir dir;
+  const Scene scene = load_scene(std::string(VDT_TEST_DATA_DIR) + "/scenes/open_box.json");
+  const RobotModel robot = load_scene_robot(scene);
+  for (int version : {1, 2}) {
+    Program p = test::empty_program_for(robot, scene.json);
+    p.robot_hash = load_robot_model(std::string(VDT_TEST_DATA_DIR) + "/robot/rv-m1.v" +
+                                    std::to_string(version) + ".json")
+                       .content_hash;
+    save_program(dir.file("old.json"), p);
+    EXPECT_TRUE(load_task(dir.file("old.json")).warnings.empty()) << version;
+  }
+}
+
 }  // namespace
 }  // namespace vdt

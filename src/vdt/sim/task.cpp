@@ -46,7 +46,9 @@ Task load_task(const std::string& program_path, const std::string& scene_path) {
     task.scene = load_scene(scene_path);
   else if (task.program.scene.is_object())
     task.scene = parse_scene(task.program.scene, program_path + " (embedded scene)");
-  if (!task.program.robot_hash.empty() && task.program.robot_hash != task.robot.content_hash)
+  // An earlier file of the same description (one that reads as this same
+  // model, RobotModel::equivalent_hashes) is no reason to warn.
+  if (!task.program.robot_hash.empty() && !task.robot.same_description(task.program.robot_hash))
     task.warnings.push_back(program_path + " was taught with robot description " +
                             task.program.robot_hash + ", " + task.robot.source_path + " is " +
                             task.robot.content_hash);
