@@ -33,7 +33,7 @@ struct TeachCliOptions {
   bool filter = false, skip_bad_lines = false, no_contacts = false, no_aux = false;
   bool quiet = false, allow_remote = false;
   double duration_s = 0, idle_timeout_s = 0;
-  double grip_speed_mm_s = 40;
+  double grip_speed_mm_s = 0;  // 0: the robot's
   double dropout_hold_s = 0.5;
   std::string grip = "10,6,3";  // GP s, r, t
 };
@@ -90,7 +90,7 @@ SessionSetup session_setup(const TeachCliOptions& o) {
   options.filter = o.filter;
   options.contacts = !o.no_contacts;
   options.aux.enabled = !o.no_aux;
-  options.grip_speed = mm_to_m(o.grip_speed_mm_s);
+  options.grip_speed = mm_to_m(o.grip_speed_mm_s);  // 0: the robot's
   options.dropout_hold = o.dropout_hold_s;
   options.grip = parse_grip_option(o.grip);
   for (const std::string& w : aux_line_warnings(scene, options.aux))
@@ -283,8 +283,8 @@ void add_teach_commands(CLI::App& app) {
                 "Turn contact constraints off: the arm and held parts may pass through objects");
   cmd->add_flag("--no-aux-lines", o->no_aux, "Turn the auxiliary-line constraints off");
   cmd->add_option("--grip-speed", o->grip_speed_mm_s,
-                  "Speed the fingers are shown moving at [mm/s] (GC and GO act at once)")
-      ->capture_default_str()
+                  "Speed the fingers are shown moving at [mm/s] (GC and GO act at once;\n"
+                  "default: the robot description's gripper speed)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--grip", o->grip,
                   "The hand's force as the drive unit's GP S,R,T: starting force S for T x 0.1 s,\n"

@@ -3,6 +3,8 @@
 // programs taught on any of them, built by forward kinematics from given
 // joints. Header-only: it needs the test's VDT_TEST_DATA_DIR.
 
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -28,6 +30,18 @@ inline std::string test_arm_path(const std::string& relative) {
 /// ("" for the URDF's default).
 inline RobotModel load_test_arm(const std::string& relative, const std::string& tool_link = "") {
   return load_arm_model(test_arm_path(relative), UrdfOptions{tool_link, {}});
+}
+
+/// The UR5 (tool link tool0) copied into `dir` with a side file whose default
+/// gripper opens and closes at `speed_mm_s` [mm/s].
+inline RobotModel load_ur5_with_gripper_speed(const std::filesystem::path& dir,
+                                              double speed_mm_s) {
+  std::filesystem::copy(test_arm_path("ur5_description"), dir / "ur5_description",
+                        std::filesystem::copy_options::recursive);
+  std::ofstream(dir / "ur5_description/urdf/ur5.vdt.json")
+      << R"({"format": "vdt-arm", "version": 1, "units": {"length": "mm", "angle": "deg"},)"
+      << R"( "tool_link": "tool0", "gripper": {"speed": )" << speed_mm_s << "}}";
+  return load_arm_model((dir / "ur5_description/urdf/ur5.urdf").string(), UrdfOptions{});
 }
 
 /// Joints of `robot` [rad, or m for a prismatic joint] from their values at

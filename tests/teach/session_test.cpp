@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+#include "support/test_arms.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
 
@@ -23,6 +25,22 @@ Json scene_json(const Json& objects, const Vector3d& start = Vector3d(0.25, 0.25
 // A movable cube of side `size` [mm], its bottom centre at (x, y, z) [mm].
 Json cube(const std::string& name, double size, double x, double y, double z = 0) {
   return test::box_json(name, {size, size, size}, {x, y, z}, true);
+}
+
+// The fingers are shown moving at the robot's speed unless told otherwise:
+// the RV-M1's 40 mm/s, a UR5 whose side file says 80 mm/s at that.
+TEST(SessionGripSpeed, IsTheRobotsUnlessGiven) {
+  const RobotModel rv_m1 = load_robot_model("rv-m1");
+  const Scene rv_m1_scene = parse_scene(scene_json(Json::array()), "test-scene.json");
+  EXPECT_EQ(TeachSession(rv_m1, rv_m1_scene, {}).options().grip_speed, 0.040);
+  const test::TempDir dir("session-grip-speed");
+  const RobotModel fast = test::load_ur5_with_gripper_speed(dir.path(), 80);
+  Scene scene;
+  scene.initial_joints = fast.home;
+  EXPECT_DOUBLE_EQ(TeachSession(fast, scene, {}).options().grip_speed, 0.080);
+  TeachOptions given;
+  given.grip_speed = 0.010;
+  EXPECT_EQ(TeachSession(fast, scene, given).options().grip_speed, 0.010);
 }
 
 class Session : public ::testing::Test {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "support/scene_builder.hpp"
+#include "support/temp_dir.hpp"
+#include "support/test_arms.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/program/export.hpp"
@@ -14,6 +16,24 @@ namespace vdt {
 namespace {
 
 constexpr double kDown = -kPi / 2;
+
+// The jaws' check step is the robot's: the RV-M1's 40 mm/s gives the step
+// teaching and verification always used (half of it over a 120 Hz period);
+// an arm whose hand is twice as fast steps twice as far; an explicit grip
+// speed overrides either.
+TEST(VerifyGripper, TheCheckStepFollowsTheRobotsFingerSpeed) {
+  const RobotModel rv_m1 = load_robot_model("rv-m1");
+  EXPECT_EQ(verify_gripper_options(rv_m1, {}).finger_step, 0.5 * 0.040 / 120.0);
+  EXPECT_EQ(finger_step(rv_m1), 0.5 * 0.040 / 120.0);
+  const test::TempDir dir("verify-grip-speed");
+  const RobotModel fast = test::load_ur5_with_gripper_speed(dir.path(), 80);
+  EXPECT_DOUBLE_EQ(fast.finger_speed, 0.080);
+  EXPECT_DOUBLE_EQ(verify_gripper_options(fast, {}).finger_step,
+                   2 * verify_gripper_options(rv_m1, {}).finger_step);
+  VerifyOptions slow;
+  slow.grip_speed = 0.020;
+  EXPECT_DOUBLE_EQ(verify_gripper_options(fast, slow).finger_step, finger_step_at(0.020));
+}
 
 class Verify : public ::testing::Test {
  protected:

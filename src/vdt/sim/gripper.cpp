@@ -196,6 +196,10 @@ int attach_grasped(const RobotModel& robot, const Scene& scene, const CollisionW
   return o;
 }
 
+double finger_step(const RobotModel& robot) {
+  return finger_step_at(robot.finger_speed);
+}
+
 int close_gripper(const RobotModel& robot, const Scene& scene, CollisionWorld& world,
                   const Joints& q, GripperState& g, const GripperOptions& options,
                   RobotFrames& scratch) {
@@ -206,10 +210,11 @@ int close_gripper(const RobotModel& robot, const Scene& scene, CollisionWorld& w
   g.stalled = false;
   // Both fingers together travel at most the full opening: a bounded loop
   // (a contact or a stall ends it early; each stop adds at most one step).
+  const double step = options.finger_step > 0 ? options.finger_step : finger_step(robot);
   const double half_max = 0.5 * robot.max_opening;
-  const int max_steps = static_cast<int>(std::ceil(half_max / options.finger_step)) + 4;
+  const int max_steps = static_cast<int>(std::ceil(half_max / step)) + 4;
   for (int i = 0; i < max_steps; ++i)
-    if (close_fingers(robot, scene, world, q, g, options.finger_step, options.resolution, scratch))
+    if (close_fingers(robot, scene, world, q, g, step, options.resolution, scratch))
       break;
   g.motion = GripperState::Motion::Idle;
   const int held = attach_grasped(robot, scene, world, scratch.X_WT, g);

@@ -30,10 +30,18 @@ struct GripperState {
   double opening() const { return travel[0] + travel[1]; }
 };
 
-/// A finger's travel between two collision checks while it closes [m]: the
-/// 40 mm/s of the RV-M1's hand (both fingers together) over one period of a
-/// 120 Hz tracker, as teaching and verification always used.
-inline constexpr double kFingerStep = 0.5 * 0.040 / 120.0;
+/// Rate of the collision checks while the jaws close [Hz]: one a period of a
+/// 120 Hz hand tracker, as teaching and verification always used.
+inline constexpr double kFingerCheckRate = 120.0;
+/// A finger's travel between two collision checks while the jaws close at
+/// `grip_speed` [m/s] (the opening's speed, both fingers together) [m]: half
+/// of it over one check period.
+constexpr double finger_step_at(double grip_speed) {
+  return 0.5 * grip_speed / kFingerCheckRate;
+}
+/// finger_step_at the robot's RobotModel::finger_speed [m]: 1/6 mm for the
+/// RV-M1's 40 mm/s.
+double finger_step(const RobotModel& robot);
 /// A finger's size along T's axes [m]: x its length along the approach, y
 /// its thickness along the closing line, z its height. The RV-M1's fingers
 /// are one box each; any arm's (URDF meshes, primitives) are measured over
@@ -45,7 +53,7 @@ inline constexpr double kContactResolution = 1e-6;
 
 /// Step sizes of the gripper's simulation.
 struct GripperOptions {
-  double finger_step = kFingerStep;        ///< finger travel between checks [m]
+  double finger_step = 0;                  ///< finger travel between checks [m]; 0: the robot's (finger_step)
   double resolution = kContactResolution;  ///< first-contact bisection [m]
 };
 

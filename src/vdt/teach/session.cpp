@@ -63,6 +63,8 @@ TeachSession::TeachSession(RobotModel robot, Scene scene, TeachOptions options)
       cell_(robot_, scene_),
       probe_(cell_) {
   check_scene_start(robot_, scene_);
+  if (!(options_.grip_speed > 0))
+    options_.grip_speed = robot_.finger_speed;
   aux_ = AuxLineConstraint(scene_, options_.aux);
   object_poses_.resize(scene_.objects.size());
   state_.shown_travel = cell_.gripper.travel;

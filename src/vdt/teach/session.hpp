@@ -47,7 +47,7 @@ struct TeachOptions {
   hand::GestureParams gesture;           ///< grasp / open thresholds on the mean flex
   bool filter = false;                   ///< One Euro filter on the palm pose
   hand::PoseFilterParams filter_params;  ///< its parameters
-  double grip_speed = 0.040;             ///< the speed the fingers are shown moving at [m/s]
+  double grip_speed = 0;                 ///< the fingers are shown moving at [m/s]; 0: the robot's finger_speed
   double dropout_hold = 0.5;             ///< keep the binding this long through a dropout [s]
   bool contacts = true;                  ///< contact constraints; off: parts may pass through
   double contact_resolution = 1e-6;      ///< how close to first contact a cut motion stops [m]

@@ -30,13 +30,14 @@ struct Replay {
   const VerifyOptions& options;
   Cell cell;
   MotionOptions motion;
+  GripperOptions gripper;
   VerifyReport report;
   CollisionTracker collisions;
   std::vector<bool> joint_active;
 
   Replay(const Scene& s, const RobotModel& r, const VerifyOptions& o)
       : options(o), cell(r, s), motion{o.max_step, o.max_joint_step},
-        joint_active(r.dof(), false) {}
+        gripper(verify_gripper_options(r, o)), joint_active(r.dof(), false) {}
 
   // A joint outside its range starts a problem; one lasting is the same problem.
   void check_joints(const Joints& q, double t, int waypoint) {
@@ -105,13 +106,19 @@ struct Replay {
       if (dropped_problem(cell.scene(), r, e.t, e.waypoint, options.drop_tolerance, &p))
         report.problems.push_back(p);
     };
-    cell.run_events(first, last, GripperOptions{}, on_close, on_open);
+    cell.run_events(first, last, gripper, on_close, on_open);
     if (opened)
       check(cell.q, t, waypoint);
   }
 };
 
 }  // namespace
+
+GripperOptions verify_gripper_options(const RobotModel& robot, const VerifyOptions& options) {
+  GripperOptions g;
+  g.finger_step = finger_step_at(options.grip_speed > 0 ? options.grip_speed : robot.finger_speed);
+  return g;
+}
 
 VerifyReport verify_program(const Program& program, const Scene& scene, const RobotModel& robot,
                             const VerifyOptions& options) {
@@ -166,7 +173,7 @@ struct ShortcutReplay {
       const auto [first, last] = events.equal_range(static_cast<int>(i));
       if (first != last) {
         cell.pose(p.waypoints[i].q);
-        cell.run_events(first, last, GripperOptions{}, ignore, ignore);
+        cell.run_events(first, last, replay.gripper, ignore, ignore);
         snapshots.push_back({cell.world, cell.gripper});
       }
       snapshot_of[i] = static_cast<int>(snapshots.size()) - 1;

@@ -20,7 +20,9 @@ namespace vdt {
 struct VerifyOptions {
   double max_step = kMotionMaxStep;             ///< largest TCP travel between checks [m]
   double max_joint_step = kMotionMaxJointStep;  ///< largest joint change between them [rad]
-  double grip_speed = 0.040;  ///< gripper speed [m/s]; its check step is sim's kFingerStep
+  /// The gripper's speed, both fingers together [m/s]; 0: the robot's
+  /// (RobotModel::finger_speed). Its check step is sim's finger_step_at.
+  double grip_speed = 0;
   double penetration_tolerance = kPenetrationTolerance;  ///< deeper overlaps are collisions [m]
   double drop_tolerance = kDropTolerance;  ///< a released part falling further is "dropped" [m]
   double resting_tolerance =
@@ -38,6 +40,10 @@ struct VerifyReport {
   std::vector<GoalResult> goals;
   std::vector<Isometry3d> final_object_poses;  ///< per scene object [m]
 };
+
+/// The gripper's step sizes a replay with `options` closes the jaws with:
+/// finger_step_at the options' grip speed, or the robot's.
+GripperOptions verify_gripper_options(const RobotModel& robot, const VerifyOptions& options);
 
 /// Replays `program` in `scene` with `robot`. Pure with respect to its inputs.
 VerifyReport verify_program(const Program& program, const Scene& scene, const RobotModel& robot,
