@@ -229,6 +229,19 @@ IkResult numeric_ik(const RobotModel& model, const Isometry3d& X_WT, const Joint
 
 }  // namespace
 
+double tool_path_bound(const RobotModel& model, const Joints& q0, const Joints& q1) {
+  if (!model.closed_form())
+    return INFINITY;
+  const ArmDimensions& d = model.dims;
+  const double reach = d.upper_arm + d.forearm + d.wrist_to_tcp();
+  const std::array<double, kNumJoints> lever{reach, reach, d.forearm + d.wrist_to_tcp(),
+                                             d.wrist_to_tcp(), 0.0};
+  double bound = 0;
+  for (int j = 0; j < kNumJoints; ++j)
+    bound += std::abs(q1[j] - q0[j]) * lever[j];
+  return bound;
+}
+
 Isometry3d X_TH(const RobotModel& model) {
   return make_pose(Vector3d(-model.X_FT().translation().norm(), 0, 0));
 }

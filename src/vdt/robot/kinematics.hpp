@@ -44,6 +44,13 @@ void forward_kinematics(const RobotModel& model, const Joints& q,
 /// chain for any other arm.
 Isometry3d tool_pose(const RobotModel& model, const Joints& q);
 
+/// An upper bound on the length of the TCP's path [m] for a joint move from
+/// q0 to q1: each joint's change times the TCP's greatest distance from its
+/// axis, from the closed form's arm dimensions (J1 and J2 see the whole arm,
+/// J3 the forearm and wrist, J4 the wrist, and the TCP lies on J5's axis).
+/// INFINITY for any other arm: it knows no such bound (measure by FK).
+double tool_path_bound(const RobotModel& model, const Joints& q0, const Joints& q1);
+
 /// The hand frame H in T: the RV-M1's convention for where the operator's
 /// palm goes (x the approach, z normal to the fingers' plane), T moved back
 /// along the approach to the flange. For the RV-M1 H is its hand frame F; for

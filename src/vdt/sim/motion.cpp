@@ -1,29 +1,20 @@
 #include "vdt/sim/motion.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 namespace vdt {
 
 int joint_motion_steps(const RobotModel& robot, const Joints& q0, const Joints& q1,
                        const MotionOptions& options) {
-  // The TCP's greatest distance from each joint's axis [m] (closed-form FK:
-  // J1 and J2 see the whole arm, J3 the forearm and wrist, J4 the wrist, and
-  // the TCP lies on J5's axis). Its path is no longer than the sum of the
-  // joint changes times these, so a short motion is one step without FK.
-  // Any other arm has no such bound here: its path is measured by FK.
-  const ArmDimensions& d = robot.dims;
-  const double reach = d.upper_arm + d.forearm + d.wrist_to_tcp();
-  const std::array<double, kNumJoints> lever{reach, reach, d.forearm + d.wrist_to_tcp(),
-                                             d.wrist_to_tcp(), 0.0};
+  // The robot's bound on the TCP's path (robot/kinematics.hpp; none for
+  // most arms): a motion short by it is one step without FK.
+  const double path_bound = tool_path_bound(robot, q0, q1);
   Joints mid = q0;
-  double dq = 0, path_bound = robot.closed_form() ? 0 : INFINITY;
+  double dq = 0;
   for (size_t j = 0; j < q0.size(); ++j) {
     mid[j] = 0.5 * (q0[j] + q1[j]);
     dq = std::max(dq, std::abs(q1[j] - q0[j]));
-    if (robot.closed_form())
-      path_bound += std::abs(q1[j] - q0[j]) * lever[j];
   }
   if (path_bound <= options.max_step && dq <= options.max_joint_step)
     return 1;
