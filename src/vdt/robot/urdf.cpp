@@ -100,6 +100,7 @@ void write_joint(const RobotModel& robot, int i, const std::string& parent_name,
             "\" effort=\"0\" velocity=\"" + num(robot.joint_speed[k]) + "\"/>";
   } else if (c.joint == JointType::Finger) {
     name = c.name + "_slide";
+    // Each finger moves at half the opening's speed.
     type = "prismatic";
     extra = "<limit lower=\"0\" upper=\"" + num(0.5 * robot.max_opening) +
             "\" effort=\"0\" velocity=\"" + num(0.5 * robot.finger_speed) + "\"/>";

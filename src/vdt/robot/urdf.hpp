@@ -7,8 +7,8 @@
 /// gripper's speed each (the second mimics the first: the coupled jaws), the
 /// rest fixed; boxes, cylinders, spheres and meshes (the resolved file). The
 /// RV-M1 gains a fixed `tool0` at its flange; the default fingers vdt gives an
-/// arm without any are left out (read back, it gets them again). SI units (metres, radians) as
-/// URDF requires.
+/// arm without any are left out (read back, it gets them again). SI units
+/// (metres, radians) as URDF requires.
 
 #include <string>
 
@@ -22,7 +22,9 @@ namespace vdt {
 inline constexpr const char* kUrdfFlangeLink = "tool0";
 
 /// The URDF text of `robot` (a robot named robot.name). A description with
-/// several root components gets a "world" link they are fixed to.
+/// several root components gets a "world" link they are fixed to. Each joint's
+/// velocity limit is the description's top speed (RobotModel::joint_speed),
+/// each finger's half the opening's speed (RobotModel::finger_speed).
 std::string robot_to_urdf(const RobotModel& robot);
 
 }  // namespace vdt
