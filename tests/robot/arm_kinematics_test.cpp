@@ -1,15 +1,20 @@
 // Kinematics of public arms read from their URDFs: the compact chain agrees
 // with the FK of every link, the numeric IK returns to a random reachable
 // target within the CLI's tolerances (seeded, at least 99 % of targets) and
-// stays within the limits, and an unreachable target fails with its reason.
+// stays within the limits, an unreachable target fails with its reason, and
+// a warm solve allocates nothing.
 
 #include "vdt/robot/arm_kinematics.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
+#include "support/allocation_counter.hpp"
 #include "vdt/core/pose.hpp"
+#include "vdt/robot/arm_model.hpp"
+#include "vdt/robot/kinematics.hpp"
 #include "vdt/robot/urdf_reader.hpp"
 
 namespace vdt {
@@ -62,7 +67,8 @@ TEST_P(ArmKinematics, IkReachesAtLeast99PercentOfRandomReachableTargets) {
   const ArmDescription arm = load(GetParam());
   ArmIkSolver solver(arm);
   std::mt19937 random(11);
-  constexpr int kTargets = 300;
+  // Each target the FK of random joints, each start other random joints.
+  constexpr int kTargets = 1000;
   int solved = 0;
   for (int n = 0; n < kTargets; ++n) {
     const Isometry3d X_target = solver.tool_pose(random_joints(arm, random));
@@ -76,6 +82,49 @@ TEST_P(ArmKinematics, IkReachesAtLeast99PercentOfRandomReachableTargets) {
     EXPECT_LT(rotation_angle_between(X.linear(), X_target.linear()), 1.7e-5);  // 0.001 deg
   }
   EXPECT_GE(solved, kTargets * 99 / 100) << GetParam().file;
+  std::printf("%s: solved %d of %d random reachable targets (%.1f %%)\n", GetParam().file, solved,
+              kTargets, 100.0 * solved / kTargets);
+}
+
+TEST_P(ArmKinematics, AWarmSolveAllocatesNothing) {
+  if (!test::counting_available()) GTEST_SKIP() << "no allocation counter (sanitizer build)";
+  const ArmDescription arm = load(GetParam());
+  ArmIkSolver solver(arm);
+  std::mt19937 random(5);
+  const ArmJoints start = random_joints(arm, random);
+  solver.solve(solver.tool_pose(random_joints(arm, random)), start);  // warm
+  // Far starts, so that most solves try several seeds; and an unreachable target.
+  for (int n = 0; n < 20; ++n) {
+    const Isometry3d X_target = solver.tool_pose(random_joints(arm, random));
+    const ArmJoints current = random_joints(arm, random);
+    const test::AllocationCount count;
+    const ArmIkResult r = solver.solve(X_target, current);
+    EXPECT_EQ(count.count(), 0) << "solve " << n << " after " << r.seeds_tried << " seeds";
+  }
+  const test::AllocationCount count;
+  const ArmIkResult far = solver.solve(make_pose(Vector3d(5, 0, 0.3)), start);
+  EXPECT_FALSE(far.ok());
+  EXPECT_EQ(count.count(), 0) << "an unreachable target";
+}
+
+TEST_P(ArmKinematics, AWarmSolveOfTheArmsModelAllocatesNothing) {
+  if (!test::counting_available()) GTEST_SKIP() << "no allocation counter (sanitizer build)";
+  const RobotModel robot =
+      load_arm_model(std::string(VDT_TEST_DATA_DIR) + "/robots/" + GetParam().file,
+                     UrdfOptions{GetParam().tool_link, {}});
+  ASSERT_TRUE(robot.arm);
+  std::mt19937 random(9);
+  Joints q_true(robot.dof());
+  const ArmJoints q = random_joints(*robot.arm, random);
+  for (int i = 0; i < robot.dof(); ++i) q_true[i] = q[i];
+  const Isometry3d X_WT = tool_pose(robot, q_true);
+  Joints current = q_true;
+  for (int i = 0; i < robot.dof(); ++i) current[i] += 0.05;
+  solve_ik(robot, X_WT, current);  // builds this thread's solver for the description
+  const test::AllocationCount count;
+  const IkResult r = solve_ik(robot, X_WT, current);
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_TRUE(r.ok());
 }
 
 TEST_P(ArmKinematics, FromANearbyStartTheAnswerIsTheNearbySolution) {
@@ -115,6 +164,20 @@ INSTANTIATE_TEST_SUITE_P(PublicArms, ArmKinematics, ::testing::ValuesIn(kArms),
                            for (char& c : n) if (!isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;
                          });
+
+/// Where the counter's own test keeps its allocations, so that none is elided.
+void* volatile g_keep = nullptr;
+
+TEST(AllocationCounter, CountsOperatorNewAndEigensMalloc) {
+  if (!test::counting_available()) GTEST_SKIP() << "no allocation counter (sanitizer build)";
+  const test::AllocationCount count;
+  int* p = new int(3);
+  g_keep = p;
+  Eigen::VectorXd v(40);
+  g_keep = v.data();
+  delete p;
+  EXPECT_EQ(count.count(), 2);
+}
 
 TEST(ArmKinematics, FingersOpenByHalfTheOpeningEachAndMimicJointsFollow) {
   const ArmDescription arm = load(kArms[1]);

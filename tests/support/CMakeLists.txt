@@ -9,3 +9,9 @@ target_link_libraries(vdt_test_support PUBLIC vdt::world vdt::hand vdt::program 
                                               PRIVATE OpenSSL::SSL)
 target_compile_definitions(vdt_test_support PRIVATE VDT_CLI_PATH="$<TARGET_FILE:vdt>"
                                                    VDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# vdt_test_allocation_counter: the malloc hook of allocation_counter.hpp, an object library
+# so that a test binary linking it always carries the hook (only the binaries that ask).
+add_library(vdt_test_allocation_counter OBJECT allocation_counter.cpp)
+add_library(vdt::test_allocation_counter ALIAS vdt_test_allocation_counter)
+target_include_directories(vdt_test_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR}/tests)

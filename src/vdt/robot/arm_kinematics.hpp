@@ -14,7 +14,9 @@
 namespace vdt {
 
 /// Joint values of an arm's chain Q1..QN [rad for revolute and continuous, m for prismatic].
-using ArmJoints = Eigen::VectorXd;
+/// Fixed capacity (kMaxArmJoints, the 1 to 12), so a solve that copies
+/// seeds and results allocates nothing.
+using ArmJoints = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmJoints, 1>;
 
 /// World poses of every link, indexed like ArmDescription::links (the root
 /// link's frame is the world frame W). Size it once with `resize`.
@@ -95,7 +97,7 @@ class ArmIkSolver {
   std::vector<Step> steps_;
   Isometry3d X_last_tool_;  ///< from the last joint's moving frame to the tool link
   ArmIkOptions options_;
-  Eigen::MatrixXd J_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxArmJoints> J_;  ///< 6 x dof, fixed capacity
   Eigen::Matrix<double, 6, 6> JJt_;
   std::vector<Isometry3d> X_joint_;  ///< world frame of each joint after its motion
 };
