@@ -37,8 +37,9 @@ void add_common(CLI::App* cmd, KinematicsOptions& o) {
 /// --tool-link and --package-path, for a robot given as a URDF.
 void add_urdf_options(CLI::App* cmd, KinematicsOptions& o) {
   cmd->add_option("--tool-link", o.tool_link,
-                  "URDF robots: the tool link (default: the side file's, else the leaf link with the\n"
-                  "most movable joints above it, docs/robots.md)");
+                  "URDF robots: the tool link (default: the side file's, else tool0 when the URDF has\n"
+                  "it (REP 199's flange frame, z out of the flange), else the leaf link with the most\n"
+                  "movable joints above it that is not behind a finger, docs/robots.md)");
   cmd->add_option("--package-path", o.package_paths,
                   "URDF robots: a folder holding packages for package:// mesh paths (repeatable)");
 }

@@ -82,7 +82,10 @@ void add_operator_commands(CLI::App& app) {
       "raised a grip; a container is entered from above), carries it the shortest free way\n"
       "(straight, round an obstacle through a via point, or over everything), and inserts a shaft\n"
       "watching the teaching display until it goes in or the time limit is up. The same\n"
-      "seed gives the same bytes. Feed it to `vdt teach --filter`. Prints a JSON summary.");
+      "seed gives the same bytes. Feed it to `vdt teach --filter`. Prints a JSON summary.\n"
+      "A scene's URDF arm grips at its robot.tool_link; without one, at tool0 when the URDF\n"
+      "has it (REP 199's flange frame, z out of the flange), else at the leaf link with the\n"
+      "most movable joints above it that is not behind a finger (docs/robots.md).");
   cmd->add_option("--scene", c->scene, "Scene file (JSON, format vdt-scene)")->required();
   cmd->add_option("--seed", c->o.seed, "Seed of every random draw")->required();
   cmd->add_option("--out,-o", c->out, "Trace to write (JSON Lines, format vdt-hand-trace)")

@@ -26,8 +26,8 @@ struct Arm {
 };
 
 constexpr Arm kArms[] = {
-    // The UR5's default tool link is ee_link, whose z is not the flange's
-    // normal; tool0 (REP 199) is, as docs/robots.md says.
+    // The UR5 names tool0 (REP 199's flange frame), its default tool link
+    // too; the Panda and the Kinova take their default (docs/robots.md).
     {"ur5_description/urdf/ur5.urdf", "tool0", "[0, -90, 90, -90, -90, 0]", true},
     {"panda/urdf/panda.urdf", "", "[0, -45, 0, -135, 0, 90, 45]", false},
     {"kinova/kinova.urdf", "", "[275, 175, 78, 243, 83, 75]", true},

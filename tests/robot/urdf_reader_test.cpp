@@ -33,7 +33,8 @@ TEST(UrdfReader, Ur5HasSixJointsMeshesResolvedThroughItsPackage) {
             (std::vector<std::string>{"shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                       "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"}));
   EXPECT_EQ(arm.links[arm.root_link].name, "world");  // fixed to base_link
-  EXPECT_EQ(arm.links[arm.tool_link].name, "ee_link");  // the first of ee_link, tool0 by name
+  // REP 199's flange frame, z out of the flange (ee_link beside it has x there).
+  EXPECT_EQ(arm.links[arm.tool_link].name, "tool0");
   const ArmJoint& pan = arm.joints[arm.chain[0]];
   EXPECT_EQ(pan.type, ArmJointType::Revolute);
   EXPECT_NEAR(pan.lower, -2 * M_PI, 1e-9);
@@ -72,6 +73,28 @@ TEST(UrdfReader, KinovaContinuousJointsAreUnbounded) {
   EXPECT_TRUE(std::isinf(j1.lower) && j1.lower < 0);
   EXPECT_TRUE(std::isinf(j1.upper) && j1.upper > 0);
   EXPECT_EQ(arm.joints[arm.chain[1]].type, ArmJointType::Revolute);
+}
+
+TEST(UrdfReader, TheDefaultToolLinkIsTool0ElseTheDeepestLeaf) {
+  // The UR5's tool0 and ee_link are both leaves fixed to wrist_3_link;
+  // tool0 wins by REP 199, not by name.
+  const ArmDescription ur5 = load_urdf_arm(robot_file("ur5_description/urdf/ur5.urdf"));
+  const Isometry3d& X_3E = ur5.joints[ur5.links[ur5.find_link("ee_link")].parent_joint].X_PJ;
+  const Isometry3d& X_3T = ur5.joints[ur5.links[ur5.tool_link].parent_joint].X_PJ;
+  EXPECT_EQ(ur5.links[ur5.tool_link].name, "tool0");
+  // Both hang off wrist_3_link; tool0's z is ee_link's x (the flange normal).
+  EXPECT_LT((X_3T.linear().col(2) - X_3E.linear().col(0)).norm(), 1e-9);
+  // Without a tool0 the rule is as before: the Panda's and the Kinova's
+  // deepest leaf not behind a finger.
+  const ArmDescription panda = load_urdf_arm(robot_file("panda/urdf/panda.urdf"));
+  EXPECT_EQ(panda.find_link("tool0"), -1);
+  EXPECT_EQ(panda.links[panda.tool_link].name, "panda_hand_tcp");
+  const ArmDescription kinova = load_urdf_arm(robot_file("kinova/kinova.urdf"));
+  EXPECT_EQ(kinova.find_link("tool0"), -1);
+  EXPECT_EQ(kinova.links[kinova.tool_link].name, "j2s6s200_end_effector");
+  // The side file's or the caller's tool link still comes first.
+  const ArmDescription chosen = load_urdf_arm(robot_file("ur5_description/urdf/ur5.urdf"), {"ee_link", {}});
+  EXPECT_EQ(chosen.links[chosen.tool_link].name, "ee_link");
 }
 
 TEST(UrdfReader, TheToolLinkCanBeChosen) {

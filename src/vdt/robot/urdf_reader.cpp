@@ -195,20 +195,38 @@ bool mimic_related(const ArmDescription& arm, int j) {
   return std::any_of(arm.joints.begin(), arm.joints.end(), [j](const ArmJoint& o) { return o.mimic == j; });
 }
 
-/// The default tool link: of the leaf links not behind a mimic-coupled joint
-/// (a finger), the one with the most movable joints on its path; ties go to the
-/// first name in alphabetical order.
+/// Whether a movable mimic-coupled joint (a finger's) lies on the path to `link`.
+bool behind_finger(const ArmDescription& arm, int link) {
+  const std::vector<int> path = path_to(arm, link);
+  return std::any_of(path.begin(), path.end(),
+                     [&](int j) { return arm.joints[j].movable() && mimic_related(arm, j); });
+}
+
+/// Movable joints on the path to `link`.
+int movable_above(const ArmDescription& arm, int link) {
+  const std::vector<int> path = path_to(arm, link);
+  return static_cast<int>(
+      std::count_if(path.begin(), path.end(), [&](int j) { return arm.joints[j].movable(); }));
+}
+
+/// REP 199's flange frame (ROS-Industrial's "Coordinate Frames for Serial
+/// Industrial Manipulators"): z out of the flange, what a gripper is mounted on.
+constexpr const char* kFlangeFrameName = "tool0";
+
+/// The default tool link: `tool0` (kFlangeFrameName) when the URDF has it and
+/// it is not behind a finger; else, of the leaf links not behind a
+/// mimic-coupled joint (a finger), the one with the most movable joints on its
+/// path; ties go to the first name in alphabetical order.
 int default_tool_link(const ArmDescription& arm) {
+  const int flange = arm.find_link(kFlangeFrameName);
+  if (flange >= 0 && !behind_finger(arm, flange) && movable_above(arm, flange) > 0) return flange;
   int best = -1;
   int best_count = -1;
   for (size_t li = 0; li < arm.links.size(); ++li) {
     const bool leaf = std::none_of(arm.joints.begin(), arm.joints.end(),
                                    [&](const ArmJoint& j) { return j.parent_link == int(li); });
-    if (!leaf) continue;
-    const std::vector<int> path = path_to(arm, static_cast<int>(li));
-    if (std::any_of(path.begin(), path.end(), [&](int j) { return arm.joints[j].movable() && mimic_related(arm, j); }))
-      continue;
-    const int count = static_cast<int>(std::count_if(path.begin(), path.end(), [&](int j) { return arm.joints[j].movable(); }));
+    if (!leaf || behind_finger(arm, static_cast<int>(li))) continue;
+    const int count = movable_above(arm, static_cast<int>(li));
     if (count > best_count) {
       best = static_cast<int>(li);
       best_count = count;
