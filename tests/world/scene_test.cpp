@@ -12,6 +12,7 @@
 #include "support/temp_dir.hpp"
 #include "support/test_arms.hpp"
 #include "vdt/core/units.hpp"
+#include "vdt/world/collision.hpp"
 
 namespace vdt {
 namespace {
@@ -409,6 +410,42 @@ TEST(SceneUrdf, JointsMustBeTheArmsCountAndInItsRanges) {
   ASSERT_EQ(rest.initial_joints.size(), 6u);
   EXPECT_NEAR(rad_to_deg(rest.initial_joints[4]), 30, 1e-9);
   EXPECT_NEAR(rad_to_deg(rest.initial_joints[0]), 0, 1e-12);
+}
+
+// The upper arm straight up and the forearm folded back down along it
+// (self_collision_test's folded UR5, 3.1 rad at the elbow): the start is
+// refused at load, naming the file, robot.joints and the two links.
+TEST(SceneUrdf, StartJointsThatFoldTheArmIntoItselfAreRefused) {
+  const std::string msg = ur5_scene_error(
+      [](Json& j) { j["robot"]["joints"] = {0, -90, rad_to_deg(3.1), 0, 0, 0}; });
+  EXPECT_EQ(msg.rfind("robot.joints: the arm collides with itself at its start joints: ", 0), 0u)
+      << msg;
+  EXPECT_NE(msg.find(" penetrates "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("_link"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" mm"), std::string::npos) << msg;
+  // The scene's file is named (ur5_scene_error strips it when it leads).
+  EXPECT_EQ(msg.find("(not at the scene)"), std::string::npos) << msg;
+  // The same arm upright, clear of itself, loads.
+  EXPECT_NO_THROW(load_scene_robot(parse_scene(ur5_scene_json({0, -90, 0, -90, 0, 0}), scene_among_the_arms())));
+}
+
+// One rule for all arms: the RV-M1's start joints are checked against its
+// ranges by the same check_scene_start (and it has no self pairs).
+TEST(SceneStart, TheRvM1AndAUrdfArmShareTheStartCheck) {
+  Scene rv;
+  rv.source = "rv.json";
+  const RobotModel rv_m1 = load_bundled_robot_model("rv-m1", -1);
+  rv.initial_joints = rv_m1.home;
+  EXPECT_NO_THROW(check_scene_start(rv_m1, rv));
+  rv.initial_joints[2] = deg_to_rad(500);
+  EXPECT_EQ(test::input_error_of([&] { check_scene_start(rv_m1, rv); }),
+            "rv.json: robot.joints[2]: J3 = 500 deg outside the robot's range [-110, 0] deg");
+  Scene ur5 = parse_scene(ur5_scene_json(), scene_among_the_arms());
+  const RobotModel arm = load_scene_robot(ur5);
+  ur5.initial_joints[2] = 3.1;
+  ur5.initial_joints[3] = 0;
+  EXPECT_NE(test::input_error_of([&] { check_scene_start(arm, ur5); }).find("robot.joints: the arm collides with itself"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -961,12 +961,55 @@ double RobotCollisionRules::min_distance(const CollisionWorld& world, int held, 
   return best;
 }
 
+namespace {
+
+// The scene's start joints within every joint's range, for any arm: each is
+// reported at robot.joints[k] with the joint's name and range.
+void check_start_joint_ranges(const RobotModel& robot, const Scene& scene) {
+  for (int k = 0; k < robot.dof(); ++k) {
+    const double q = scene.initial_joints[k];
+    if (q >= robot.lower[k] && q <= robot.upper[k])
+      continue;
+    const bool mm = robot.joint_prismatic[k];
+    const auto show = [mm](double v) { return mm ? m_to_mm(v) : rad_to_deg(v); };
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s = %g %s outside the robot's range [%g, %g] %s",
+                  robot.joint_names[k].c_str(), show(q), mm ? "mm" : "deg", show(robot.lower[k]),
+                  show(robot.upper[k]), mm ? "mm" : "deg");
+    throw InputError({scene.source, 0, "robot.joints[" + std::to_string(k) + "]"}, buf);
+  }
+}
+
+// The arm clear of itself at the start joints (fingers open), by the rule
+// teaching and verification use (self_collision_pairs: none for the RV-M1).
+void check_start_self_collision(const RobotModel& robot, const Scene& scene,
+                                const CollisionWorld& world) {
+  for (const SelfCollisionPair& p : self_collision_pairs(robot, world)) {
+    if (!world.collide(p.distal, p.proximal))
+      continue;
+    const double depth = world.penetration(p.distal, p.proximal);
+    if (depth <= kTouchingDepth)
+      continue;
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "the arm collides with itself at its start joints: %s penetrates %s by up to "
+                  "%.3f mm",
+                  robot.components[p.distal].name.c_str(),
+                  robot.components[p.proximal].name.c_str(), m_to_mm(depth));
+    throw InputError({scene.source, 0, "robot.joints"}, buf);
+  }
+}
+
+}  // namespace
+
 void check_scene_start(const RobotModel& robot, const Scene& scene) {
+  check_start_joint_ranges(robot, scene);
   CollisionWorld world(robot, scene.objects);
   RobotFrames frames;
   frames.resize(robot);
   forward_kinematics(robot, scene.initial_joints, robot.max_opening, frames);
   world.set_robot(frames);
+  check_start_self_collision(robot, scene, world);
   const auto fail = [&](size_t i, const std::string& what) {
     throw InputError(element_location(InputLocation(scene.source), "objects", i),
                      "\"" + scene.objects[i].name + "\" " + what);

@@ -239,10 +239,14 @@ class RobotCollisionRules {
   std::vector<SelfCollisionPair> self_pairs_;  ///< self_collision_pairs(robot, world)
 };
 
-/// Refuses a scene whose objects overlap at the start: an object below the
-/// table, two objects penetrating each other, or an object inside the robot at
-/// its initial joints (fingers fully open). Touching is allowed. Throws
-/// InputError naming the scene file, the object's field and the overlap in mm.
+/// Refuses a scene whose start is impossible, for every arm alike: a start
+/// joint outside its range (at robot.joints[k], with the joint's name and
+/// range), the arm penetrating itself at its start joints (at robot.joints,
+/// naming the two links and the depth in mm; the pairs self_collision_pairs
+/// checks), an object below the table, two objects penetrating each other, or
+/// an object inside the robot at its initial joints (fingers fully open).
+/// Touching is allowed. Throws InputError naming the scene file, the field
+/// and the overlap in mm.
 void check_scene_start(const RobotModel& robot, const Scene& scene);
 
 }  // namespace vdt

@@ -548,20 +548,8 @@ RobotModel load_scene_robot(const Scene& scene) {
       throw;  // a fault of the description itself
     throw InputError({scene.source, 0, "robot.model"}, e.reason());
   }
-  // The starting joints must lie in the robot's ranges.
-  for (int k = 0; k < model.dof(); ++k) {
-    const double q = scene.initial_joints[k];
-    if (q < model.lower[k] || q > model.upper[k]) {
-      const bool mm = model.joint_prismatic[k];
-      const auto show = [mm](double v) { return mm ? m_to_mm(v) : rad_to_deg(v); };
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "%s = %g %s outside the robot's range [%g, %g] %s",
-                    model.joint_names[k].c_str(), show(q), mm ? "mm" : "deg",
-                    show(model.lower[k]), show(model.upper[k]), mm ? "mm" : "deg");
-      throw InputError({scene.source, 0, "robot.joints[" + std::to_string(k) + "]"}, buf);
-    }
-  }
-  // Objects inside each other, under the table or inside the arm at the start.
+  // Start joints in range and clear of the arm itself, objects apart and
+  // clear of the arm.
   check_scene_start(model, scene);
   return model;
 }

@@ -170,9 +170,10 @@ Scene parse_scene(const Json& json, const std::string& source);
 Scene load_scene(const std::string& path);
 
 /// Loads the robot the scene names (bundled, or its URDF), with the scene's tool length;
-/// throws InputError naming the scene's robot.joints[k] when a starting joint
-/// lies outside the robot's range, and refuses a start where objects overlap
-/// (check_scene_start), so every command that loads a scene refuses it.
+/// refuses (check_scene_start) a starting joint outside the robot's range
+/// (robot.joints[k]), an arm penetrating itself at its start joints
+/// (robot.joints, naming the two links) and objects that overlap at the start,
+/// so every command that loads a scene refuses them.
 RobotModel load_scene_robot(const Scene& scene);
 
 }  // namespace vdt
