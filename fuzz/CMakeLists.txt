@@ -21,7 +21,7 @@ target_link_libraries(fuzz_journal PRIVATE vdt::program)
 vdt_add_fuzzer(robot)
 target_link_libraries(fuzz_robot PRIVATE vdt::robot)
 vdt_add_fuzzer(movemaster)
-target_link_libraries(fuzz_movemaster PRIVATE vdt::program)
+target_link_libraries(fuzz_movemaster PRIVATE vdt::movemaster)
 # The script parser is compiled on its own: the GUI library around it needs
 # OpenGL, which the parser does not.
 vdt_add_fuzzer(gui_script ${PROJECT_SOURCE_DIR}/apps/gui/script.cpp)

@@ -2,7 +2,7 @@
 // the unit.
 
 #include "fuzz_support.hpp"
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/import.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = vdt::fuzz::as_text(data, size);

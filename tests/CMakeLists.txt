@@ -16,7 +16,7 @@ function(vdt_add_test module)
 endfunction()
 
 add_subdirectory(support)
-foreach(module IN ITEMS core robot hand world render program sim teach viz verify physics workflow experiment driveunit differential cli gui)
+foreach(module IN ITEMS core robot hand world render program movemaster sim teach viz verify physics workflow experiment driveunit differential cli gui)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt" AND NOT module IN_LIST VDT_SKIP_MODULES)
     add_subdirectory(${module})
   endif()

@@ -36,7 +36,7 @@ add_library(vdt::gui ALIAS vdt_gui)
 target_include_directories(vdt_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(vdt_gui SYSTEM PRIVATE ${VDT_IMGUI_INCLUDE_DIR} ${VDT_IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(vdt_gui
-  PUBLIC vdt::viz vdt::workflow vdt::program vdt::physics
+  PUBLIC vdt::viz vdt::workflow vdt::program vdt::movemaster vdt::physics
   PRIVATE PkgConfig::GUI_IMGUI glfw PkgConfig::GUI_EPOXY ${CMAKE_DL_LIBS})
 # Where a relative scene path is looked up when it is not found from the working directory.
 target_compile_definitions(vdt_gui PRIVATE VDT_GUI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,8 +14,8 @@
 
 #include "vdt/hand/sample_source.hpp"
 #include "vdt/hand/trace.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/physics/physics.hpp"
-#include "vdt/program/export.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/live.hpp"
 #include "vdt/teach/session.hpp"

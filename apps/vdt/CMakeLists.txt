@@ -3,7 +3,7 @@ add_executable(vdt main.cpp cli_util.cpp cmd_kinematics.cpp)
 target_link_libraries(vdt PRIVATE vdt::robot CLI11::CLI11)
 # Programs: vdt export, import, refine.
 target_sources(vdt PRIVATE cmd_program.cpp)
-target_link_libraries(vdt PRIVATE vdt::program vdt::workflow)
+target_link_libraries(vdt PRIVATE vdt::program vdt::movemaster vdt::workflow)
 # The paper's experiments: vdt experiment.
 target_sources(vdt PRIVATE cmd_experiment.cpp)
 # Verification: vdt verify.

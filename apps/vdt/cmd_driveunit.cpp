@@ -28,7 +28,7 @@
 #include "vdt/driveunit/emulator.hpp"
 #include "vdt/driveunit/rfc2217.hpp"
 #include "vdt/driveunit/serial.hpp"
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/import.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/verify/verify.hpp"
 

@@ -10,8 +10,8 @@
 #include "commands.hpp"
 #include "vdt/core/atomic_file.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/sim/task.hpp"
 #include "vdt/workflow/verify_task.hpp"
 

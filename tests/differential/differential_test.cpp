@@ -27,8 +27,8 @@
 #include "support/temp_dir.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/driveunit/emulator.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/physics/physics.hpp"
-#include "vdt/program/export.hpp"
 #include "vdt/verify/verify.hpp"
 
 namespace vdt {

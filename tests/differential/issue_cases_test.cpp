@@ -17,7 +17,7 @@
 #include "support/temp_dir.hpp"
 #include "vdt/core/units.hpp"
 #include "vdt/driveunit/emulator.hpp"
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/program/program_io.hpp"
 
 namespace vdt {

@@ -12,8 +12,8 @@
 
 #include "gui_app.hpp"
 #include "gui_test_util.hpp"
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/viz/program_state.hpp"
 
 namespace vdt::gui {

@@ -15,8 +15,8 @@
 #include "vdt/core/units.hpp"
 #include "vdt/hand/trace.hpp"
 #include "vdt/physics/report.hpp"
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/teach/session.hpp"
 
 namespace vdt {

@@ -1,8 +1,7 @@
 // Post processors for any arm (trajectory_export.hpp): the joint trajectory
-// as CSV and JSON, timed at the arm's joint speeds, and URScript; and what
-// export_program refuses for which arm.
+// as CSV and JSON, timed at the arm's joint speeds, and URScript. What
+// export_program refuses for which arm: movemaster/export_test.cpp.
 
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/trajectory_export.hpp"
 
 #include <gtest/gtest.h>
@@ -10,11 +9,10 @@
 #include <algorithm>
 #include <sstream>
 
-#include "support/input_error.hpp"
 #include "support/test_arms.hpp"
 #include "test_programs.hpp"
 #include "vdt/core/json_reader.hpp"
-#include "vdt/program/export.hpp"
+#include "vdt/program/timing.hpp"
 
 namespace vdt {
 namespace {
@@ -50,13 +48,6 @@ int count_of(const std::string& text, const std::string& needle) {
   for (size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1))
     ++n;
   return n;
-}
-
-// Export options of `format`, the rest the defaults.
-ExportOptions options_for(ExportFormat format) {
-  ExportOptions options;
-  options.format = format;
-  return options;
 }
 
 class TrajectoryExport : public ::testing::Test {
@@ -159,36 +150,6 @@ TEST_F(TrajectoryExport, UrscriptHasAMoveAWaypointAndTheGripperHooksAtTheEvents)
             std::string::npos)
       << script;
   EXPECT_NE(script.find("vdt_program()\n"), std::string::npos);
-}
-
-TEST_F(TrajectoryExport, UrscriptIsRefusedForThe7AxisPandaAndTheRvM1) {
-  const RobotModel panda = test::load_test_arm(test::kPandaUrdf);
-  const Program p = test::program_at_joints(
-      panda,
-      {test::joints_at_boundary(panda, {10, -20, 15, -120, 5, 100, 40}),
-       test::joints_at_boundary(panda, {10, -10, 15, -130, 5, 110, 40}),
-       test::joints_at_boundary(panda, {-30, -20, 15, -120, 5, 100, 10}),
-       test::joints_at_boundary(panda, {-30, -10, 15, -130, 5, 110, 10})},
-      0.04, "test: Panda");
-  const std::string msg = test::input_error_of(
-      [&] { export_program(p, panda, options_for(ExportFormat::Urscript)); }, "(no error)");
-  EXPECT_NE(msg.find("format: URScript is for an arm of six revolute joints"), std::string::npos)
-      << msg;
-  EXPECT_NE(msg.find("has 7 joints"), std::string::npos) << msg;
-  // The Panda's csv and json are fine.
-  EXPECT_NO_THROW(export_program(p, panda, options_for(ExportFormat::Csv)));
-
-  const RobotModel rv_m1 = load_robot_model("rv-m1");
-  const std::string rv = test::input_error_of(
-      [&] { export_program(test::pick_and_place(rv_m1), rv_m1, options_for(ExportFormat::Urscript)); },
-      "(no error)");
-  EXPECT_NE(rv.find("format: URScript is for Universal Robots arms"), std::string::npos) << rv;
-}
-
-TEST_F(TrajectoryExport, MovemasterIsRefusedForTheUr5) {
-  const std::string msg = test::input_error_of(
-      [&] { export_program(program, ur5, options_for(ExportFormat::Movemaster)); }, "(no error)");
-  EXPECT_NE(msg.find("format: MOVEMASTER is the RV-M1's language"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -1,1 +1,1 @@
-vdt_add_test(teach vdt::teach vdt::program)
+vdt_add_test(teach vdt::teach vdt::program vdt::movemaster)

@@ -5,7 +5,7 @@
 #include "support/scene_builder.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
 

@@ -5,8 +5,8 @@
 #include "support/scene_builder.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/export.hpp"
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/export.hpp"
+#include "vdt/movemaster/import.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/drive_unit.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/verify/verify.hpp"
 #include "viz_test_util.hpp"
 

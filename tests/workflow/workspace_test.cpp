@@ -12,7 +12,7 @@
 #include "support/temp_dir.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/error.hpp"
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/program/program_io.hpp"
 #include "vdt/verify/verify.hpp"
 #include "vdt/workflow/edit.hpp"

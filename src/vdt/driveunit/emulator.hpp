@@ -1,6 +1,6 @@
 #pragma once
 /// The drive-unit emulator: lines received over the serial line run on the
-/// drive unit's state machine (vdt::program's DriveUnit) with the simulated
+/// drive unit's state machine (vdt::movemaster's DriveUnit) with the simulated
 /// arm in a scene (SceneArm); reading commands are answered in the unit's
 /// form, each answer ending in CR LF (docs/movemaster.md). Transport-free:
 /// `vdt drive-unit` feeds it from a pseudo-terminal.

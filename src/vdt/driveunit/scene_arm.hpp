@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "vdt/core/units.hpp"
-#include "vdt/program/drive_unit.hpp"
+#include "vdt/movemaster/drive_unit.hpp"
 #include "vdt/sim/cell.hpp"
 #include "vdt/sim/checks.hpp"
 #include "vdt/world/scene.hpp"

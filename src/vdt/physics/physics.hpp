@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "vdt/program/drive_unit.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/sim/checks.hpp"
 #include "vdt/sim/task.hpp"
 

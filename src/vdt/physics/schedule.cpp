@@ -1,6 +1,6 @@
 #include "vdt/physics/schedule.hpp"
 
-#include "vdt/program/drive_unit.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/sim/cell.hpp"
 
 namespace vdt::physics::internal {

@@ -1,7 +1,7 @@
 #pragma once
 /// The program as the drive unit runs it, for the physical simulation
 /// (internal to physics): one move per waypoint, each from rest to rest in
-/// the unit's time (program/drive_unit.hpp's clock, unit_segment_time), and
+/// the unit's time (program/timing.hpp, unit_segment_time), and
 /// the gripper events at their waypoints in theirs (unit_event_time with
 /// the TI after each), so that the run lasts unit_program_duration.
 

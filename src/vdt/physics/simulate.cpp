@@ -15,8 +15,8 @@
 #include "vdt/physics/mjcf.hpp"
 #include "vdt/physics/physics.hpp"
 #include "vdt/physics/schedule.hpp"
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/segment.hpp"
+#include "vdt/program/timing.hpp"
 #include "vdt/sim/cell.hpp"
 #include "vdt/world/collision.hpp"
 

@@ -1,15 +1,13 @@
-# vdt_program: taught programs -- file format, journal, refinement, MOVEMASTER
-# export and import (verification joins later). One source per line so the
-# list is easy to extend.
+# vdt_program: taught programs -- file format, journal, refinement, the clock
+# of a program's moves and any arm's trajectory export. No robot language:
+# MOVEMASTER is vdt::movemaster. One source per line so the list is easy to
+# extend.
 set(vdt_program_sources
   program_json.cpp
   program_io.cpp
   journal.cpp
   refine.cpp
-  export.cpp
-  movemaster.cpp
-  drive_unit.cpp
-  import.cpp
+  timing.cpp
   segment.cpp
   trajectory_export.cpp
 )

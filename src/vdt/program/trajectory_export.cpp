@@ -7,8 +7,8 @@
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/drive_unit.hpp"
 #include "vdt/program/program_json.hpp"
+#include "vdt/program/timing.hpp"
 
 namespace vdt {
 
@@ -29,7 +29,7 @@ constexpr double kUrDefaultToolSpeed = 0.25;
 constexpr double kMinJointSpeed = 0.01;
 constexpr double kMinToolSpeed = 0.001;
 /// Top tool speed of a straight move [m/s]: the drive unit's path speed
-/// (program/drive_unit.hpp), also UR's usual 1 m/s limit.
+/// (program/timing.hpp), also UR's usual 1 m/s limit.
 constexpr double kMaxToolSpeed = kUnitTopPathSpeed;
 
 std::string number(double value, int decimals = kDecimals) {

@@ -14,7 +14,7 @@ namespace vdt {
 
 /// Top joint speeds J1..J5 [rad/s]: 120, 72, 109, 100, 163 deg/s (the
 /// RV-M1's manual as quoted by tompa-lab/FORTRONIQ ar/rv-m1/rvm1_podaci.js,
-/// see program/drive_unit.hpp).
+/// see program/timing.hpp).
 inline constexpr double kUrdfJointSpeedDegS[kNumJoints] = {120, 72, 109, 100, 163};
 /// The fingers' speed [m/s]: half of the hand's 40 mm/s closing speed each
 /// (sim/gripper.hpp's kFingerStep).

@@ -5,4 +5,4 @@
 add_library(vdt_workflow teach_run.cpp pipeline.cpp edit.cpp workspace.cpp session_file.cpp hand_edit.cpp
             verify_task.cpp)
 add_library(vdt::workflow ALIAS vdt_workflow)
-target_link_libraries(vdt_workflow PUBLIC vdt::teach vdt::verify vdt::physics)
+target_link_libraries(vdt_workflow PUBLIC vdt::teach vdt::verify vdt::physics vdt::movemaster)

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/verify/verify.hpp"
 

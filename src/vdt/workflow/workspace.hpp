@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/teach/session.hpp"
 #include "vdt/workflow/edit.hpp"
 

@@ -1,4 +1,4 @@
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "program/test_programs.hpp"
 #include "support/cli_runner.hpp"
-#include "test_programs.hpp"
+#include "support/input_error.hpp"
+#include "support/test_arms.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/program/program_io.hpp"
 
@@ -308,6 +310,55 @@ TEST_F(ExportCli, UnreachableExitsThree) {
   std::string log;
   EXPECT_EQ(vdt("export " + prog + " -o " + temp_path("edge.txt"), &log), 3) << log;
   EXPECT_NE(log.find("waypoint 0 rounded to 0.1 mm"), std::string::npos) << log;
+}
+
+// What export_program refuses for which arm: URScript for all but six
+// revolute joints and for the RV-M1, MOVEMASTER for any arm but the RV-M1.
+class ExportAnyArm : public ::testing::Test {
+ protected:
+  RobotModel ur5 = test::load_test_arm(test::kUr5Urdf, test::kUr5ToolLink);
+  Program program = test::program_at_joints(
+      ur5,
+      {test::joints_at_boundary(ur5, {10, -80, 70, -60, -90, 30}),
+       test::joints_at_boundary(ur5, {0, -90, 0, -90, 0, 0})},
+      0.03, "test: UR5");
+
+  // Export options of `format`, the rest the defaults.
+  static ExportOptions options_for(ExportFormat format) {
+    ExportOptions options;
+    options.format = format;
+    return options;
+  }
+};
+
+TEST_F(ExportAnyArm, UrscriptIsRefusedForThe7AxisPandaAndTheRvM1) {
+  const RobotModel panda = test::load_test_arm(test::kPandaUrdf);
+  const Program p = test::program_at_joints(
+      panda,
+      {test::joints_at_boundary(panda, {10, -20, 15, -120, 5, 100, 40}),
+       test::joints_at_boundary(panda, {10, -10, 15, -130, 5, 110, 40}),
+       test::joints_at_boundary(panda, {-30, -20, 15, -120, 5, 100, 10}),
+       test::joints_at_boundary(panda, {-30, -10, 15, -130, 5, 110, 10})},
+      0.04, "test: Panda");
+  const std::string msg = test::input_error_of(
+      [&] { export_program(p, panda, options_for(ExportFormat::Urscript)); }, "(no error)");
+  EXPECT_NE(msg.find("format: URScript is for an arm of six revolute joints"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("has 7 joints"), std::string::npos) << msg;
+  // The Panda's csv and json are fine.
+  EXPECT_NO_THROW(export_program(p, panda, options_for(ExportFormat::Csv)));
+
+  const RobotModel rv_m1 = load_robot_model("rv-m1");
+  const std::string rv = test::input_error_of(
+      [&] { export_program(test::pick_and_place(rv_m1), rv_m1, options_for(ExportFormat::Urscript)); },
+      "(no error)");
+  EXPECT_NE(rv.find("format: URScript is for Universal Robots arms"), std::string::npos) << rv;
+}
+
+TEST_F(ExportAnyArm, MovemasterIsRefusedForTheUr5) {
+  const std::string msg = test::input_error_of(
+      [&] { export_program(program, ur5, options_for(ExportFormat::Movemaster)); }, "(no error)");
+  EXPECT_NE(msg.find("format: MOVEMASTER is the RV-M1's language"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -1,12 +1,12 @@
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/import.hpp"
 
 #include <gtest/gtest.h>
 
+#include "program/test_programs.hpp"
 #include "support/input_error.hpp"
-#include "test_programs.hpp"
 #include "vdt/core/error.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 #include "vdt/program/program_io.hpp"
 
 namespace vdt {

@@ -1,4 +1,4 @@
-#include "vdt/program/export.hpp"
+#include "vdt/movemaster/export.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -10,7 +10,7 @@
 #include "vdt/core/error.hpp"
 #include "vdt/core/hash.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/movemaster.hpp"
+#include "vdt/movemaster/movemaster.hpp"
 #include "vdt/program/program_json.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/program/trajectory_export.hpp"

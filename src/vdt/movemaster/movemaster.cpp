@@ -1,4 +1,4 @@
-#include "vdt/program/movemaster.hpp"
+#include "vdt/movemaster/movemaster.hpp"
 
 #include <cctype>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/import.hpp"
 
 #include <algorithm>
 
 #include "vdt/core/error.hpp"
 #include "vdt/core/json_reader.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/drive_unit.hpp"
+#include "vdt/movemaster/drive_unit.hpp"
 
 namespace vdt {
 

@@ -1,0 +1,1 @@
+vdt_add_test(movemaster vdt::movemaster)
