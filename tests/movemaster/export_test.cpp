@@ -333,13 +333,7 @@ class ExportAnyArm : public ::testing::Test {
 
 TEST_F(ExportAnyArm, UrscriptIsRefusedForThe7AxisPandaAndTheRvM1) {
   const RobotModel panda = test::load_test_arm(test::kPandaUrdf);
-  const Program p = test::program_at_joints(
-      panda,
-      {test::joints_at_boundary(panda, {10, -20, 15, -120, 5, 100, 40}),
-       test::joints_at_boundary(panda, {10, -10, 15, -130, 5, 110, 40}),
-       test::joints_at_boundary(panda, {-30, -20, 15, -120, 5, 100, 10}),
-       test::joints_at_boundary(panda, {-30, -10, 15, -130, 5, 110, 10})},
-      0.04, "test: Panda");
+  const Program p = test::panda_program(panda);
   const std::string msg = test::input_error_of(
       [&] { export_program(p, panda, options_for(ExportFormat::Urscript)); }, "(no error)");
   EXPECT_NE(msg.find("format: URScript is for an arm of six revolute joints"), std::string::npos)

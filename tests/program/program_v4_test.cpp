@@ -187,13 +187,7 @@ TEST_F(ProgramV4, FiveJointsForTheUr5AreRefused) {
 TEST_F(ProgramV4, APandaProgramRoundTripsByteIdentically) {
   const RobotModel panda = test::load_test_arm(test::kPandaUrdf);
   ASSERT_EQ(panda.dof(), 7);
-  const Program p = test::program_at_joints(
-      panda,
-      {test::joints_at_boundary(panda, {10, -20, 15, -120, 5, 100, 40}),
-       test::joints_at_boundary(panda, {10, -10, 15, -130, 5, 110, 40}),
-       test::joints_at_boundary(panda, {-30, -20, 15, -120, 5, 100, 10}),
-       test::joints_at_boundary(panda, {-30, -10, 15, -130, 5, 110, 10})},
-      0.04, "test: Panda");
+  const Program p = test::panda_program(panda);
   const auto [first, second] = save_load_save(p, "panda");
   EXPECT_EQ(first, second);
   EXPECT_EQ(Json::parse(first)["waypoints"][0]["joints"].size(), 7u);

@@ -70,4 +70,15 @@ inline Program program_at_joints(const RobotModel& robot, const std::vector<Join
   return p;
 }
 
+/// A four-waypoint program_at_joints for the 7-axis Panda (`panda` loaded
+/// from kPandaUrdf), every joint inside its range.
+inline Program panda_program(const RobotModel& panda) {
+  return program_at_joints(panda,
+                           {joints_at_boundary(panda, {10, -20, 15, -120, 5, 100, 40}),
+                            joints_at_boundary(panda, {10, -10, 15, -130, 5, 110, 40}),
+                            joints_at_boundary(panda, {-30, -20, 15, -120, 5, 100, 10}),
+                            joints_at_boundary(panda, {-30, -10, 15, -130, 5, 110, 10})},
+                           0.04, "test: Panda");
+}
+
 }  // namespace vdt::test
