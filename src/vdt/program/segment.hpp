@@ -4,9 +4,9 @@
 /// The unit's emulator and importer (its intermediate points of MS / MC), the
 /// replay on the simulated cell (sim/motion.hpp's steps), the pictures of a
 /// program (viz/program_state) and the physical run (physics/simulate) all
-/// take their configurations from here. It lives in `program`, the lowest
-/// layer that needs it: the drive unit's state machine computes the
-/// intermediate points with it.
+/// take their configurations from here. It lives in `program`, below both
+/// `movemaster` (the drive unit's state machine computes the intermediate
+/// points with it) and `sim`.
 
 #include "vdt/program/program.hpp"
 #include "vdt/robot/kinematics.hpp"
