@@ -7,8 +7,8 @@
 #include "support/test_arms.hpp"
 #include "support/trace_builder.hpp"
 #include "vdt/core/units.hpp"
-#include "vdt/program/export.hpp"
-#include "vdt/program/import.hpp"
+#include "vdt/movemaster/export.hpp"
+#include "vdt/movemaster/import.hpp"
 #include "vdt/program/refine.hpp"
 #include "vdt/teach/session.hpp"
 
