@@ -207,9 +207,9 @@ void add_robot(CLI::App& app) {
       "The robot description for other tools. --urdf OUT writes it as URDF (SI units):\n"
       "one link per component with its collision and visual shapes (meshes by their\n"
       "files), the arm's joints (J1..J5 on the RV-M1) with their ranges and top speeds,\n"
-      "the fingers prismatic (the second mimics the first), the rest fixed; the RV-M1\n"
-      "gains tool0 at its flange, so vdt reads the file back as the same arm. For RViz,\n"
-      "MoveIt or any URDF tool. Prints {\"urdf\": OUT, \"robot\": NAME}.");
+      "the fingers prismatic (the second mimics the first), the rest fixed. For RViz,\n"
+      "MoveIt or any URDF tool; vdt reads it back as the same arm (the RV-M1's with\n"
+      "--tool-link hand). Prints {\"urdf\": OUT, \"robot\": NAME}.");
   robot->add_option("--urdf", *urdf_path, "Write the URDF to this file")->required();
   add_common(robot, *robot_opts);
   set_action(robot, [robot_opts, urdf_path]() {

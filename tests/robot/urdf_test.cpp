@@ -19,9 +19,8 @@ namespace {
 // Links, joints, ranges, axes and shapes as the robot description has them.
 void expect_urdf_matches(const RobotModel& robot, const urdf::ModelInterface& model) {
   EXPECT_EQ(model.getName(), robot.name);
-  // One link a component, and tool0 at the flange; one root: base.
-  ASSERT_EQ(model.links_.size(), robot.components.size() + 1);
-  ASSERT_EQ(model.joints_.size(), robot.components.size());
+  ASSERT_EQ(model.links_.size(), robot.components.size());
+  ASSERT_EQ(model.joints_.size(), robot.components.size() - 1);  // one root: base
   EXPECT_EQ(model.getRoot()->name, "base");
   int revolute = 0;
   for (const Component& c : robot.components) {
@@ -71,11 +70,11 @@ void expect_urdf_matches(const RobotModel& robot, const urdf::ModelInterface& mo
                    0.5 * robot.finger_speed);
 }
 
-// `robot` written as URDF and read back by vdt's reader, with its default
-// tool link.
-RobotModel read_back(const RobotModel& robot) {
+// `robot` written as URDF and read back by vdt's reader, with `tool_link`
+// ("" for the default).
+RobotModel read_back(const RobotModel& robot, const std::string& tool_link = "") {
   return robot_model_from_arm(std::make_shared<const ArmDescription>(
-      parse_urdf_arm(robot_to_urdf(robot), robot.source_path, UrdfOptions{})));
+      parse_urdf_arm(robot_to_urdf(robot), robot.source_path, UrdfOptions{tool_link, {}})));
 }
 
 // Joints drawn uniformly within the ranges of `robot`.
@@ -106,12 +105,12 @@ void expect_same_links(const RobotModel& a, const RobotModel& b) {
   }
 }
 
-// The RV-M1 is one description among others: its URDF, read as any arm's,
-// moves every link as the closed form does, names J1..J5 with their ranges and
-// speeds, and takes the flange's tool0 for its tool, z along the approach.
+// The RV-M1 is one description among others: its URDF, read as any arm's
+// with its hand for the tool link, moves every link as the closed form does
+// and names J1..J5 with their ranges and speeds.
 TEST(Urdf, TheRvM1sUrdfReadBackAsAnyArmMovesEveryLinkAsTheClosedFormDoes) {
   const RobotModel rv = load_robot_model("rv-m1");
-  const RobotModel arm = read_back(rv);
+  const RobotModel arm = read_back(rv, rv.components[rv.hand_index].name);
   EXPECT_FALSE(arm.closed_form());
   expect_same_links(rv, arm);
   EXPECT_EQ(arm.joint_names, rv.joint_names);
@@ -120,15 +119,7 @@ TEST(Urdf, TheRvM1sUrdfReadBackAsAnyArmMovesEveryLinkAsTheClosedFormDoes) {
     EXPECT_DOUBLE_EQ(arm.upper[j], rv.upper[j]);
     EXPECT_DOUBLE_EQ(arm.joint_speed[j], rv.joint_speed[j]);
   }
-  ASSERT_EQ(arm.components[arm.hand_index].name, kUrdfFlangeLink);
-  const Joints q = test::joints_at_boundary(rv, {30, 20, -40, 10, 50});
-  const Isometry3d X_WF = tool_pose(rv, q) * rv.X_FT().inverse();
-  RobotFrames frames;
-  frames.resize(arm);
-  forward_kinematics(arm, q, 0, frames);
-  const Isometry3d& X_W_tool0 = frames.X_WL[arm.hand_index];
-  EXPECT_TRUE(X_W_tool0.translation().isApprox(X_WF.translation(), 1e-9));
-  EXPECT_TRUE(X_W_tool0.linear().col(2).isApprox(X_WF.linear().col(0), 1e-9));
+  EXPECT_DOUBLE_EQ(arm.max_opening, rv.max_opening);
 }
 
 // Any arm written back: its meshes, its joints and its fingers (the Panda's

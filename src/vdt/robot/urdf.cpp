@@ -5,7 +5,6 @@
 
 #include "vdt/core/units.hpp"
 #include "vdt/robot/arm.hpp"
-#include "vdt/robot/arm_model.hpp"
 
 namespace vdt {
 
@@ -124,17 +123,6 @@ bool added_finger(const RobotModel& robot, int i) {
   return robot.arm && !robot.arm->gripper.modelled && robot.components[i].joint == JointType::Finger;
 }
 
-// The RV-M1's flange as REP-199's tool0: at F, z along the approach (F's x),
-// turned as vdt's reader turns a tool link into T (R_tool_link_T), so that
-// read back the tool frame is F's again.
-void write_flange_link(const RobotModel& robot, std::ostringstream& out) {
-  const std::string hand = xml_escape(robot.components[robot.hand_index].name);
-  out << "  <link name=\"" << kUrdfFlangeLink << "\"/>\n"
-      << "  <joint name=\"" << hand << "_" << kUrdfFlangeLink << "\" type=\"fixed\"><parent link=\""
-      << hand << "\"/><child link=\"" << kUrdfFlangeLink << "\"/>"
-      << origin(make_pose(Vector3d::Zero(), R_tool_link_T().transpose())) << "</joint>\n";
-}
-
 }  // namespace
 
 std::string robot_to_urdf(const RobotModel& robot) {
@@ -161,8 +149,6 @@ std::string robot_to_urdf(const RobotModel& robot) {
     else if (roots > 1)
       write_joint(robot, i, "world", out);
   }
-  if (robot.closed_form() && robot.find(kUrdfFlangeLink) < 0)
-    write_flange_link(robot, out);
   out << "</robot>\n";
   return out.str();
 }

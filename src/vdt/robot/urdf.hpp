@@ -5,21 +5,15 @@
 /// one joint per parent-child pair: the chain joints revolute or prismatic
 /// with their ranges and top speeds, the fingers prismatic at half the
 /// gripper's speed each (the second mimics the first: the coupled jaws), the
-/// rest fixed; boxes, cylinders, spheres and meshes (the resolved file). The
-/// RV-M1 gains a fixed `tool0` at its flange; the default fingers vdt gives an
-/// arm without any are left out (read back, it gets them again). SI units
-/// (metres, radians) as URDF requires.
+/// rest fixed; boxes, cylinders, spheres and meshes (the resolved file); the
+/// default fingers vdt gives an arm without any are left out (read back, it
+/// gets them again). SI units (metres, radians) as URDF requires.
 
 #include <string>
 
 #include "vdt/robot/robot_model.hpp"
 
 namespace vdt {
-
-/// The link written at the RV-M1's flange F, as ROS's REP-199 names it: z
-/// out of the flange (the approach, F's x), so that vdt's URDF reader takes
-/// it for the tool link (robot/urdf_reader.hpp).
-inline constexpr const char* kUrdfFlangeLink = "tool0";
 
 /// The URDF text of `robot` (a robot named robot.name). A description with
 /// several root components gets a "world" link they are fixed to. Each joint's
