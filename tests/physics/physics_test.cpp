@@ -10,6 +10,7 @@
 #include "support/cli_runner.hpp"
 #include "support/program_builder.hpp"
 #include "support/scene_builder.hpp"
+#include "support/test_arms.hpp"
 #include "support/temp_dir.hpp"
 #include "support/working_directory.hpp"
 #include "vdt/core/json_reader.hpp"
@@ -17,6 +18,7 @@
 #include "vdt/hand/trace.hpp"
 #include "vdt/physics/report.hpp"
 #include "vdt/program/program_io.hpp"
+#include "vdt/robot/arm_model.hpp"
 #include "vdt/program/timing.hpp"
 #include "vdt/teach/session.hpp"
 
@@ -387,6 +389,27 @@ TEST(PhysicsCli, VerifyWithPhysicsAddsItsReportAndWritesTheModel) {
   EXPECT_EQ(read_text_file(mjcf).rfind("<mujoco model=", 0), 0u);
   // --write-mjcf alone is refused: it needs --physics.
   EXPECT_EQ(test::run_vdt("verify " + program + " --write-mjcf " + mjcf, dir.path()).code, 2);
+}
+
+// The jaws press with the arm's own force: the RV-M1's 11.77 N at GP 15 as
+// its description gives it, a URDF arm's from its side file; a close's level
+// scales it (the power-on GP 10 in the model as written).
+TEST(PhysicsModel, TheJawsPressWithTheArmsDescribedForceScaledByTheLevel) {
+  const RobotModel rv = load_robot_model("rv-m1");
+  EXPECT_DOUBLE_EQ(physics::grip_force_at(rv, 15), 1.2 * 9.80665 / (2 * 0.5));
+  EXPECT_DOUBLE_EQ(physics::grip_force_at(rv, 6), 6 * 1.2 * 9.80665 / (2 * 0.5) / 15);
+  EXPECT_DOUBLE_EQ(physics::grip_force_at(rv, 99), physics::grip_force_at(rv, 15));
+  const test::TempDir dir;
+  std::filesystem::copy(test::test_arm_path("ur5_description"), dir.path() / "ur5_description",
+                        std::filesystem::copy_options::recursive);
+  std::ofstream(dir.path() / "ur5_description/urdf/ur5.vdt.json")
+      << R"({"format": "vdt-arm", "version": 1, "units": {"length": "mm", "angle": "deg"},)"
+      << R"( "tool_link": "tool0", "gripper": {"force": 30}})";
+  const RobotModel ur5 =
+      load_arm_model((dir.path() / "ur5_description/urdf/ur5.urdf").string(), UrdfOptions{});
+  EXPECT_DOUBLE_EQ(physics::grip_force_at(ur5, 15), 30);
+  const std::string xml = physics::build_mjcf(test::build_scene(test::scene_json(Joints{}, Json::array())), ur5);
+  EXPECT_NE(xml.find("forcerange=\"-20 20\""), std::string::npos) << "GP 10 of 30 N at 15";
 }
 
 TEST(PhysicsModel, NamesFromTheSceneAreEscapedForXml) {

@@ -71,5 +71,18 @@ TEST(UnitSpeeds, ProgramDuration) {
   EXPECT_NEAR(unit_program_duration(p, 4, 0), 1.0 + r + 0.5 + r + 0.3, 1e-12);
 }
 
+// GO takes the arm's own time: the RV-M1's 0.4 s (its description's) for a
+// program that names no other arm, else the one its description gives.
+TEST(UnitSpeeds, AnOpeningTakesTheArmsGoTime) {
+  Program p;
+  p.waypoints.resize(1);
+  p.events = {{0, 0, GripperAction::Open, ""}};
+  EXPECT_DOUBLE_EQ(program_open_time(p), 0.4);
+  EXPECT_NEAR(unit_program_duration(p, 9, 0.5), 0.4 + 0.5, 1e-12);
+  p.open_time = 1.5;
+  EXPECT_NEAR(unit_program_duration(p, 9, 0.5), 1.5 + 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(unit_event_time(p.events[0], 0, program_open_time(p)), 1.5);
+}
+
 }  // namespace
 }  // namespace vdt

@@ -133,6 +133,7 @@ void expect_same_model(const RobotModel& a, const RobotModel& b) {
   EXPECT_EQ(a.max_opening, b.max_opening);
   EXPECT_EQ(a.finger_speed, b.finger_speed);
   EXPECT_EQ(a.go_time, b.go_time);
+  EXPECT_EQ(a.grip_force, b.grip_force);
   EXPECT_EQ(a.hand_index, b.hand_index);
   EXPECT_EQ(a.finger_index, b.finger_index);
 }
@@ -181,7 +182,7 @@ TEST(RobotModel, Version1IsReadWithJ1Reversed) {
   j["version"] = 2;
   j.erase("same_model_as");
   EXPECT_EQ(test::input_error_of([&] { parse_robot_model(j.dump(), "v2.json"); }),
-            "v2.json: gripper.go_time: unknown field");
+            "v2.json: gripper.force: unknown field");
 }
 
 // The line a component of the shipped file ends on, found by its joint's text.

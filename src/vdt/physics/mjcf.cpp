@@ -469,8 +469,8 @@ void write_robot(std::ostringstream& out, const Scene& scene, const RobotModel& 
 // The coupling of the jaws and their force-limited position actuators.
 // Their force limit is the power-on GP's starting force until the first GC
 // sets its own (simulate.cpp).
-void write_jaw_drive(std::ostringstream& out) {
-  const double force = GripForce{}.start_level * kGripForcePerLevel;
+void write_jaw_drive(const RobotModel& robot, std::ostringstream& out) {
+  const double force = grip_force_at(robot, GripForce{}.start_level);
   out << "  <equality>\n    <joint name=\"robot:coupled_jaws\" joint1=\"" << kJawJoint[1]
       << "\" joint2=\"" << kJawJoint[0] << "\" polycoef=\"0 1 0 0 0\" solref=\""
       << kJawCouplingSolref << "\"/>\n  </equality>\n  <actuator>\n";
@@ -536,7 +536,7 @@ std::string write_mjcf(const Scene& scene, const RobotModel& robot, const Physic
   write_robot(out, scene, robot);
   write_objects(out, scene);
   out << "  </worldbody>\n";
-  write_jaw_drive(out);
+  write_jaw_drive(robot, out);
   out << "</mujoco>\n";
   return out.str();
 }

@@ -50,14 +50,15 @@ inline constexpr double kJamTolerance = 0.001;
 /// sink by a fraction of a millimetre under load.
 inline constexpr double kPhysicsRestingTolerance = 0.0005;
 
-/// GP's force levels 0..15 in newtons per jaw: no newton figure is published
-/// (shared/reference/rv-m1.md lists GP s, h, t with levels 0..15 only), so
-/// level 15 is taken as the force with which both jaws (friction 0.5) hold
-/// the arm's payload, "about 1.2 kgf including the hand" (same file):
-/// 2 * 0.5 * F = 1.2 * 9.80665 N, F = 11.77 N; levels scale linearly
-/// (0.78 N a level: assumed, not measured). Each close uses the GP its event
-/// recorded (Program's GripperEvent::grip).
-inline constexpr double kGripForcePerLevel = 1.2 * 9.80665 / (2 * 0.5) / 15.0;
+/// GP's firmest force level (shared/reference/rv-m1.md: GP s, h, t with
+/// levels 0..15).
+inline constexpr int kGripTopLevel = 15;
+
+/// Each jaw's force [N] at GP level `level` (clamped to 0..15): the arm's
+/// force at level 15 (RobotModel::grip_force, from its description: 11.77 N
+/// for the RV-M1, an assumption written down in data/robots/rv-m1.json) scaled
+/// linearly. Each close uses the GP its event recorded (GripperEvent::grip).
+double grip_force_at(const RobotModel& robot, int level);
 
 /// Settings of a physical run.
 struct PhysicsOptions {

@@ -32,7 +32,7 @@ std::vector<ScheduleItem> build_schedule(const Program& program, const RobotMode
       e.waypoint = index;
       e.q0 = e.q1 = w.q;
       e.grip = it->second->grip;
-      e.duration = unit_event_time(*it->second, grip_dwell);
+      e.duration = unit_event_time(*it->second, grip_dwell, program_open_time(program));
       items.push_back(e);
     }
   }

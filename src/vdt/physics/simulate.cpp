@@ -249,7 +249,7 @@ void Simulation::find_ids() {
 }
 
 void Simulation::set_force(int level) {
-  const double force = std::clamp(level, 0, 15) * kGripForcePerLevel;
+  const double force = grip_force_at(robot_, level);
   for (int a : actuator_) {
     m_->actuator_forcerange[2 * a] = -force;
     m_->actuator_forcerange[2 * a + 1] = force;
@@ -682,6 +682,10 @@ PhysicsResult Simulation::run() {
 }
 
 }  // namespace
+
+double grip_force_at(const RobotModel& robot, int level) {
+  return std::clamp(level, 0, kGripTopLevel) * (robot.grip_force / kGripTopLevel);
+}
 
 bool PhysicsResult::ok() const {
   if (!problems.empty())

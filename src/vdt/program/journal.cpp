@@ -213,10 +213,7 @@ JournalRecovery recover_journal(const std::string& path) {
     const Json j = parse_json(line, where);
     if (line_no == 1) {
       model = read_header_line(j, where, out.program, version);
-      if (!model.closed_form()) {
-        out.program.joint_prismatic = model.joint_prismatic;
-        out.program.joint_speed = model.joint_speed;
-      }
+      internal::set_program_arm_timing(out.program, model);
     } else
       read_body_line(j, where, model, version, out);
   }

@@ -70,6 +70,7 @@ struct Program {
   std::string tool_link;   ///< any arm: the tool link named ("" for the URDF's default)
   std::vector<bool> joint_prismatic;  ///< per joint: prismatic (mm in files); empty: all revolute
   Joints joint_speed{};  ///< any arm: each joint's top speed [rad/s or m/s] (from its description)
+  double open_time = 0;  ///< any arm: the time its gripper's opening (GO) takes [s]; 0: the RV-M1's
   nlohmann::json scene;    ///< the scene, embedded in the scene file's own format (mm, deg)
   std::string source;      ///< what produced it, e.g. "vdt teach --input trace.jsonl"
   std::vector<Waypoint> waypoints;

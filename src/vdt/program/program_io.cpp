@@ -129,10 +129,7 @@ Program program_from_document(const Json& json, const std::string& file_name,
   Program p;
   const int version = read_program_header(r, p);
   const RobotModel model = internal::load_program_robot(p, {file_name});
-  if (!model.closed_form()) {
-    p.joint_prismatic = model.joint_prismatic;
-    p.joint_speed = model.joint_speed;
-  }
+  internal::set_program_arm_timing(p, model);
   const Json& waypoints = array_field(r, "waypoints");
   const Json& events = array_field(r, "events");
   if (streamed && streamed->error)
@@ -167,6 +164,7 @@ void set_program_robot(Program& program, const RobotModel& robot) {
   program.robot_hash = robot.content_hash;
   program.joint_prismatic = robot.joint_prismatic;
   program.joint_speed = robot.joint_speed;
+  program.open_time = robot.go_time;
   if (robot.closed_form()) {
     program.joint_prismatic.clear();
     program.tool_length = robot.dims.tool_length;
@@ -188,6 +186,7 @@ void copy_program_robot(const Program& from, Program& to) {
   to.tool_link = from.tool_link;
   to.joint_prismatic = from.joint_prismatic;
   to.joint_speed = from.joint_speed;
+  to.open_time = from.open_time;
 }
 
 Program program_from_json(const nlohmann::json& json, const std::string& file_name) {

@@ -364,4 +364,12 @@ RobotModel load_program_robot(const Program& program, const InputLocation& where
   }
 }
 
+void set_program_arm_timing(Program& program, const RobotModel& model) {
+  if (model.closed_form())
+    return;
+  program.joint_prismatic = model.joint_prismatic;
+  program.joint_speed = model.joint_speed;
+  program.open_time = model.go_time;
+}
+
 }  // namespace vdt::internal

@@ -81,6 +81,9 @@ void parse_scene(const JsonReader& header, Program& program);
 /// Loads the robot description the program names, with its tool length;
 /// failures are reported at `where` field "robot.name".
 RobotModel load_program_robot(const Program& program, const InputLocation& where);
+/// Gives a program read from a file what its arm's description times it by
+/// (Program::joint_prismatic, joint_speed, open_time); nothing for the RV-M1.
+void set_program_arm_timing(Program& program, const RobotModel& model);
 
 /// Reads a program from `text` as load_program reads a file: streamed, each
 /// waypoint and event turned into its compact form as it is parsed, with

@@ -60,9 +60,12 @@ double unit_segment_time(const Waypoint& from, const Waypoint& to, int speed,
              : unit_joint_move_time(from.q, to.q, speed, top_speed);
 }
 
-double unit_event_time(const GripperEvent& event, double grip_dwell) {
-  return (event.action == GripperAction::Close ? event.grip.start_time : unit_open_time()) +
-         grip_dwell;
+double unit_event_time(const GripperEvent& event, double grip_dwell, double open_time) {
+  return (event.action == GripperAction::Close ? event.grip.start_time : open_time) + grip_dwell;
+}
+
+double program_open_time(const Program& program) {
+  return program.open_time > 0 ? program.open_time : unit_open_time();
 }
 
 const Joints* program_top_speed(const Program& program) {
@@ -78,7 +81,7 @@ double unit_program_duration(const Program& program, int speed, double grip_dwel
   for (size_t i = 1; i < w.size(); ++i)
     t += unit_segment_time(w[i - 1], w[i], speed, program_top_speed(program));
   for (const GripperEvent& e : program.events)
-    t += unit_event_time(e, grip_dwell);
+    t += unit_event_time(e, grip_dwell, program_open_time(program));
   return t;
 }
 

@@ -75,9 +75,13 @@ const Joints* program_top_speed(const Program& program);
 inline constexpr double kUnitGripDwell = 0.5;
 
 /// Time [s] a gripper event takes on the unit (closing: its GP's starting
-/// time, 0.3 s at GP 10, 6, 3; opening 0.4 s) with the `grip_dwell` [s] (the
-/// TI) after it.
-double unit_event_time(const GripperEvent& event, double grip_dwell);
+/// time, 0.3 s at GP 10, 6, 3; opening `open_time` [s], the arm's GO time)
+/// with the `grip_dwell` [s] (the TI) after it.
+double unit_event_time(const GripperEvent& event, double grip_dwell, double open_time);
+
+/// The time a program's arm takes to open its gripper [s]: its own
+/// (Program::open_time), else the RV-M1's (unit_open_time).
+double program_open_time(const Program& program);
 
 /// Time [s] the drive unit takes to run `program` as `vdt export` writes it
 /// at SP `speed`: each move between waypoints at the unit's speeds (joint

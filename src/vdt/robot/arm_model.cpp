@@ -172,6 +172,7 @@ RobotModel robot_model_from_arm(std::shared_ptr<const ArmDescription> arm_ptr) {
   model.max_opening = arm.gripper.stroke;
   model.finger_speed = arm.gripper.speed;
   model.go_time = arm.gripper.go_time;
+  model.grip_force = arm.gripper.force;
   model.X_FT_numeric =
       make_pose(tip_distance(model, !fingers.empty()) * Vector3d::UnitZ(), R_tool_link_T());
   model.arm = std::move(arm_ptr);

@@ -61,13 +61,18 @@ namespace {
 // version 3 put them into the file. In the file's units. They are the
 // RV-M1's: its top joint speeds (tompa-lab/FORTRONIQ ar/rv-m1/rvm1_podaci.js
 // VMAX, its reading of the manual; shared/reference/rv-m1.md lists them as
-// unverified), its hand's 40 mm/s and GO's 0.4 s (FORTRONIQ's assumption).
+// unverified), its hand's 40 mm/s and GO's 0.4 s (FORTRONIQ's assumption),
+// and each jaw's force at GP 15: the force with which both jaws (friction
+// 0.5) hold the arm's payload, "about 1.2 kgf including the hand"
+// (shared/reference/rv-m1.md): 2 * 0.5 * F = 1.2 * 9.80665 N (assumed).
 struct ImpliedBeforeVersion3 {
   double joint_speed_deg_s[kNumJoints];  // J1..J5 [deg/s]
   double finger_speed_mm_s;              // the opening, both fingers together [mm/s]
   double go_time_s;                      // GO [s]
+  double grip_force_n;                   // each jaw at GP 15 [N]
 };
-constexpr ImpliedBeforeVersion3 kImpliedBeforeVersion3 = {{120, 72, 109, 100, 163}, 40.0, 0.4};
+constexpr ImpliedBeforeVersion3 kImpliedBeforeVersion3 = {
+    {120, 72, 109, 100, 163}, 40.0, 0.4, 1.2 * 9.80665 / (2 * 0.5)};
 
 // The first version that writes the speeds and GO's time into the file.
 constexpr int kVersionWithSpeeds = 3;
@@ -258,6 +263,7 @@ FileTool read_tool_and_gripper(const JsonReader& r, int version, RobotModel& mod
                                 : kImpliedBeforeVersion3.finger_speed_mm_s) /
                        kMmPerM;
   model.go_time = written ? gripper.positive("go_time") : kImpliedBeforeVersion3.go_time_s;
+  model.grip_force = written ? gripper.positive("force") : kImpliedBeforeVersion3.grip_force_n;
   gripper.finish();
   return out;
 }

@@ -100,6 +100,7 @@ struct RobotModel {
   double max_opening = 0;  ///< largest gripper opening [m]
   double finger_speed = 0;  ///< speed of the opening, both fingers together [m/s]
   double go_time = 0;       ///< time a full opening (GO) takes [s]
+  double grip_force = 0;    ///< each jaw's force at the firmest grip (GP level 15) [N]
   int hand_index = -1;     ///< the component carrying the tool (the hand, frame F)
   std::array<int, 2> finger_index{-1, -1};
   Isometry3d X_FT_numeric = Isometry3d::Identity();  ///< Numeric: T in F (the tool link's frame)

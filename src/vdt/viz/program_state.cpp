@@ -148,7 +148,7 @@ UnitClock::UnitClock(const Program& program, int speed, double grip_dwell) : spe
     arrive_.push_back(u);
     for (const GripperEvent& e : program.events)
       if (e.waypoint == static_cast<int>(i))
-        u += unit_event_time(e, grip_dwell);
+        u += unit_event_time(e, grip_dwell, program_open_time(program));
     leave_.push_back(u);
   }
 }
