@@ -123,8 +123,8 @@ void add_operator_commands(CLI::App& app) {
   cmd->add_flag("--no-aim-past", c->no_aim_past,
                 "Aim a part that must touch faces at the faces themselves (by eye), not past them");
   cmd->add_option("--grip-speed", c->o.grip_speed_mm_s,
-                  "Gripper speed the operator waits for [mm/s]")
-      ->capture_default_str()
+                  "Gripper speed the operator waits for [mm/s] (default: the robot's, 40 for the "
+                  "RV-M1)")
       ->check(CLI::PositiveNumber);
   set_action(cmd, [c]() { return run_operator(*c); });
 }

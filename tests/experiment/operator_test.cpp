@@ -78,6 +78,19 @@ TEST(ReachDuration, FittsLaw) {
 
 // ---------------------------------------------------------------- determinism
 
+// The operator waits for the fingers at the robot's own speed: the RV-M1's
+// 40 mm/s by default, and longer for a gripper half as fast.
+TEST(Operator, WaitsForTheFingersAtTheRobotsGripperSpeed) {
+  Loaded l = load("experiment1.json");
+  OperatorOptions o;
+  const size_t by_default = operate(l.scene, l.robot, o).size();
+  o.grip_speed_mm_s = 40;
+  EXPECT_EQ(operate(l.scene, l.robot, o).size(), by_default);
+  o.grip_speed_mm_s = 0;
+  l.robot.finger_speed *= 0.5;
+  EXPECT_GT(operate(l.scene, l.robot, o).size(), by_default + 120);  // a second longer at least
+}
+
 TEST(Operator, SameSeedSameBytesOtherSeedOtherBytes) {
   const Loaded l = load("experiment1.json");
   OperatorOptions a;

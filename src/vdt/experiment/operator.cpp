@@ -217,8 +217,10 @@ class Planner {
       bad("look_s", options.look_s, "and insert_time_limit_s must be positive");
     if (!(options.tremor_low_hz > 0 && options.tremor_high_hz >= options.tremor_low_hz))
       bad("tremor_low_hz", options.tremor_low_hz, "needs 0 < tremor_low_hz <= tremor_high_hz");
-    if (!(options.grip_speed_mm_s > 0))
-      bad("grip_speed_mm_s", options.grip_speed_mm_s, "must be positive");
+    if (!(options.grip_speed_mm_s >= 0))
+      bad("grip_speed_mm_s", options.grip_speed_mm_s, "must be >= 0 (0: the robot's)");
+    if (options_.grip_speed_mm_s == 0)
+      options_.grip_speed_mm_s = m_to_mm(robot.finger_speed);
     for (const SceneObject& o : scene_.objects)
       believed_.push_back(o.X_WO);
     q_ = scene_.initial_joints;

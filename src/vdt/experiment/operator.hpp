@@ -39,7 +39,7 @@ struct OperatorOptions {
   /// corrections (visual feedback at a human rate) [s].
   double look_s = 0.25;
   double insert_time_limit_s = 30;  ///< gives up inserting after this long over the hole [s]
-  double grip_speed_mm_s = 40;      ///< the gripper's speed the operator waits for [mm/s]
+  double grip_speed_mm_s = 0;  ///< the gripper's speed the operator waits for [mm/s]; 0: the robot's
   double fitts_a_s = 0.30;          ///< Fitts' law intercept [s]
   double fitts_b_s = 0.20;          ///< Fitts' law slope [s per bit]
   /// The teaching session whose display the operator watches while it inserts
