@@ -16,5 +16,14 @@ target_compile_definitions(test_gui PRIVATE
   VDT_CLI_PATH="$<TARGET_FILE:vdt>")
 add_dependencies(test_gui vdt)
 set_target_properties(test_gui PROPERTIES CROSSCOMPILING_EMULATOR "${VDT_XVFB_RUN};-a;-s;-screen 0 1600x1000x24")
+# Under the sanitizers (scripts/test.sh --sanitize), LeakSanitizer does not
+# read threads' TLS here: Mesa's GL driver, loaded and unloaded with the
+# window, leaves a stale dynamic-TLS entry that LSan's at-exit scan follows
+# and crashes on ("Tracer caught signal 11", "DTLS 14 at 0x1ee2-...": about
+# one run in two of gui.ProgramEdit.AWaypointLetGoRightAfterTheMoveEndsWhereTheHandWas
+# under ctest). Without TLS as roots LSan is stricter, not looser: what it
+# then reports (glibc's dlopen scope array, add_to_global_resize) is in
+# scripts/lsan.supp.
 gtest_discover_tests(test_gui TEST_PREFIX "gui." DISCOVERY_TIMEOUT 120
-  PROPERTIES TIMEOUT 900 RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT 900 RESOURCE_LOCK xvfb
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/scripts/lsan.supp:use_tls=0")
